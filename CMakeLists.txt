@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.16)
+project(Deformable_shape_analysis VERSION 0.1 LANGUAGES CXX)
+
+# A header-only CGAL-style package set; this file builds its examples, tools, tests and
+# benchmarks. Every executable goes to build/bin/.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O2 keeps CGAL/Eigen template builds tolerable on small machines at near -O3 speed.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(Require_package)
+include(Package_targets)
+require_package(GMP "libgmp-dev")
+require_package(MPFR "libmpfr-dev")
+require_package(Boost "libboost-dev")
+require_package(Eigen3 "libeigen3-dev" CONFIG)
+require_package(TetGen "libtet1.5-dev")
+require_package(CGAL "libcgal-dev" CONFIG)
+find_package(TBB CONFIG QUIET)
+
+add_library(deformable_shapes INTERFACE)
+target_include_directories(deformable_shapes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(deformable_shapes INTERFACE CGAL::CGAL Eigen3::Eigen TetGen::TetGen)
+if(TBB_FOUND)
+  target_link_libraries(deformable_shapes INTERFACE TBB::tbb)
+  target_compile_definitions(deformable_shapes INTERFACE CGAL_LINKED_WITH_TBB)
+  message(STATUS "TBB found: parallel loops enabled")
+else()
+  message(STATUS "TBB not found (libtbb-dev): loops run sequentially")
+endif()
+
+# CGAL's sample meshes (Debian's libcgal-demo) are unpacked into the build tree for tests,
+# the demo and benchmarks; code that needs them skips cleanly when they are absent.
+set(CGAL_DATA_ARCHIVE /usr/share/doc/libcgal-dev/data.tar.gz)
+set(CGAL_SAMPLE_MESH_DIR ${CMAKE_BINARY_DIR}/cgal_data/data/meshes)
+if(EXISTS ${CGAL_DATA_ARCHIVE} AND NOT EXISTS ${CGAL_SAMPLE_MESH_DIR})
+  file(ARCHIVE_EXTRACT INPUT ${CGAL_DATA_ARCHIVE} DESTINATION ${CMAKE_BINARY_DIR}/cgal_data
+       PATTERNS "data/meshes/*")
+endif()
+get_filename_component(SHARED_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared/data ABSOLUTE)
+
+# Locations of data known at build time, for tests and benchmarks.
+add_library(deformable_shapes_data_paths INTERFACE)
+target_compile_definitions(deformable_shapes_data_paths INTERFACE
+  CGAL_SAMPLE_MESH_DIR="${CGAL_SAMPLE_MESH_DIR}"
+  SHARED_DATA_DIR="${SHARED_DATA_DIR}"
+  PROJECT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+option(BUILD_TESTING "Build the tests" ON)
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Each package adds its own examples/, test/ and benchmark/ subdirectory.
+foreach(area examples test benchmark)
+  file(GLOB package_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*)
+  foreach(dir ${package_dirs})
+    if(EXISTS ${dir}/CMakeLists.txt)
+      if(area STREQUAL "test" AND NOT BUILD_TESTING)
+        continue()
+      endif()
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+endforeach()
