@@ -13,6 +13,7 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CTest)  # before the dependencies: defines BUILD_TESTING (ON by default)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -21,8 +22,8 @@ endif()
 
 include(Require_package)
 include(Package_targets)
-require_package(GMP "libgmp-dev")
-require_package(MPFR "libmpfr-dev")
+require_library(gmp gmp.h "libgmp-dev")
+require_library(mpfr mpfr.h "libmpfr-dev")
 require_package(Boost "libboost-dev")
 require_package(Eigen3 "libeigen3-dev" CONFIG)
 require_package(TetGen "libtet1.5-dev")
@@ -57,8 +58,6 @@ target_compile_definitions(deformable_shapes_data_paths INTERFACE
   SHARED_DATA_DIR="${SHARED_DATA_DIR}"
   PROJECT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-option(BUILD_TESTING "Build the tests" ON)
-include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -7,3 +7,14 @@ macro(require_package name debian_package)
                         "'${debian_package}' (scripts/setup does this).")
   endif()
 endmacro()
+
+# require_library(LIBRARY HEADER DEBIAN_PACKAGE): a plain check that a C library and its header
+# are installed (CGAL's own configuration then links it).
+macro(require_library library header debian_package)
+  find_library(${library}_LIBRARY_FILE NAMES ${library})
+  find_path(${library}_HEADER_DIR ${header})
+  if(NOT ${library}_LIBRARY_FILE OR NOT ${library}_HEADER_DIR)
+    message(FATAL_ERROR "Missing dependency ${library}: install the Debian package "
+                        "'${debian_package}' (scripts/setup does this).")
+  endif()
+endmacro()

@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+#ifndef CGAL_SURFACE_MESH_FLOWS_EXPLICIT_EULER_FLOW_H
+#define CGAL_SURFACE_MESH_FLOWS_EXPLICIT_EULER_FLOW_H
+
+#include <CGAL/Surface_mesh_flows/internal/Flow_driver.h>
+
+namespace CGAL {
+namespace Surface_mesh_flows {
+
+/// Explicit Euler gradient flow of `energy` in the inner product of `prior` (SPEC 1, eq. 3.11):
+///   X' = X - dt (ML)^-1 dE/dX(X)
+/// with step control on the energy: a trial step is shortened (dt *= step_shrink) until
+/// E(X') <= E(X) - armijo dt ||grad_L E||_L^2 (and, with `do_self_intersection_tests`, until it
+/// creates no new self-intersection); a step that does not decrease the energy is never taken.
+/// After an accepted step dt grows by step_growth. The geometry ends at the last accepted state.
+///
+/// \tparam Energy a model of `FlowEnergy`;  \tparam Prior a model of `FlowPrior`
+/// \param geometry the mesh state, updated in place
+/// \param np `number_of_iterations` (1000), `visitor` (callable `bool(const Flow_step&)`,
+///        false stops the flow), `do_self_intersection_tests` (false; costs one O(F log F)
+///        exact test per trial step)
+/// Cost per iteration: one differential, one prior update and application, and one energy
+/// evaluation per trial step.
+template <class Energy, class Prior, class NamedParameters = parameters::Default_named_parameters>
+Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energy, Prior& prior,
+                                const Flow_options& options = Flow_options(),
+                                const NamedParameters& np = parameters::default_values()) {
+  internal::Flow_driver<NamedParameters> driver(geometry, options, np);
+  Flow_result& result = driver.result();
+  Vertex_matrix X = geometry.positions(), dE, velocity, trial;
+  double E = energy.value(geometry);
+  result.initial_energy = result.final_energy = E;
+  if (!std::isfinite(E)) {
+    result.status = Flow_status::diverged;
+    return result;
+  }
+  double dt = options.time_step;
+  result.status = Flow_status::max_iterations;
+  while (result.iterations < driver.max_iterations()) {
+    prior.update(geometry);
+    energy.differential(geometry, dE);
+    prior.apply_inverse(geometry, dE, velocity);
+    const double slope = (dE.array() * velocity.array()).sum();  // ||grad_L E||_L^2
+    result.final_gradient_norm = std::sqrt(std::max(slope, 0.0));
+    if (!std::isfinite(slope)) {
+      result.status = Flow_status::diverged;
+      break;
+    }
+    if (slope < 0) {  // the prior is not positive on this differential: no descent direction
+      result.status = Flow_status::stalled;
+      break;
+    }
+    if (slope <= options.gradient_tolerance * options.gradient_tolerance) {
+      result.status = Flow_status::converged_gradient;
+      break;
+    }
+    if (dt <= 0) dt = driver.automatic_step(geometry, velocity);
+    bool accepted = false;
+    double trial_energy = E;
+    for (int r = 0; r <= options.max_step_reductions && !accepted; ++r) {
+      trial = X - dt * velocity;
+      geometry.set_positions(trial);
+      trial_energy = energy.value(geometry);
+      accepted = std::isfinite(trial_energy) && trial_energy <= E - options.armijo * dt * slope &&
+                 trial_energy < E && driver.guard_accepts(trial);
+      if (!accepted) {
+        dt *= options.step_shrink;
+        ++result.rejected_steps;
+      }
+    }
+    if (!accepted) {
+      geometry.set_positions(X);
+      result.status = Flow_status::stalled;
+      break;
+    }
+    X.swap(trial);
+    const double old_energy = E;
+    E = trial_energy;
+    if (driver.accept(old_energy, E, dt, result.final_gradient_norm)) break;
+    dt *= options.step_growth;
+  }
+  result.final_energy = E;
+  return result;
+}
+
+}  // namespace Surface_mesh_flows
+}  // namespace CGAL
+
+#endif

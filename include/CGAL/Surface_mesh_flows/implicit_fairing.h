@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+#ifndef CGAL_SURFACE_MESH_FLOWS_IMPLICIT_FAIRING_H
+#define CGAL_SURFACE_MESH_FLOWS_IMPLICIT_FAIRING_H
+
+#include <CGAL/Surface_mesh_flows/Area_energy.h>
+#include <CGAL/Surface_mesh_flows/L2_prior.h>
+#include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_flows/Volume_controlled_prior.h>
+#include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
+
+namespace CGAL {
+namespace Surface_mesh_flows {
+
+/// Settings of `implicit_fairing()`.
+struct Fairing_options {
+  /// Step dt relative to the squared bounding-box diagonal d: dt_abs = time_step * d^2, so the
+  /// same smoothing results at any scale.
+  double time_step = 1e-4;
+  /// lambda of the volume-controlled prior (SPEC 2.6) in (0, 1]: 1 = plain implicit fairing,
+  /// small values keep the local volume (the text uses 1e-6). Values < 1 need a closed mesh.
+  double volume_control = 1;
+  /// mu of the higher-order form relative to d^4 (0 = H1 fairing). Not combinable with volume
+  /// control.
+  double higher_order = 0;
+  Mass_kind mass = Mass_kind::barycentric;
+};
+
+/// Implicit fairing: the implicit flow of the surface area (SPEC 2.4 and 2.6), one of
+///   H1 (Desbrun et al. 1999):      (M - dt L_d) X' = M X
+///   higher order (mu > 0):          (M - dt L_d + mu L_d M^-1 L_d) X' = (M + mu L_d M^-1 L_d) X
+///   volume-controlled (lambda < 1): (Id - dt L_VP^-1 M^-1 L_d) X' = X
+/// for `number_of_iterations` steps (default 1). The cotangent weights, masses and normals are
+/// those of the current step. On failure the mesh is left untouched.
+///
+/// \tparam TriangleMesh a model of `FaceListGraph` (triangles only)
+/// \param np `number_of_iterations` (1), `vertex_point_map`, `vertex_index_map`, `visitor`,
+///        `do_self_intersection_tests` (false), `sparse_linear_solver`
+/// \throws Invalid_input on a mesh that is empty, not triangulated, has non-finite coordinates,
+///         zero-area faces or non-manifold vertices, is open while volume control is asked, or
+///         on options out of range
+/// Cost per step: one sparse factorization of a P x P (H1, higher order) or 3P x 3P
+/// (volume-controlled) system.
+template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
+Flow_result implicit_fairing(TriangleMesh& mesh, const Fairing_options& options = Fairing_options(),
+                             const NamedParameters& np = parameters::default_values()) {
+  if (!(options.time_step > 0) || !std::isfinite(options.time_step))
+    throw Invalid_input("implicit fairing: time_step must be positive");
+  if (!(options.volume_control > 0 && options.volume_control <= 1))
+    throw Invalid_input("implicit fairing: volume_control must be in (0, 1]");
+  if (!(options.higher_order >= 0) || !std::isfinite(options.higher_order))
+    throw Invalid_input("implicit fairing: higher_order must be >= 0");
+  const bool volume_controlled = options.volume_control < 1;
+  if (volume_controlled && options.higher_order > 0)
+    throw Invalid_input("implicit fairing: volume control and the higher-order form cannot be combined");
+
+  Mesh_requirements requirements;
+  requirements.closed = volume_controlled;
+  Discrete_geometry geometry = Discrete_geometry::from_mesh(mesh, requirements, np, options.mass);
+  const double d2 = std::pow(geometry.bounding_box_diagonal(), 2);
+
+  Flow_options flow;
+  flow.time_step = options.time_step * d2;
+  flow.relative_energy_tolerance = 0;  // a fixed number of steps, as fairing is used
+  const int steps = parameters::choose_parameter(
+      parameters::get_parameter(np, internal_np::number_of_iterations), 1);
+  auto flow_np = np.number_of_iterations(steps);
+
+  const Area_energy area;
+  Flow_result result;
+  if (volume_controlled) {
+    Volume_controlled_prior prior(options.volume_control);
+    result = implicit_euler_flow(geometry, area, prior, flow, flow_np);
+  } else if (options.higher_order > 0) {
+    Sobolev_prior<> prior(0, options.higher_order * d2 * d2, Sobolev_scale::absolute);
+    result = implicit_euler_flow(geometry, area, prior, flow, flow_np);
+  } else {
+    L2_prior prior;
+    result = implicit_euler_flow(geometry, area, prior, flow, flow_np);
+  }
+  if (result.ok()) write_positions(geometry.positions(), mesh, np);
+  return result;
+}
+
+}  // namespace Surface_mesh_flows
+}  // namespace CGAL
+
+#endif

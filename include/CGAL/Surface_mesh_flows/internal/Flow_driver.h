@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// What both integrators share: named-parameter extraction, the visitor, the guard, the stop
+// rules and the bookkeeping of the result.
+#ifndef CGAL_SURFACE_MESH_FLOWS_INTERNAL_FLOW_DRIVER_H
+#define CGAL_SURFACE_MESH_FLOWS_INTERNAL_FLOW_DRIVER_H
+
+#include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
+#include <CGAL/Surface_mesh_flows/Flow_options.h>
+#include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
+
+#include <CGAL/Named_function_parameters.h>
+
+#include <cmath>
+#include <memory>
+#include <type_traits>
+#include <utility>
+
+namespace CGAL {
+namespace Surface_mesh_flows {
+namespace internal {
+
+struct No_flow_visitor {
+  bool operator()(const Flow_step&) const { return true; }
+};
+
+template <class Energy, class = void>
+struct has_linearization : std::false_type {};
+template <class Energy>
+struct has_linearization<Energy, std::void_t<decltype(std::declval<const Energy&>().linearization(
+    std::declval<const Discrete_geometry&>(), std::declval<Sparse_matrix&>(),
+    std::declval<Vertex_matrix&>()))>> : std::true_type {};
+
+template <class Prior, class = void>
+struct has_metric_matrix : std::false_type {};
+template <class Prior>
+struct has_metric_matrix<Prior, std::void_t<decltype(std::declval<const Prior&>().metric_matrix(
+    std::declval<const Discrete_geometry&>()))>> : std::true_type {};
+
+template <class Prior, class = void>
+struct has_inverse_matrix : std::false_type {};
+template <class Prior>
+struct has_inverse_matrix<Prior, std::void_t<decltype(std::declval<const Prior&>().inverse_matrix(
+    std::declval<const Discrete_geometry&>()))>> : std::true_type {};
+
+template <class Prior, class = void>
+struct has_apply : std::false_type {};
+template <class Prior>
+struct has_apply<Prior, std::void_t<decltype(std::declval<const Prior&>().apply(
+    std::declval<const Discrete_geometry&>(), std::declval<const Vertex_matrix&>(),
+    std::declval<Vertex_matrix&>()))>> : std::true_type {};
+
+/// The solver traits type named by `sparse_linear_solver`, or `Default` when none is given.
+template <class NamedParameters, class Default>
+struct Solver_from_parameters {
+  using Given = std::remove_cv_t<std::remove_reference_t<decltype(parameters::get_parameter(
+      std::declval<const NamedParameters&>(), internal_np::sparse_linear_solver))>>;
+  using type = std::conditional_t<std::is_same<Given, internal_np::Param_not_found>::value,
+                                  Default, Given>;
+  static type get(const NamedParameters& np) {
+    return parameters::choose_parameter<type>(
+        parameters::get_parameter(np, internal_np::sparse_linear_solver));
+  }
+};
+
+template <class NamedParameters>
+class Flow_driver {
+  using Visitor = std::remove_cv_t<std::remove_reference_t<decltype(parameters::choose_parameter(
+      parameters::get_parameter(std::declval<const NamedParameters&>(), internal_np::visitor),
+      No_flow_visitor()))>>;
+
+public:
+  Flow_driver(const Discrete_geometry& g, const Flow_options& options, const NamedParameters& np)
+      : options_(options),
+        visitor_(parameters::choose_parameter(parameters::get_parameter(np, internal_np::visitor),
+                                              No_flow_visitor())),
+        max_iterations_(parameters::choose_parameter(
+            parameters::get_parameter(np, internal_np::number_of_iterations), 1000)) {
+    if (!(options.step_shrink > 0 && options.step_shrink < 1) || !(options.step_growth >= 1))
+      throw Invalid_input("flow options: need 0 < step_shrink < 1 <= step_growth");
+    if (options.time_step < 0 || !std::isfinite(options.time_step))
+      throw Invalid_input("flow options: time_step must be >= 0 and finite");
+    if (parameters::choose_parameter(
+            parameters::get_parameter(np, internal_np::do_self_intersection_tests), false))
+      guard_ = std::make_unique<Self_intersection_guard>(g.positions(), g.faces());
+  }
+
+  const Flow_options& options() const { return options_; }
+  int max_iterations() const { return max_iterations_; }
+  Flow_result& result() { return result_; }
+
+  /// Whether trial positions are acceptable to the guard (always, without a guard).
+  bool guard_accepts(const Vertex_matrix& X) {
+    return !guard_ || !guard_->creates_new_intersection(X);
+  }
+
+  /// Step size whose largest displacement along `velocity` is the option's share of the diagonal.
+  double automatic_step(const Discrete_geometry& g, const Vertex_matrix& velocity) const {
+    const double vmax = velocity.rowwise().norm().maxCoeff();
+    if (!(vmax > 0)) return 0;
+    return options_.initial_displacement * g.bounding_box_diagonal() / vmax;
+  }
+
+  /// Records an accepted step; returns true when the flow must stop (status set).
+  bool accept(double old_energy, double new_energy, double dt, double gradient_norm) {
+    ++result_.iterations;
+    result_.time += dt;
+    result_.final_energy = new_energy;
+    result_.final_gradient_norm = gradient_norm;
+    if (!visitor_(Flow_step{result_.iterations, new_energy, dt, result_.time, gradient_norm})) {
+      result_.status = Flow_status::stopped_by_visitor;
+      return true;
+    }
+    if (options_.relative_energy_tolerance > 0 &&
+        std::abs(old_energy - new_energy) <=
+            options_.relative_energy_tolerance * std::abs(old_energy)) {
+      result_.status = Flow_status::converged_energy;
+      return true;
+    }
+    return false;
+  }
+
+private:
+  Flow_options options_;
+  Visitor visitor_;
+  int max_iterations_;
+  std::unique_ptr<Self_intersection_guard> guard_;
+  Flow_result result_;
+};
+
+}  // namespace internal
+}  // namespace Surface_mesh_flows
+}  // namespace CGAL
+
+#endif

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Factor-once, solve-many wrapper over a CGAL sparse solver traits object, for P x 3 right-hand
+// sides solved column by column.
+#ifndef CGAL_SURFACE_MESH_FLOWS_INTERNAL_SPARSE_SOLVER_H
+#define CGAL_SURFACE_MESH_FLOWS_INTERNAL_SPARSE_SOLVER_H
+
+#include <CGAL/Surface_mesh_flows/Flow_types.h>
+
+#include <CGAL/Eigen_solver_traits.h>
+
+#include <memory>
+
+namespace CGAL {
+namespace Surface_mesh_flows {
+namespace internal {
+
+/// The default solver for the symmetric positive-definite systems of the package.
+using Default_symmetric_solver =
+    CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+/// The default solver for the non-symmetric systems (volume-controlled prior).
+using Default_general_solver = CGAL::Eigen_solver_traits<
+    Eigen::SparseLU<CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::COLAMDOrdering<int>>>;
+
+template <class SolverTraits>
+class Factored_matrix {
+public:
+  explicit Factored_matrix(SolverTraits solver = SolverTraits()) : solver_(std::move(solver)) {}
+
+  /// Factors A (kept alive here, as the traits keep a pointer to it). Returns false on failure.
+  bool factor(const Sparse_matrix& A) {
+    matrix_ = std::make_unique<typename SolverTraits::Matrix>(static_cast<int>(A.rows()),
+                                                              static_cast<int>(A.cols()));
+    matrix_->eigen_object() = A;
+    double D = 1;
+    factored_ = solver_.factor(*matrix_, D);
+    return factored_;
+  }
+  bool factored() const { return factored_; }
+
+  /// Solves A X = B for each column of B (any number of columns, column-major or not).
+  template <class Dense>
+  bool solve(const Dense& B, Dense& X) {
+    X.resize(B.rows(), B.cols());
+    typename SolverTraits::Vector b(static_cast<int>(B.rows())), x(static_cast<int>(B.rows()));
+    for (Eigen::Index c = 0; c < B.cols(); ++c) {
+      for (Eigen::Index i = 0; i < B.rows(); ++i) b[i] = B(i, c);
+      if (!solver_.linear_solver(b, x)) return false;
+      for (Eigen::Index i = 0; i < B.rows(); ++i) X(i, c) = x[i];
+    }
+    return X.allFinite();
+  }
+
+private:
+  SolverTraits solver_;
+  std::unique_ptr<typename SolverTraits::Matrix> matrix_;
+  bool factored_ = false;
+};
+
+}  // namespace internal
+}  // namespace Surface_mesh_flows
+}  // namespace CGAL
+
+#endif
