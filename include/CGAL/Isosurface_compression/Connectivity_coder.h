@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Connectivity coding: the sign grid's octree, breadth-first (Lee, Desbrun, Schroeder 2003).
+//
+// The 8 root corners are coded first. Then, level by level (l = 0 .. n-1), for every split
+// cell of edge s in breadth-first order, the points of its 3x3x3 sub-grid of spacing s/2 not
+// yet known are coded: the 12 edge midpoints, then the 6 face centres, then the centre. The
+// context of a point is its kind, the number of inside points among its "coarse" neighbours
+// (the 2, 4 or 8 cell corners it interpolates) and, for face and centre points, among its
+// "fine" neighbours (the 4 edge midpoints of its face, the 6 face centres), plus whether the
+// children are grid cells. A child of edge >= 2 whose 8 corners agree gets a leaf bit in a
+// separate stream (context: level and sign): 1 = homogeneous leaf, whose whole box is then
+// known to have that sign (so neighbours never send points on it), 0 = split further.
+// Children whose corners differ are split (or, at edge 1, are the crossed grid cells).
+// Progressive: after levels 0..L-1 every lattice point of spacing 2^(n-L) is known, and the
+// crossed cells of that spacing are the returned list, so dual contouring applies at any L.
+#ifndef CGAL_ISOSURFACE_COMPRESSION_CONNECTIVITY_CODER_H
+#define CGAL_ISOSURFACE_COMPRESSION_CONNECTIVITY_CODER_H
+
+#include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
+#include <CGAL/Isosurface_compression/Sign_octree.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace CGAL {
+namespace Isosurface_compression {
+
+/// The two arithmetic-coded connectivity streams.
+struct Connectivity_streams {
+  std::vector<std::uint8_t> points, leaf_bits;
+};
+
+namespace internal {
+
+// A point of the 3x3x3 sub-grid, coordinates in {0,1,2}, with its context neighbours.
+struct Subgrid_point {
+  std::array<unsigned, 3> at;
+  unsigned kind;  // 1 edge, 2 face, 3 centre (number of coordinates equal to 1)
+  std::vector<std::array<unsigned, 3>> coarse, fine;
+};
+
+inline const std::vector<Subgrid_point>& subgrid_points() {
+  static const std::vector<Subgrid_point> points = [] {
+    std::vector<Subgrid_point> out;
+    for (unsigned kind = 1; kind <= 3; ++kind)
+      for (unsigned i = 0; i < 27; ++i) {
+        const std::array<unsigned, 3> a{{i % 3, (i / 3) % 3, i / 9}};
+        std::vector<unsigned> ones;
+        for (unsigned k = 0; k < 3; ++k)
+          if (a[k] == 1) ones.push_back(k);
+        if (ones.size() != kind) continue;
+        Subgrid_point p{a, kind, {}, {}};
+        for (unsigned m = 0; m < (1u << kind); ++m) {
+          auto c = a;
+          for (unsigned b = 0; b < kind; ++b) c[ones[b]] = ((m >> b) & 1u) * 2;
+          p.coarse.push_back(c);
+        }
+        if (kind >= 2)
+          for (unsigned b = 0; b < kind; ++b)
+            for (unsigned side = 0; side < 2; ++side) {
+              auto c = a;
+              c[ones[b]] = side * 2;
+              p.fine.push_back(c);
+            }
+        out.push_back(p);
+      }
+    return out;
+  }();
+  return points;
+}
+
+struct Connectivity_models {
+  explicit Connectivity_models(int depth) : leaf(2 * std::size_t(depth + 1)) {}
+  Adaptive_bit_model root;
+  // [children are grid cells][context]: edges 3, faces 5x5, centres 9x7.
+  Adaptive_bit_model edge[2][3], face[2][25], centre[2][63];
+  std::vector<Adaptive_bit_model> leaf;  // [level][sign]
+
+  Adaptive_bit_model& point(bool finest, unsigned kind, unsigned coarse, unsigned fine) {
+    if (kind == 1) return edge[finest][coarse];
+    if (kind == 2) return face[finest][coarse * 5 + fine];
+    return centre[finest][coarse * 7 + fine];
+  }
+};
+
+/// The traversal shared by encoder and decoder. `signs` holds the true signs (encoder) or
+/// receives them (decoder); `known` marks the points both sides know. is_leaf(level, key) is
+/// the encoder's answer for a child with agreeing corners (ignored by a decoder). Returns the
+/// cells of level `levels` that are crossed or split.
+template <class Coder, class Leaf_oracle>
+std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int levels,
+                                      Coder& points, Coder& leaves, Leaf_oracle&& is_leaf) {
+  const int n = signs.exponent();
+  Connectivity_models models(n);
+  const std::uint32_t root_size = std::uint32_t(1) << n;
+  for (unsigned c = 0; c < 8; ++c) {
+    const std::uint32_t x = (c & 1) * root_size, y = ((c >> 1) & 1) * root_size,
+                        z = ((c >> 2) & 1) * root_size;
+    signs.set(x, y, z, points.code(signs.get(x, y, z), models.root));
+    known.set(x, y, z, true);
+  }
+  // A cell whose corners agree: a leaf bit decides whether it is filled or split.
+  auto resolve = [&](int level, const std::array<std::uint32_t, 3>& o, std::uint32_t size,
+                     std::vector<Cell_key>& next) {
+    const unsigned config = cell_configuration(signs, o, size);
+    const Cell_key key = cell_key(o[0], o[1], o[2]);
+    if (config != 0 && config != 255) {
+      next.push_back(key);
+    } else if (size > 1) {
+      const bool sign = config == 255;
+      if (leaves.code(is_leaf(level, key), models.leaf[2 * std::size_t(level) + sign])) {
+        const std::array<std::uint32_t, 3> hi{{o[0] + size, o[1] + size, o[2] + size}};
+        signs.fill_box(o, hi, sign);
+        known.fill_box(o, hi, true);
+      } else {
+        next.push_back(key);
+      }
+    }
+  };
+  std::vector<Cell_key> cells;
+  resolve(0, {{0, 0, 0}}, root_size, cells);
+  const auto& sub = subgrid_points();
+  for (int level = 0; level < levels; ++level) {
+    const std::uint32_t half = std::uint32_t(1) << (n - level - 1);
+    const bool finest = half == 1;
+    std::vector<Cell_key> next;
+    next.reserve(cells.size() * 4);
+    for (Cell_key k : cells) {
+      const auto o = cell_origin(k);
+      auto at = [&](const std::array<unsigned, 3>& a) {
+        return std::array<std::uint32_t, 3>{{o[0] + a[0] * half, o[1] + a[1] * half,
+                                             o[2] + a[2] * half}};
+      };
+      for (const Subgrid_point& p : sub) {
+        const auto q = at(p.at);
+        if (known.get(q[0], q[1], q[2])) continue;
+        unsigned coarse = 0, fine = 0;
+        for (const auto& c : p.coarse) {
+          const auto r = at(c);
+          coarse += signs.get(r[0], r[1], r[2]);
+        }
+        for (const auto& c : p.fine) {
+          const auto r = at(c);
+          fine += signs.get(r[0], r[1], r[2]);
+        }
+        const bool v = points.code(signs.get(q[0], q[1], q[2]),
+                                   models.point(finest, p.kind, coarse, fine));
+        signs.set(q[0], q[1], q[2], v);
+        known.set(q[0], q[1], q[2], true);
+      }
+      for (unsigned c = 0; c < 8; ++c)
+        resolve(level + 1,
+                {{o[0] + (c & 1) * half, o[1] + ((c >> 1) & 1) * half,
+                  o[2] + ((c >> 2) & 1) * half}},
+                half, next);
+    }
+    cells.swap(next);
+  }
+  return cells;
+}
+
+}  // namespace internal
+
+/// Codes the octree of `signs` into two streams; returns the crossed grid cells in stream
+/// order (the order of the vertices).
+inline std::vector<Cell_key> encode_connectivity(const Sign_grid& signs, const Sign_octree& tree,
+                                                 Connectivity_streams& out) {
+  Sign_grid copy = signs, known(signs.exponent());
+  Bit_encoder points, leaves;
+  auto cells = internal::traverse_octree(
+      copy, known, tree.depth(), points, leaves,
+      [&](int level, Cell_key k) { return !tree.is_heterogeneous(level, k); });
+  out.points = points.coder.finish();
+  out.leaf_bits = leaves.coder.finish();
+  return cells;
+}
+
+/// Result of decoding connectivity up to a level.
+struct Decoded_connectivity {
+  Sign_grid signs;             // exact at every lattice point of spacing 2^(n - level)
+  int level = 0;
+  std::vector<Cell_key> cells;  // crossed or split cells of that level, stream order
+};
+
+/// Decodes the octree of a (2^n+1)^3 grid from its streams, stopping after `level`
+/// (0 .. n; n = full resolution). Throws Corrupt_stream on truncated streams.
+inline Decoded_connectivity decode_connectivity(const Connectivity_streams& in, int exponent,
+                                                int level) {
+  Decoded_connectivity out;
+  out.signs = Sign_grid(exponent);
+  out.level = level;
+  Sign_grid known(exponent);
+  Bit_decoder points{Range_decoder(in.points.data(), in.points.size())};
+  Bit_decoder leaves{Range_decoder(in.leaf_bits.data(), in.leaf_bits.size())};
+  out.cells = internal::traverse_octree(out.signs, known, level, points, leaves,
+                                        [](int, Cell_key) { return false; });
+  return out;
+}
+
+}  // namespace Isosurface_compression
+}  // namespace CGAL
+
+#endif

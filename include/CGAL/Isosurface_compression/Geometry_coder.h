@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Geometry coding: each dual-contouring vertex as a residual in the local frame of its patch.
+//
+// For a vertex x of patch p in the grid cell with lowest corner o and sign configuration c,
+// the frame (internal/Cell_tables.h) gives a predicted position o + f.origin, a normal axis
+// f.normal and tangent axes f.tangent1, f.tangent2. The residual r = x - (o + f.origin) is
+// quantized as
+//   q_n = round(r . normal / normal_step),  q_t = round(r . tangent_i / tangential_step),
+// with normal_step <= tangential_step (the normal component carries the shape), and
+// reconstructed as o + f.origin + q_n normal_step normal + sum q_t tangential_step tangent_i
+// (not clamped: each component of the reconstruction error is at most half its step, so a
+// vertex leaves its cell by at most that much). The q are coded with
+// code_integer(), the normal component in contexts of the configuration c (256 context
+// sets), the tangential ones in one context set each.
+#ifndef CGAL_ISOSURFACE_COMPRESSION_GEOMETRY_CODER_H
+#define CGAL_ISOSURFACE_COMPRESSION_GEOMETRY_CODER_H
+
+#include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
+#include <CGAL/Isosurface_compression/internal/Contouring.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace CGAL {
+namespace Isosurface_compression {
+
+/// Quantization steps in lattice units (1 = one voxel).
+struct Quantization {
+  double normal_step = 1.0 / 32;
+  double tangential_step = 1.0 / 8;
+};
+
+/// Smallest step the codec accepts (keeps every quantized residual below 2^24).
+constexpr double min_quantization_step = 1e-6;
+
+namespace internal {
+
+/// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
+/// order) holds the decoded positions. The encoder passes the exact ones in.
+template <class Coder>
+void code_geometry(Coder& coder, const Sign_grid& g, const std::vector<Cell_key>& cells,
+                   const Quantization& q, std::vector<Vec3>& positions) {
+  const Cell_tables& t = cell_tables();
+  std::vector<Integer_models> normal(256);
+  Integer_models tangential[2];
+  std::size_t i = 0;
+  for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
+                                        unsigned config, unsigned patch) {
+    const Patch_frame& f = t.frames[config][patch];
+    const Vec3 base{{o[0] + f.origin[0], o[1] + f.origin[1], o[2] + f.origin[2]}};
+    Vec3& x = positions[i++];
+    const Vec3 r{{x[0] - base[0], x[1] - base[1], x[2] - base[2]}};
+    auto along = [&](const Vec3& a) { return r[0] * a[0] + r[1] * a[1] + r[2] * a[2]; };
+    const std::int32_t qn =
+        code_integer(coder, std::int32_t(std::lround(along(f.normal) / q.normal_step)), normal[config]);
+    const std::int32_t q1 = code_integer(
+        coder, std::int32_t(std::lround(along(f.tangent1) / q.tangential_step)), tangential[0]);
+    const std::int32_t q2 = code_integer(
+        coder, std::int32_t(std::lround(along(f.tangent2) / q.tangential_step)), tangential[1]);
+    for (int k = 0; k < 3; ++k)
+      x[k] = base[k] + qn * q.normal_step * f.normal[k] + q1 * q.tangential_step * f.tangent1[k] +
+             q2 * q.tangential_step * f.tangent2[k];
+  });
+}
+
+}  // namespace internal
+
+/// Codes the vertices of the crossed grid cells `cells` (stream order); `positions` are
+/// replaced by what the decoder will reconstruct.
+inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g,
+                                                 const std::vector<Cell_key>& cells,
+                                                 const Quantization& q,
+                                                 std::vector<std::array<double, 3>>& positions) {
+  Bit_encoder coder;
+  internal::code_geometry(coder, g, cells, q, positions);
+  return coder.coder.finish();
+}
+
+/// Decodes the vertices of the crossed grid cells `cells` (stream order).
+inline std::vector<std::array<double, 3>> decode_geometry(const std::vector<std::uint8_t>& bytes,
+                                                          const Sign_grid& g,
+                                                          const std::vector<Cell_key>& cells,
+                                                          const Quantization& q) {
+  std::vector<std::array<double, 3>> positions(internal::vertex_count(g, cells, 1),
+                                               {{0, 0, 0}});
+  Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
+  internal::code_geometry(coder, g, cells, q, positions);
+  return positions;
+}
+
+}  // namespace Isosurface_compression
+}  // namespace CGAL
+
+#endif

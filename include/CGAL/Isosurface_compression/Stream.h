@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// The stream container of the isosurface codec (all integers little-endian).
+//
+//   header   "ISOC"  u16 version (1)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
+//   frame    u8 type (0 = I-frame: coded statically)  f64 isovalue
+//            f64 normal step  f64 tangential step  u32 vertex count
+//            u8 section count, then per section u32 length, then the sections' bytes
+//            (I-frame: connectivity points, leaf bits, geometry)
+//   trailer  u32 CRC-32 (zlib) of every byte before it
+// A frame type names its sections, so a predicted frame type (P-frame: motion vectors,
+// prediction residuals) is added by a new type code without changing the layout. Every read
+// is bounds-checked; sizes are validated before any allocation that depends on them.
+#ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
+#define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
+
+#include <CGAL/Isosurface_compression/Errors.h>
+#include <CGAL/Isosurface_compression/Geometry_coder.h>
+#include <CGAL/Isosurface_compression/Sign_grid.h>
+
+#include <zlib.h>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace CGAL {
+namespace Isosurface_compression {
+
+constexpr std::uint16_t stream_version = 1;
+
+enum class Frame_type : std::uint8_t { intra = 0 };
+
+struct Stream_header {
+  int exponent = 1;
+  Inside inside = Inside::above;
+  std::array<std::uint32_t, 3> dims{{0, 0, 0}};
+  std::array<double, 3> spacing{{1, 1, 1}};
+};
+
+struct Frame_record {
+  Frame_type type = Frame_type::intra;
+  double isovalue = 0;
+  double normal_step = 0, tangential_step = 0;
+  std::uint32_t vertex_count = 0;
+  std::vector<std::vector<std::uint8_t>> sections;
+};
+
+struct Stream_contents {
+  Stream_header header;
+  std::vector<Frame_record> frames;
+};
+
+namespace internal {
+
+class Byte_writer {
+public:
+  template <class T>
+  void put(T v) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));  // the supported targets are little-endian
+    bytes.insert(bytes.end(), b, b + sizeof(T));
+  }
+  std::vector<std::uint8_t> bytes;
+};
+
+class Byte_reader {
+public:
+  Byte_reader(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  template <class T>
+  T get(const char* what) {
+    need(sizeof(T), what);
+    T v;
+    std::memcpy(&v, data_ + position_, sizeof(T));
+    position_ += sizeof(T);
+    return v;
+  }
+  std::vector<std::uint8_t> bytes(std::size_t n, const char* what) {
+    need(n, what);
+    std::vector<std::uint8_t> out(data_ + position_, data_ + position_ + n);
+    position_ += n;
+    return out;
+  }
+  std::size_t remaining() const { return size_ - position_; }
+
+private:
+  void need(std::size_t n, const char* what) {
+    if (n > size_ - position_)
+      throw Corrupt_stream(std::string("stream truncated while reading ") + what);
+  }
+  const std::uint8_t* data_;
+  std::size_t size_, position_ = 0;
+};
+
+inline std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  while (size > 0) {  // zlib takes uInt lengths
+    const uInt chunk = uInt(std::min<std::size_t>(size, 1u << 30));
+    crc = crc32(crc, data, chunk);
+    data += chunk;
+    size -= chunk;
+  }
+  return std::uint32_t(crc);
+}
+
+inline std::size_t section_count_of(Frame_type t) { return t == Frame_type::intra ? 3 : 0; }
+
+}  // namespace internal
+
+inline std::vector<std::uint8_t> write_stream(const Stream_contents& s) {
+  internal::Byte_writer w;
+  for (char c : std::string("ISOC")) w.put(std::uint8_t(c));
+  w.put(stream_version);
+  w.put(std::uint8_t(s.header.exponent));
+  w.put(std::uint8_t(s.header.inside));
+  for (auto d : s.header.dims) w.put(d);
+  for (auto d : s.header.spacing) w.put(d);
+  w.put(std::uint32_t(s.frames.size()));
+  for (const Frame_record& f : s.frames) {
+    w.put(std::uint8_t(f.type));
+    w.put(f.isovalue);
+    w.put(f.normal_step);
+    w.put(f.tangential_step);
+    w.put(f.vertex_count);
+    w.put(std::uint8_t(f.sections.size()));
+    for (const auto& sec : f.sections) w.put(std::uint32_t(sec.size()));
+    for (const auto& sec : f.sections) w.bytes.insert(w.bytes.end(), sec.begin(), sec.end());
+  }
+  w.put(internal::crc32_of(w.bytes.data(), w.bytes.size()));
+  return std::move(w.bytes);
+}
+
+/// Parses and validates a stream (magic, version, checksum, sizes); throws Corrupt_stream.
+inline Stream_contents read_stream(const std::uint8_t* data, std::size_t size) {
+  if (size < 8) throw Corrupt_stream("stream too short to hold a header (" +
+                                     std::to_string(size) + " bytes)");
+  if (std::memcmp(data, "ISOC", 4) != 0) throw Corrupt_stream("not an isosurface stream (wrong magic)");
+  std::uint32_t stored;
+  std::memcpy(&stored, data + size - 4, 4);
+  internal::Byte_reader r(data + 4, size - 8);
+  const auto version = r.get<std::uint16_t>("the version");
+  if (version != stream_version)
+    throw Corrupt_stream("unsupported stream version " + std::to_string(version));
+  if (internal::crc32_of(data, size - 4) != stored)
+    throw Corrupt_stream("checksum mismatch: the stream is corrupted or truncated");
+  Stream_contents s;
+  s.header.exponent = r.get<std::uint8_t>("the grid exponent");
+  if (s.header.exponent < 1 || s.header.exponent > max_grid_exponent)
+    throw Corrupt_stream("grid exponent " + std::to_string(s.header.exponent) + " out of range");
+  const auto inside = r.get<std::uint8_t>("the inside flag");
+  if (inside > 1) throw Corrupt_stream("bad inside flag");
+  s.header.inside = Inside(inside);
+  for (auto& d : s.header.dims) {
+    d = r.get<std::uint32_t>("the dimensions");
+    if (d == 0 || std::uint64_t(d) + 2 > (std::uint64_t(1) << s.header.exponent) + 1)
+      throw Corrupt_stream("volume dimensions do not fit the grid exponent");
+  }
+  for (auto& d : s.header.spacing) {
+    d = r.get<double>("the spacing");
+    if (!std::isfinite(d) || d <= 0) throw Corrupt_stream("bad voxel spacing");
+  }
+  const auto frames = r.get<std::uint32_t>("the frame count");
+  constexpr std::size_t min_frame_bytes = 1 + 8 * 3 + 4 + 1;
+  if (frames > r.remaining() / min_frame_bytes) throw Corrupt_stream("absurd frame count");
+  s.frames.resize(frames);
+  for (Frame_record& f : s.frames) {
+    const auto type = r.get<std::uint8_t>("a frame type");
+    if (type != std::uint8_t(Frame_type::intra))
+      throw Corrupt_stream("unknown frame type " + std::to_string(type));
+    f.type = Frame_type(type);
+    f.isovalue = r.get<double>("an isovalue");
+    f.normal_step = r.get<double>("a quantization step");
+    f.tangential_step = r.get<double>("a quantization step");
+    if (!std::isfinite(f.isovalue) || !(f.normal_step >= min_quantization_step) ||
+        !(f.tangential_step >= min_quantization_step) || f.normal_step > 1 ||
+        f.tangential_step > 1)
+      throw Corrupt_stream("bad isovalue or quantization step");
+    f.vertex_count = r.get<std::uint32_t>("a vertex count");
+    const auto sections = r.get<std::uint8_t>("a section count");
+    if (sections != internal::section_count_of(f.type))
+      throw Corrupt_stream("wrong section count for the frame type");
+    std::vector<std::uint32_t> lengths(sections);
+    for (auto& l : lengths) l = r.get<std::uint32_t>("a section length");
+    for (auto l : lengths) f.sections.push_back(r.bytes(l, "a section"));
+  }
+  if (r.remaining() != 0) throw Corrupt_stream("trailing bytes after the last frame");
+  return s;
+}
+
+}  // namespace Isosurface_compression
+}  // namespace CGAL
+
+#endif

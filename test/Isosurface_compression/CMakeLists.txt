@@ -1,0 +1,4 @@
+include(${PROJECT_SOURCE_DIR}/cmake/Isosurface_compression_dependencies.cmake)
+add_package_test(test_isosurface_compression
+  test_isosurface_compression.cpp)
+target_link_libraries(test_isosurface_compression PRIVATE ZLIB::ZLIB)

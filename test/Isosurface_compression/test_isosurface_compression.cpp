@@ -1,0 +1,545 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Tests of the isosurface codec: arithmetic coder, sign octree, dual contouring,
+// connectivity and geometry coding, progressive decoding, the stream container.
+#include "Analytic_volumes.h"
+
+#include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
+#include <CGAL/Isosurface_compression/Codec.h>
+#include <CGAL/Isosurface_compression/Connectivity_coder.h>
+#include <CGAL/Isosurface_compression/Sign_octree.h>
+#include <CGAL/Isosurface_compression/Stream.h>
+#include <CGAL/Isosurface_compression/dual_contouring.h>
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/repair.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+namespace ic = CGAL::Isosurface_compression;
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+
+namespace {
+
+// ---------------------------------------------------------------- helpers
+
+double entropy_bits(std::size_t zeros, std::size_t ones) {
+  const double n = double(zeros + ones);
+  double h = 0;
+  for (double c : {double(zeros), double(ones)})
+    if (c > 0) h -= c * std::log2(c / n);
+  return h;
+}
+
+// Encodes bits[i] in context ctx[i], decodes, checks bit-exactness and that the decoder
+// consumed exactly the encoded bytes; returns the byte count.
+std::size_t round_trip(const std::vector<bool>& bits, const std::vector<unsigned>& ctx,
+                       unsigned contexts) {
+  std::vector<ic::Adaptive_bit_model> enc_models(contexts), dec_models(contexts);
+  ic::Range_encoder enc;
+  for (std::size_t i = 0; i < bits.size(); ++i) enc.encode(bits[i], enc_models[ctx[i]]);
+  const std::vector<std::uint8_t> bytes = enc.finish();
+  ic::Range_decoder dec(bytes.data(), bytes.size());
+  for (std::size_t i = 0; i < bits.size(); ++i) {
+    const bool b = dec.decode(dec_models[ctx[i]]);
+    if (b != bits[i]) {
+      ADD_FAILURE() << "bit " << i << " differs";
+      return bytes.size();
+    }
+  }
+  EXPECT_EQ(dec.bytes_read(), bytes.size());
+  return bytes.size();
+}
+
+// Sum over contexts of the empirical entropy, in bits.
+double context_entropy(const std::vector<bool>& bits, const std::vector<unsigned>& ctx,
+                       unsigned contexts) {
+  std::vector<std::size_t> z(contexts), o(contexts);
+  for (std::size_t i = 0; i < bits.size(); ++i) (bits[i] ? o : z)[ctx[i]]++;
+  double h = 0;
+  for (unsigned c = 0; c < contexts; ++c) h += entropy_bits(z[c], o[c]);
+  return h;
+}
+
+Mesh to_mesh(const ic::Triangle_soup& soup) {
+  Mesh m;
+  ic::to_polygon_mesh(soup, m);
+  return m;
+}
+
+// Closed, manifold (after splitting the points of sub-voxel tunnels, at most
+// `max_split_points` of them), outward oriented; optionally free of self-intersections.
+void expect_valid_surface(const ic::Triangle_soup& soup, std::size_t max_split_points,
+                          bool check_intersections) {
+  ASSERT_FALSE(soup.triangles.empty());
+  Mesh m;
+  EXPECT_LE(ic::to_polygon_mesh(soup, m), max_split_points);
+  EXPECT_TRUE(CGAL::is_valid_polygon_mesh(m));
+  EXPECT_TRUE(CGAL::is_closed(m));
+  std::size_t non_manifold = 0;
+  for (auto v : m.vertices()) non_manifold += PMP::is_non_manifold_vertex(v, m);
+  EXPECT_EQ(non_manifold, 0u);
+  EXPECT_GT(PMP::volume(m), 0) << "surface is not outward oriented";
+  if (check_intersections) EXPECT_FALSE(PMP::does_self_intersect(m));
+}
+
+// Root-mean-square and maximum distance from the vertices of a to the surface b.
+std::pair<double, double> vertex_distances(const Mesh& a, const Mesh& b) {
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+  Tree tree(faces(b).first, faces(b).second, b);
+  tree.accelerate_distance_queries();
+  double sum = 0, worst = 0;
+  for (auto v : a.vertices()) {
+    const double d2 = tree.squared_distance(a.point(v));
+    sum += d2;
+    worst = std::max(worst, std::sqrt(d2));
+  }
+  return {std::sqrt(sum / double(a.number_of_vertices())), worst};
+}
+
+int euler_characteristic(const Mesh& m) {
+  return int(m.number_of_vertices()) - int(m.number_of_edges()) + int(m.number_of_faces());
+}
+
+struct Shape {
+  std::string name;
+  ic::Scalar_grid volume;
+};
+
+std::vector<Shape> analytic_shapes() {
+  return {{"sphere", test_volumes::sphere(40, 13.3)},
+          {"torus", test_volumes::torus(48, 14.2, 5.1)},
+          {"gyroid", test_volumes::gyroid(48, 14.0)}};
+}
+
+ic::Encoded_frame encode(const ic::Scalar_grid& v, double iso, ic::Inside inside,
+                         ic::Encoder_options o = {}) {
+  return ic::encode_frame(ic::Signed_field(v, iso, inside), iso, o);
+}
+
+ic::Stream_header header_of(const ic::Scalar_grid& v, int exponent, ic::Inside inside) {
+  ic::Stream_header h;
+  h.exponent = exponent;
+  h.inside = inside;
+  for (int k = 0; k < 3; ++k) h.dims[k] = std::uint32_t(v.dims[k]);
+  return h;
+}
+
+// ---------------------------------------------------------------- arithmetic coder
+
+TEST(ArithmeticCoder, RandomBitsEveryContextCountRoundTripNearEntropy) {
+  std::mt19937 rng(7);
+  for (unsigned contexts : {1u, 2u, 3u, 5u, 8u, 17u, 64u, 255u, 1024u}) {
+    std::vector<double> p(contexts);
+    std::uniform_real_distribution<double> u(0, 1);
+    for (double& x : p) x = u(rng);
+    const std::size_t n = 40000;
+    std::vector<bool> bits(n);
+    std::vector<unsigned> ctx(n);
+    std::uniform_int_distribution<unsigned> pick(0, contexts - 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      ctx[i] = pick(rng);
+      bits[i] = u(rng) < p[ctx[i]];
+    }
+    const double bytes = double(round_trip(bits, ctx, contexts));
+    const double h = context_entropy(bits, ctx, contexts);
+    // Learning costs about (1/2) log2(count) + 1 bits per context (KT estimator).
+    const double slack = contexts * (0.5 * std::log2(double(n) / contexts + 1) + 2) + 48;
+    EXPECT_LE(8 * bytes, 1.01 * h + slack) << contexts << " contexts";
+    EXPECT_GE(8 * bytes, 0.99 * h - 48) << contexts << " contexts";
+  }
+}
+
+TEST(ArithmeticCoder, SkewedStreamsCostTheirEntropy) {
+  std::mt19937 rng(11);
+  for (double p1 : {0.5, 0.2, 0.05, 0.01, 1e-3, 1e-4, 0.0, 1.0}) {
+    const std::size_t n = 200000;
+    std::bernoulli_distribution b(p1);
+    std::vector<bool> bits(n);
+    for (std::size_t i = 0; i < n; ++i) bits[i] = b(rng);
+    const std::vector<unsigned> ctx(n, 0);
+    const double bytes = double(round_trip(bits, ctx, 1));
+    const double h = context_entropy(bits, ctx, 1);
+    // Constant streams: the estimate saturates once counts are halved; each halving (every
+    // 4096 bits or so) costs about a bit.
+    EXPECT_LE(8 * bytes, 1.01 * h + 0.002 * double(n) * (h == 0) + double(n) / 4096 + 80)
+        << "p1 = " << p1;
+  }
+}
+
+TEST(ArithmeticCoder, EmptyStreamAndTruncation) {
+  ic::Range_encoder enc;
+  const auto empty = enc.finish();
+  EXPECT_EQ(empty.size(), 5u);
+  ic::Range_decoder ok(empty.data(), empty.size());
+  EXPECT_EQ(ok.bytes_read(), 5u);
+
+  std::mt19937 rng(3);
+  std::vector<bool> bits(5000);
+  for (std::size_t i = 0; i < bits.size(); ++i) bits[i] = rng() & 1;
+  ic::Adaptive_bit_model m;
+  ic::Range_encoder e;
+  for (bool b : bits) e.encode(b, m);
+  const auto bytes = e.finish();
+  for (std::size_t cut : {std::size_t(0), std::size_t(3), bytes.size() / 2, bytes.size() - 1}) {
+    EXPECT_THROW(
+        {
+          ic::Range_decoder d(bytes.data(), cut);
+          ic::Adaptive_bit_model md;
+          for (std::size_t i = 0; i < bits.size(); ++i) d.decode(md);
+        },
+        ic::Corrupt_stream)
+        << "cut at " << cut;
+  }
+}
+
+TEST(ArithmeticCoder, IntegersRoundTrip) {
+  std::mt19937 rng(5);
+  std::vector<std::int32_t> values = {0, 1, -1, 2, -2, (1 << 24) - 1, -((1 << 24) - 1)};
+  for (int i = 0; i < 20000; ++i) {
+    const int bits = int(rng() % 25);
+    std::int32_t v = std::int32_t(rng() & ((1u << bits) - 1));
+    if (v >= (1 << 24)) v = (1 << 24) - 1;
+    values.push_back(rng() & 1 ? -v : v);
+  }
+  ic::Bit_encoder enc;
+  ic::Integer_models me;
+  for (auto v : values) EXPECT_EQ(ic::code_integer(enc, v, me), v);
+  const auto bytes = enc.coder.finish();
+  ic::Bit_decoder dec{ic::Range_decoder(bytes.data(), bytes.size())};
+  ic::Integer_models md;
+  for (auto v : values) ASSERT_EQ(ic::code_integer(dec, 0, md), v);
+}
+
+// ---------------------------------------------------------------- sign grid and octree
+
+TEST(SignGrid, FillBoxMatchesPointwise) {
+  std::mt19937 rng(1);
+  ic::Sign_grid a(7), b(7);
+  for (int it = 0; it < 200; ++it) {
+    std::array<std::uint32_t, 3> lo, hi;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = rng() % a.size();
+      hi[k] = lo[k] + rng() % (a.size() - lo[k]);
+    }
+    const bool v = rng() & 1;
+    a.fill_box(lo, hi, v);
+    for (std::uint32_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::uint32_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::uint32_t x = lo[0]; x <= hi[0]; ++x) b.set(x, y, z, v);
+  }
+  EXPECT_TRUE(a == b);
+}
+
+TEST(SignOctree, HeterogeneousCellsMatchDefinition) {
+  for (unsigned seed = 0; seed < 4; ++seed) {
+    const auto v = test_volumes::random_field(12, seed);
+    const ic::Sign_grid g = ic::Signed_field(v, 0.8 - 0.5 * seed, ic::Inside::below).sign_grid();
+    const ic::Sign_octree tree(g);
+    for (int l = 0; l <= tree.depth(); ++l) {
+      const std::uint32_t s = tree.cell_size(l);
+      std::vector<ic::Cell_key> expected;
+      for (std::uint32_t z = 0; z + s < g.size(); z += s)
+        for (std::uint32_t y = 0; y + s < g.size(); y += s)
+          for (std::uint32_t x = 0; x + s < g.size(); x += s) {
+            bool in = false, out = false;
+            for (std::uint32_t k = z; k <= z + s; ++k)
+              for (std::uint32_t j = y; j <= y + s; ++j)
+                for (std::uint32_t i = x; i <= x + s; ++i) (g.get(i, j, k) ? in : out) = true;
+            if (in && out) expected.push_back(ic::cell_key(x, y, z));
+          }
+      EXPECT_EQ(tree.heterogeneous_cells(l), expected) << "level " << l;
+    }
+  }
+}
+
+TEST(SignGrid, InvalidVolumesAreRejected) {
+  ic::Scalar_grid v = test_volumes::sphere(8, 3);
+  ic::Scalar_grid nan = v;
+  nan.values[17] = std::nanf("");
+  EXPECT_THROW(ic::Signed_field(nan, 0, ic::Inside::below), ic::Invalid_input);
+  ic::Scalar_grid short_values = v;
+  short_values.values.pop_back();
+  EXPECT_THROW(ic::Signed_field(short_values, 0, ic::Inside::below), ic::Invalid_input);
+  ic::Scalar_grid zero = v;
+  zero.dims[1] = 0;
+  EXPECT_THROW(ic::Signed_field(zero, 0, ic::Inside::below), ic::Invalid_input);
+  ic::Scalar_grid huge;
+  huge.dims = {{600, 1, 1}};
+  huge.values.assign(600, 0.f);
+  EXPECT_THROW(ic::Signed_field(huge, 0, ic::Inside::below), ic::Invalid_input);
+  EXPECT_THROW(ic::Signed_field(v, std::nan(""), ic::Inside::below), ic::Invalid_input);
+}
+
+// ---------------------------------------------------------------- dual contouring
+
+TEST(DualContouring, AnalyticShapesAreClosedManifoldAndFreeOfSelfIntersections) {
+  const std::map<std::string, int> expected_euler = {{"sphere", 2}, {"torus", 0}};
+  for (const Shape& s : analytic_shapes()) {
+    SCOPED_TRACE(s.name);
+    const ic::Triangle_soup soup = ic::extract_isosurface(s.volume, 0, ic::Inside::below);
+    expect_valid_surface(soup, 0, true);
+    const Mesh m = to_mesh(soup);
+    auto it = expected_euler.find(s.name);
+    if (it != expected_euler.end()) EXPECT_EQ(euler_characteristic(m), it->second);
+  }
+}
+
+TEST(DualContouring, GyroidHasManyComponentsAndHandles) {
+  const ic::Triangle_soup soup =
+      ic::extract_isosurface(test_volumes::gyroid(48, 14.0), 0, ic::Inside::below);
+  const Mesh m = to_mesh(soup);
+  std::vector<std::size_t> component(m.number_of_faces());
+  const auto map = CGAL::make_property_map(component);
+  const std::size_t components = PMP::connected_components(m, map);
+  // A genus-g closed surface has Euler characteristic 2 - 2g per component.
+  EXPECT_LT(euler_characteristic(m), 2 * int(components) - 8) << "no handles";
+  EXPECT_GE(components, 1u);
+}
+
+TEST(DualContouring, VerticesLieOnTheSphere) {
+  const double r = 13.3, c = 0.5 * 39 + 0.1;
+  const ic::Triangle_soup soup =
+      ic::extract_isosurface(test_volumes::sphere(40, r), 0, ic::Inside::below);
+  double worst = 0;
+  for (const auto& p : soup.points)
+    worst = std::max(worst, std::abs(std::hypot(p[0] - c, p[1] - c, p[2] - c) - r));
+  EXPECT_LT(worst, 0.05) << "voxels";
+}
+
+TEST(DualContouring, AnySignGridGivesAClosedManifold) {
+  // Random sign grids are full of ambiguous cells: the patch rule must keep the mesh valid.
+  for (unsigned seed = 0; seed < 6; ++seed) {
+    const auto v = test_volumes::random_field(10, 100 + seed);
+    const ic::Signed_field f(v, 0.6 * (double(seed) / 5 - 0.5), ic::Inside::below);
+    const ic::Sign_grid g = f.sign_grid();
+    const auto cells = ic::heterogeneous_grid_cells(g);
+    expect_valid_surface(
+        ic::internal::contour_cells(g, cells, 1, ic::internal::predicted_positions(g, cells, 1)),
+        SIZE_MAX, false);
+  }
+}
+
+// ---------------------------------------------------------------- connectivity
+
+void expect_connectivity_round_trip(const ic::Sign_grid& g) {
+  const ic::Sign_octree tree(g);
+  ic::Connectivity_streams streams;
+  const auto cells = ic::encode_connectivity(g, tree, streams);
+  const ic::Decoded_connectivity d = ic::decode_connectivity(streams, g.exponent(), g.exponent());
+  EXPECT_TRUE(d.signs == g) << "decoded sign grid differs";
+  EXPECT_EQ(d.cells, cells);
+  auto sorted = cells;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, tree.heterogeneous_cells(tree.depth()));
+}
+
+TEST(ConnectivityCoder, RandomGridsRoundTripBitExact) {
+  for (unsigned seed = 0; seed < 8; ++seed)
+    for (std::size_t n : {std::size_t(1), std::size_t(5), std::size_t(14), std::size_t(31)}) {
+      const auto v = test_volumes::random_field(n, seed);
+      expect_connectivity_round_trip(
+          ic::Signed_field(v, -0.9 + 0.25 * seed, ic::Inside::below).sign_grid());
+    }
+}
+
+TEST(ConnectivityCoder, AnalyticShapesRoundTripBitExact) {
+  for (const Shape& s : analytic_shapes()) {
+    SCOPED_TRACE(s.name);
+    expect_connectivity_round_trip(ic::Signed_field(s.volume, 0, ic::Inside::below).sign_grid());
+  }
+}
+
+TEST(ConnectivityCoder, SmoothSurfacesCostUnderOneBitPerVertex) {
+  for (const Shape& s : analytic_shapes()) {
+    const ic::Encoded_frame f = encode(s.volume, 0, ic::Inside::below);
+    const double bpv = 8.0 * double(f.statistics.connectivity_bytes()) / double(f.statistics.vertices);
+    EXPECT_LT(bpv, 1.0) << s.name;
+  }
+}
+
+// ---------------------------------------------------------------- geometry
+
+TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
+  const ic::internal::Cell_tables& t = ic::internal::cell_tables();
+  for (const Shape& s : analytic_shapes())
+    for (double step : {1.0 / 256, 1.0 / 32, 1.0 / 8, 0.25}) {
+      SCOPED_TRACE(s.name + " step " + std::to_string(step));
+      ic::Encoder_options o;
+      o.normal_step = step;
+      const ic::Encoded_frame f = encode(s.volume, 0, ic::Inside::below, o);
+      const ic::Stream_header h = header_of(s.volume, f.signs.exponent(), ic::Inside::below);
+      const ic::Decoded_frame d = ic::decode_frame(h, f.record);
+      ASSERT_EQ(d.mesh.points, f.decoded_positions) << "decoder and encoder disagree";
+      // Per-component bound in each vertex's local frame.
+      std::size_t i = 0;
+      double worst_n = 0, worst_t = 0;
+      ic::internal::for_each_cell_vertex(
+          f.signs, ic::heterogeneous_grid_cells(f.signs), 1,
+          [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned, unsigned) {});
+      const auto cells = d.connectivity.cells;
+      ic::internal::for_each_cell_vertex(
+          f.signs, cells, 1,
+          [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
+            const auto& fr = t.frames[config][p];
+            const auto& a = f.exact_positions[i];
+            const auto& b = d.mesh.points[i];
+            ++i;
+            auto comp = [&](const ic::internal::Vec3& axis) {
+              return std::abs((a[0] - b[0]) * axis[0] + (a[1] - b[1]) * axis[1] +
+                              (a[2] - b[2]) * axis[2]);
+            };
+            worst_n = std::max(worst_n, comp(fr.normal));
+            worst_t = std::max({worst_t, comp(fr.tangent1), comp(fr.tangent2)});
+          });
+      EXPECT_LE(worst_n, 0.5 * f.record.normal_step + 1e-9);
+      EXPECT_LE(worst_t, 0.5 * f.record.tangential_step + 1e-9);
+    }
+}
+
+TEST(GeometryCoder, RateFallsAsTheStepGrows) {
+  const auto v = test_volumes::torus(48, 14.2, 5.1);
+  std::size_t previous = SIZE_MAX;
+  for (double step : {1.0 / 512, 1.0 / 128, 1.0 / 32, 1.0 / 8}) {
+    ic::Encoder_options o;
+    o.normal_step = step;
+    const std::size_t bytes = encode(v, 0, ic::Inside::below, o).statistics.geometry_bytes;
+    EXPECT_LT(bytes, previous) << "step " << step;
+    previous = bytes;
+  }
+}
+
+TEST(GeometryCoder, BitsPerVertexTargetIsMet) {
+  const auto v = test_volumes::sphere(40, 13.3);
+  for (double bits : {6.0, 10.0, 16.0}) {
+    ic::Encoder_options o;
+    o.bits_per_vertex = bits;
+    const ic::Frame_statistics s = encode(v, 0, ic::Inside::below, o).statistics;
+    const double bpv = 8.0 * double(s.connectivity_bytes() + s.geometry_bytes) / double(s.vertices);
+    EXPECT_NEAR(bpv, bits, 0.1 * bits);
+  }
+}
+
+// ---------------------------------------------------------------- progressive decoding
+
+TEST(ProgressiveDecoding, EveryLevelIsValidAndApproachesTheFinalSurface) {
+  for (const Shape& s : analytic_shapes()) {
+    SCOPED_TRACE(s.name);
+    const ic::Encoded_frame f = encode(s.volume, 0, ic::Inside::below);
+    const ic::Stream_header h = header_of(s.volume, f.signs.exponent(), ic::Inside::below);
+    const Mesh final_mesh = to_mesh(ic::decode_frame(h, f.record).mesh);
+    double previous = std::numeric_limits<double>::infinity();
+    for (int level = 0; level <= h.exponent; ++level) {
+      const ic::Decoded_frame d = ic::decode_frame(h, f.record, level);
+      if (d.mesh.triangles.empty()) continue;  // the coarsest lattices may miss the shape
+      SCOPED_TRACE("level " + std::to_string(level));
+      expect_valid_surface(d.mesh, s.name == "gyroid" ? SIZE_MAX : 0, false);
+      const Mesh m = to_mesh(d.mesh);
+      const double rms = std::max(vertex_distances(m, final_mesh).first,
+                                  vertex_distances(final_mesh, m).first);
+      EXPECT_LE(rms, previous);
+      previous = rms;
+    }
+    EXPECT_LT(previous, 1e-9) << "the last level is the final surface";
+  }
+}
+
+// ---------------------------------------------------------------- stream container
+
+std::vector<std::uint8_t> small_stream() {
+  static const ic::Scalar_grid v = test_volumes::torus(20, 5.5, 2.2);
+  return ic::encode_isosurfaces({{&v, 0.0}, {&v, 0.7}}, ic::Inside::below).bytes;
+}
+
+void fix_checksum(std::vector<std::uint8_t>& b) {
+  const std::uint32_t crc = ic::internal::crc32_of(b.data(), b.size() - 4);
+  std::memcpy(b.data() + b.size() - 4, &crc, 4);
+}
+
+TEST(Stream, RoundTripOfTwoFrames) {
+  const ic::Scalar_grid v = test_volumes::torus(20, 5.5, 2.2);
+  const auto bytes = ic::encode_isosurfaces({{&v, 0.0}, {&v, 0.7}}, ic::Inside::below).bytes;
+  const ic::Stream_contents s = ic::read_stream(bytes.data(), bytes.size());
+  ASSERT_EQ(s.frames.size(), 2u);
+  EXPECT_EQ(s.frames[1].isovalue, 0.7);
+  EXPECT_EQ(s.header.dims[0], 20u);
+  const auto meshes = ic::decode_isosurfaces(bytes);
+  ASSERT_EQ(meshes.size(), 2u);
+  for (const auto& m : meshes) expect_valid_surface(m, 0, false);
+  EXPECT_EQ(ic::write_stream(s), bytes);
+}
+
+TEST(Stream, EveryTruncationIsRejected) {
+  const auto bytes = small_stream();
+  for (std::size_t n = 0; n < bytes.size(); ++n)
+    EXPECT_THROW(ic::read_stream(bytes.data(), n), ic::Corrupt_stream) << n << " bytes";
+}
+
+TEST(Stream, CorruptionsAreRejected) {
+  const auto bytes = small_stream();
+  auto bad = bytes;
+  bad[0] = 'X';
+  EXPECT_THROW(ic::read_stream(bad.data(), bad.size()), ic::Corrupt_stream);
+  std::mt19937 rng(9);
+  for (int it = 0; it < 200; ++it) {
+    auto b = bytes;
+    b[4 + rng() % (b.size() - 4)] ^= std::uint8_t(1 + rng() % 255);
+    EXPECT_THROW(ic::read_stream(b.data(), b.size()), ic::Corrupt_stream);
+  }
+  for (int it = 0; it < 50; ++it) {
+    std::vector<std::uint8_t> random(rng() % 200);
+    for (auto& x : random) x = std::uint8_t(rng());
+    EXPECT_THROW(ic::read_stream(random.data(), random.size()), ic::Corrupt_stream);
+  }
+}
+
+TEST(Stream, HostileHeadersWithValidChecksumsAreRejected) {
+  const auto bytes = small_stream();
+  // Offsets: magic 0, version 4, exponent 6, inside 7, dims 8, spacing 20, frames 44.
+  auto exponent = bytes;
+  exponent[6] = 30;
+  auto dims = bytes;
+  const std::uint32_t big = 0xFFFFFFFFu;
+  std::memcpy(dims.data() + 8, &big, 4);
+  auto frames = bytes;
+  std::memcpy(frames.data() + 44, &big, 4);
+  auto section = bytes;  // first section length of frame 0 at 48 + 1 + 24 + 4 + 1
+  std::memcpy(section.data() + 78, &big, 4);
+  for (auto* b : {&exponent, &dims, &frames, &section}) {
+    fix_checksum(*b);
+    EXPECT_THROW(ic::read_stream(b->data(), b->size()), ic::Corrupt_stream);
+  }
+}
+
+TEST(Stream, CorruptSectionsNeverCrashTheDecoder) {
+  // Mutated section bytes with a recomputed checksum: decoding throws or yields a mesh.
+  const auto bytes = small_stream();
+  std::mt19937 rng(13);
+  const std::size_t sections_begin = 48 + 1 + 24 + 4 + 1 + 12;
+  for (int it = 0; it < 300; ++it) {
+    auto b = bytes;
+    for (int k = 0; k < 1 + int(rng() % 4); ++k)
+      b[sections_begin + rng() % (b.size() - 4 - sections_begin)] = std::uint8_t(rng());
+    fix_checksum(b);
+    try {
+      const auto meshes = ic::decode_isosurfaces(b);
+      EXPECT_EQ(meshes.size(), 2u);
+    } catch (const ic::Corrupt_stream&) {
+    }
+  }
+}
+
+}  // namespace
