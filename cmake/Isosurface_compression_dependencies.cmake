@@ -1,18 +1,16 @@
 # Libraries of the Isosurface_compression package beyond the common ones: zlib (stream
 # checksum), and for the isocodec tool and benchmark: nifti2 (NIfTI volumes), liblzma (xz
 # baseline) and Draco (the mesh-compression peer). Included from the package's
-# subdirectories only.
-include_guard(GLOBAL)
+# subdirectories only (imported targets are directory-scoped, so each includes it).
 find_package(ZLIB REQUIRED)
 find_path(NIFTI2_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti)
 find_library(NIFTI2_LIBRARY nifti2)
-find_library(NIFTICDF_LIBRARY nifticdf)
-if(NIFTI2_INCLUDE_DIR AND NIFTI2_LIBRARY)
+if(NIFTI2_INCLUDE_DIR AND NIFTI2_LIBRARY AND NOT TARGET isocodec_nifti)
   add_library(isocodec_nifti INTERFACE)
   target_include_directories(isocodec_nifti INTERFACE ${NIFTI2_INCLUDE_DIR})
   target_link_libraries(isocodec_nifti INTERFACE ${NIFTI2_LIBRARY} ZLIB::ZLIB m)
   target_compile_definitions(isocodec_nifti INTERFACE ISOCODEC_WITH_NIFTI)
-else()
+elseif(NOT NIFTI2_LIBRARY)
   message(STATUS "nifti2 not found (libnifti2-dev): isocodec reads no NIfTI volumes")
 endif()
 find_package(LibLZMA QUIET)

@@ -1,0 +1,6 @@
+include(${PROJECT_SOURCE_DIR}/cmake/Isosurface_compression_dependencies.cmake)
+add_package_executable(isocodec isocodec.cpp)
+target_link_libraries(isocodec PRIVATE ZLIB::ZLIB)
+if(TARGET isocodec_nifti)
+  target_link_libraries(isocodec PRIVATE isocodec_nifti)
+endif()

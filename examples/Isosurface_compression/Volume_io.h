@@ -1,0 +1,254 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Volume readers of the isocodec tool: NIfTI-1/2 (.nii, .nii.gz; 3-D and 4-D) through
+// libnifti2, MetaImage (.mhd + raw data file) and raw files of given dimensions and type.
+// MetaImage headers are a few "Key = Value" lines; Debian has no small library for them
+// (only ITK and VTK), so they are parsed here. Every size is checked before allocation.
+#ifndef ISOCODEC_VOLUME_IO_H
+#define ISOCODEC_VOLUME_IO_H
+
+#include <CGAL/Isosurface_compression/Sign_grid.h>
+
+#include "Command_line.h"
+
+#ifdef ISOCODEC_WITH_NIFTI
+#include <nifti2_io.h>
+#endif
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace isocodec {
+
+using CGAL::Isosurface_compression::Scalar_grid;
+using command_line::Bad_input;
+
+/// How to read a headerless raw file.
+struct Raw_layout {
+  std::array<std::size_t, 3> dims{{0, 0, 0}};
+  std::string type;  // uint8 int8 uint16 int16 uint32 int32 float32 float64
+  std::array<double, 3> spacing{{1, 1, 1}};
+  std::size_t offset = 0;  // bytes to skip (a header)
+  bool big_endian = false;
+};
+
+inline std::size_t type_size(const std::string& type) {
+  static const std::map<std::string, std::size_t> sizes = {
+      {"uint8", 1}, {"int8", 1}, {"uint16", 2}, {"int16", 2}, {"uint32", 4},
+      {"int32", 4}, {"float32", 4}, {"float64", 8}};
+  auto it = sizes.find(type);
+  if (it == sizes.end())
+    throw Bad_input("unknown sample type '" + type +
+                    "' (uint8 int8 uint16 int16 uint32 int32 float32 float64)");
+  return it->second;
+}
+
+template <class T>
+float sample_as_float(const unsigned char* p, bool swap) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, p, sizeof(T));
+  if (swap)
+    for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(b[i], b[sizeof(T) - 1 - i]);
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return float(v);
+}
+
+/// Converts `count` samples of `type` at `data` to floats.
+inline std::vector<float> to_floats(const unsigned char* data, std::size_t count,
+                                    const std::string& type, bool swap) {
+  const std::size_t s = type_size(type);
+  std::vector<float> out(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const unsigned char* p = data + i * s;
+    if (type == "uint8") out[i] = sample_as_float<std::uint8_t>(p, swap);
+    else if (type == "int8") out[i] = sample_as_float<std::int8_t>(p, swap);
+    else if (type == "uint16") out[i] = sample_as_float<std::uint16_t>(p, swap);
+    else if (type == "int16") out[i] = sample_as_float<std::int16_t>(p, swap);
+    else if (type == "uint32") out[i] = sample_as_float<std::uint32_t>(p, swap);
+    else if (type == "int32") out[i] = sample_as_float<std::int32_t>(p, swap);
+    else if (type == "float32") out[i] = sample_as_float<float>(p, swap);
+    else out[i] = sample_as_float<double>(p, swap);
+  }
+  return out;
+}
+
+inline void check_dims(const std::array<std::size_t, 3>& d, std::size_t frames,
+                       const std::string& file) {
+  const std::size_t limit = (std::size_t(1) << CGAL::Isosurface_compression::max_grid_exponent) - 1;
+  for (std::size_t x : d)
+    if (x == 0 || x > limit)
+      throw Bad_input(file + ": volume dimensions " + std::to_string(d[0]) + "x" +
+                      std::to_string(d[1]) + "x" + std::to_string(d[2]) +
+                      " outside 1.." + std::to_string(limit));
+  if (frames == 0 || frames > 10000) throw Bad_input(file + ": bad frame count");
+}
+
+/// Splits `count` frames of dims from `values` (frame-major).
+inline std::vector<Scalar_grid> split_frames(std::vector<float> values,
+                                             const std::array<std::size_t, 3>& dims,
+                                             const std::array<double, 3>& spacing,
+                                             std::size_t frames) {
+  std::vector<Scalar_grid> out(frames);
+  const std::size_t n = dims[0] * dims[1] * dims[2];
+  for (std::size_t t = 0; t < frames; ++t) {
+    out[t].dims = dims;
+    out[t].spacing = spacing;
+    out[t].values.assign(values.begin() + std::ptrdiff_t(t * n),
+                         values.begin() + std::ptrdiff_t((t + 1) * n));
+  }
+  return out;
+}
+
+/// Reads a raw file holding `frames` volumes of `layout`.
+inline std::vector<Scalar_grid> read_raw(const std::string& file, const Raw_layout& layout,
+                                         std::size_t frames = 0) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) throw Bad_input(file + ": cannot open");
+  const std::size_t size = std::size_t(in.tellg());
+  const std::size_t s = type_size(layout.type);
+  check_dims(layout.dims, 1, file);
+  const std::size_t frame_bytes = layout.dims[0] * layout.dims[1] * layout.dims[2] * s;
+  if (size < layout.offset + frame_bytes)
+    throw Bad_input(file + ": " + std::to_string(size) + " bytes, too small for a " +
+                    std::to_string(layout.dims[0]) + "x" + std::to_string(layout.dims[1]) + "x" +
+                    std::to_string(layout.dims[2]) + " " + layout.type + " volume");
+  if (frames == 0) frames = (size - layout.offset) / frame_bytes;
+  if ((size - layout.offset) != frames * frame_bytes)
+    throw Bad_input(file + ": size is not a whole number of " + std::to_string(frame_bytes) +
+                    "-byte frames after the " + std::to_string(layout.offset) + "-byte offset");
+  check_dims(layout.dims, frames, file);
+  std::vector<unsigned char> bytes(frames * frame_bytes);
+  in.seekg(std::streamoff(layout.offset));
+  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!in) throw Bad_input(file + ": read error");
+  const std::size_t count = bytes.size() / s;
+  return split_frames(to_floats(bytes.data(), count, layout.type, layout.big_endian), layout.dims,
+                      layout.spacing, frames);
+}
+
+/// Reads a MetaImage header (.mhd) and its data file (uncompressed, 3-D or 4-D).
+inline std::vector<Scalar_grid> read_metaimage(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw Bad_input(file + ": cannot open");
+  std::map<std::string, std::string> keys;
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    auto trim = [](std::string s) {
+      const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
+      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+    };
+    keys[trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
+    if (trim(line.substr(0, eq)) == "ElementDataFile") break;
+  }
+  auto need = [&](const std::string& k) {
+    auto it = keys.find(k);
+    if (it == keys.end()) throw Bad_input(file + ": MetaImage header lacks " + k);
+    return it->second;
+  };
+  if (keys.count("CompressedData") && keys["CompressedData"] == "True")
+    throw Bad_input(file + ": compressed MetaImage data is not supported");
+  const int ndims = std::atoi(need("NDims").c_str());
+  if (ndims != 3 && ndims != 4) throw Bad_input(file + ": NDims must be 3 or 4");
+  std::istringstream ds(need("DimSize"));
+  std::array<std::size_t, 4> d{{0, 0, 0, 1}};
+  for (int i = 0; i < ndims; ++i)
+    if (!(ds >> d[i])) throw Bad_input(file + ": bad DimSize");
+  static const std::map<std::string, std::string> types = {
+      {"MET_UCHAR", "uint8"}, {"MET_CHAR", "int8"}, {"MET_USHORT", "uint16"},
+      {"MET_SHORT", "int16"}, {"MET_UINT", "uint32"}, {"MET_INT", "int32"},
+      {"MET_FLOAT", "float32"}, {"MET_DOUBLE", "float64"}};
+  auto t = types.find(need("ElementType"));
+  if (t == types.end()) throw Bad_input(file + ": unsupported ElementType " + need("ElementType"));
+  Raw_layout layout;
+  layout.dims = {{d[0], d[1], d[2]}};
+  layout.type = t->second;
+  if (keys.count("ElementSpacing")) {
+    std::istringstream ss(keys["ElementSpacing"]);
+    for (auto& s : layout.spacing)
+      if (!(ss >> s) || !(s > 0)) throw Bad_input(file + ": bad ElementSpacing");
+  }
+  for (const char* k : {"ElementByteOrderMSB", "BinaryDataByteOrderMSB"})
+    if (keys.count(k) && keys[k] == "True") layout.big_endian = true;
+  std::string data = need("ElementDataFile");
+  const std::size_t frames = d[3];
+  if (data == "LOCAL") {  // the data follows the header line
+    layout.offset = std::size_t(in.tellg());
+    data = file;
+  } else {
+    const auto slash = file.find_last_of('/');
+    if (slash != std::string::npos && data.front() != '/') data = file.substr(0, slash + 1) + data;
+  }
+  return read_raw(data, layout, frames);
+}
+
+#ifdef ISOCODEC_WITH_NIFTI
+/// Reads a NIfTI-1 or NIfTI-2 volume (3-D, or 4-D = one volume per time point).
+inline std::vector<Scalar_grid> read_nifti(const std::string& file) {
+  nifti_set_debug_level(0);
+  nifti_image* header = nifti_image_read(file.c_str(), 0);
+  if (!header) throw Bad_input(file + ": not a readable NIfTI file");
+  const std::array<std::size_t, 3> dims{{std::size_t(std::max<int64_t>(header->nx, 0)),
+                                         std::size_t(std::max<int64_t>(header->ny, 0)),
+                                         std::size_t(std::max<int64_t>(header->nz, 0))}};
+  const std::size_t frames = std::size_t(std::max<int64_t>(header->nt, 1));
+  const bool higher = header->nu > 1 || header->nv > 1 || header->nw > 1;
+  nifti_image_free(header);
+  if (higher) throw Bad_input(file + ": more than 4 dimensions");
+  check_dims(dims, frames, file);
+  nifti_image* nim = nifti_image_read(file.c_str(), 1);
+  if (!nim || !nim->data) {
+    if (nim) nifti_image_free(nim);
+    throw Bad_input(file + ": cannot read the NIfTI data (truncated?)");
+  }
+  static const std::map<int, std::string> types = {
+      {DT_UINT8, "uint8"}, {DT_INT8, "int8"}, {DT_UINT16, "uint16"}, {DT_INT16, "int16"},
+      {DT_UINT32, "uint32"}, {DT_INT32, "int32"}, {DT_FLOAT32, "float32"}, {DT_FLOAT64, "float64"}};
+  auto t = types.find(nim->datatype);
+  if (t == types.end()) {
+    const int dt = nim->datatype;
+    nifti_image_free(nim);
+    throw Bad_input(file + ": unsupported NIfTI datatype " + std::to_string(dt));
+  }
+  std::vector<float> values = to_floats(static_cast<const unsigned char*>(nim->data),
+                                        dims[0] * dims[1] * dims[2] * frames, t->second, false);
+  if (nim->scl_slope != 0 && std::isfinite(nim->scl_slope) &&
+      (nim->scl_slope != 1 || nim->scl_inter != 0))
+    for (float& v : values) v = float(v * nim->scl_slope + nim->scl_inter);
+  std::array<double, 3> spacing{{nim->dx, nim->dy, nim->dz}};
+  for (double& s : spacing)
+    if (!(s > 0) || !std::isfinite(s)) s = 1;
+  nifti_image_free(nim);
+  return split_frames(std::move(values), dims, spacing, frames);
+}
+#endif
+
+inline bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// Reads a volume file by its extension; `raw` describes .raw/.bin/other files.
+inline std::vector<Scalar_grid> read_volume(const std::string& file, const Raw_layout& raw) {
+  if (ends_with(file, ".nii") || ends_with(file, ".nii.gz")) {
+#ifdef ISOCODEC_WITH_NIFTI
+    return read_nifti(file);
+#else
+    throw Bad_input(file + ": this build reads no NIfTI (libnifti2-dev was missing)");
+#endif
+  }
+  if (ends_with(file, ".mhd")) return read_metaimage(file);
+  if (raw.type.empty())
+    throw Bad_input(file + ": unknown volume format (.nii, .nii.gz, .mhd, or raw with "
+                           "--raw-dims and --raw-type)");
+  return read_raw(file, raw);
+}
+
+}  // namespace isocodec
+
+#endif
