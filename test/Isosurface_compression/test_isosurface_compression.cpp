@@ -2,6 +2,7 @@
 // Tests of the isosurface codec: arithmetic coder, sign octree, dual contouring,
 // connectivity and geometry coding, progressive decoding, the stream container.
 #include "Analytic_volumes.h"
+#include "Volume_io.h"
 
 #include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/Codec.h>
@@ -23,6 +24,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <random>
 
@@ -540,6 +542,66 @@ TEST(Stream, CorruptSectionsNeverCrashTheDecoder) {
     } catch (const ic::Corrupt_stream&) {
     }
   }
+}
+
+// ---------------------------------------------------------------- real volumes
+
+struct Real_volume {
+  std::string file;
+  std::vector<double> range_fractions;  // isovalues as fractions of the data range
+  isocodec::Raw_layout raw;
+};
+
+std::vector<Real_volume> real_volumes() {
+  const std::string d = std::string(SHARED_DATA_DIR) + "/volumes/";
+  isocodec::Raw_layout iron;
+  iron.dims = {{68, 68, 68}};
+  iron.type = "uint8";
+  iron.offset = 210;  // the legacy VTK header
+  return {{d + "mri_static/HeadMRVolume.mhd", {0.2, 0.5}, {}},
+          {d + "mri_static/avg152T1_RL_nifti.nii.gz", {0.25, 0.5}, {}},
+          {d + "mri_static/chris_t1.nii.gz", {0.15, 0.4}, {}},
+          {d + "mri_static/MNI152_2009_template.nii.gz", {0.2}, {}},
+          {d + "mri_4d/pcasl.nii.gz", {0.3}, {}},
+          {d + "sim_static/ironProt.vtk", {0.1, 0.4}, iron}};
+}
+
+TEST(RealVolumes, ConnectivityRoundTripBitExactAndGeometryBounded) {
+  std::size_t tested = 0;
+  for (const Real_volume& r : real_volumes()) {
+    if (!std::filesystem::exists(r.file)) continue;
+    SCOPED_TRACE(r.file);
+    const std::vector<ic::Scalar_grid> frames = isocodec::read_volume(r.file, r.raw);
+    ASSERT_FALSE(frames.empty());
+    // 4-D volumes: the first and the last frame.
+    for (std::size_t t : {std::size_t(0), frames.size() - 1}) {
+      const ic::Scalar_grid& v = frames[t];
+      const auto [lo, hi] = std::minmax_element(v.values.begin(), v.values.end());
+      for (double fraction : r.range_fractions) {
+        const double iso = *lo + fraction * (*hi - *lo);
+        const ic::Signed_field field(v, iso, ic::Inside::above);
+        if (v.values.size() > 4000000) {  // large heads: connectivity only
+          expect_connectivity_round_trip(field.sign_grid());
+          continue;
+        }
+        const ic::Encoded_frame f = ic::encode_frame(field, iso, {});
+        const ic::Decoded_frame d =
+            ic::decode_frame(header_of(v, f.signs.exponent(), ic::Inside::above), f.record);
+        EXPECT_TRUE(d.connectivity.signs == f.signs);
+        ASSERT_EQ(d.mesh.points.size(), f.exact_positions.size());
+        const double bound = 0.5 * std::sqrt(std::pow(f.record.normal_step, 2) +
+                                             2 * std::pow(f.record.tangential_step, 2));
+        double worst = 0;
+        for (std::size_t i = 0; i < d.mesh.points.size(); ++i)
+          worst = std::max(worst, std::sqrt(ic::internal::squared_distance(d.mesh.points[i],
+                                                                           f.exact_positions[i])));
+        EXPECT_LE(worst, bound + 1e-9);
+        ++tested;
+      }
+      if (frames.size() == 1) break;
+    }
+  }
+  if (tested == 0) GTEST_SKIP() << "no volume found under " << SHARED_DATA_DIR << "/volumes";
 }
 
 }  // namespace

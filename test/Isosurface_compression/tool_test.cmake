@@ -1,0 +1,82 @@
+# Runs the isocodec tool end to end and on bad input; every case checks the exit code.
+# Usage: cmake -DTOOL=isocodec -DDIR=work_dir [-DSHARED=shared_data_dir] -P tool_test.cmake
+file(REMOVE_RECURSE ${DIR})
+file(MAKE_DIRECTORY ${DIR})
+set(failures 0)
+function(expect code)
+  execute_process(COMMAND ${TOOL} ${ARGN} --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err WORKING_DIRECTORY ${DIR})
+  if(NOT rc STREQUAL "${code}")
+    message(SEND_ERROR "isocodec ${ARGN}: exit code ${rc}, expected ${code}\n${out}${err}")
+  elseif(code STREQUAL "1" AND err STREQUAL "")
+    message(SEND_ERROR "isocodec ${ARGN}: exit code 1 without a message")
+  else()
+    message(STATUS "ok (${rc}): isocodec ${ARGN}")
+  endif()
+endfunction()
+
+# A 16^3 uint8 volume written as text: 'z' (122) in an 8^3 cube, 'a' (97) around it.
+string(REPEAT "a" 16 outside_row)
+string(REPEAT "a" 4 a4)
+string(REPEAT "z" 8 z8)
+set(inside_row "${a4}${z8}${a4}")
+string(REPEAT "${outside_row}" 16 outside_slice)
+string(REPEAT "${outside_row}" 4 a_rows)
+string(REPEAT "${inside_row}" 8 z_rows)
+set(inside_slice "${a_rows}${z_rows}${a_rows}")
+string(REPEAT "${outside_slice}" 4 a_slices)
+string(REPEAT "${inside_slice}" 8 z_slices)
+file(WRITE ${DIR}/cube.raw "${a_slices}${z_slices}${a_slices}")
+set(raw --raw-dims 16,16,16 --raw-type uint8)
+
+expect(0 --help)
+expect(0 extract cube.raw ${raw} --isovalue 110 -o cube.off)
+expect(0 encode cube.raw ${raw} --isovalues 100,110,120 --step 0.01 -o cube.isoc --report r.json)
+expect(0 info cube.isoc)
+expect(0 decode cube.isoc -o frame_%02d.off)
+expect(0 decode cube.isoc -o coarse_%d.ply --level 3)
+expect(0 encode cube.raw ${raw} --isovalue 110 --bits 8 -o bits.isoc)
+foreach(f cube.off r.json frame_00.off frame_02.off coarse_1.ply)
+  if(NOT EXISTS ${DIR}/${f})
+    message(SEND_ERROR "missing output ${f}")
+  endif()
+endforeach()
+
+# Bad streams.
+file(WRITE ${DIR}/empty.isoc "")
+file(WRITE ${DIR}/garbage.isoc "this is not an isosurface stream at all, only some text\n")
+file(READ ${DIR}/cube.isoc hex HEX)
+string(LENGTH "${hex}" n)
+math(EXPR half "${n} / 4")  # half of the bytes, in hex digits
+execute_process(COMMAND head -c ${half} cube.isoc OUTPUT_FILE truncated.isoc WORKING_DIRECTORY ${DIR})
+execute_process(COMMAND sh -c "printf ISOX > wrong_magic.isoc && tail -c +5 cube.isoc >> wrong_magic.isoc && cp cube.isoc flipped.isoc && printf '\\377' | dd of=flipped.isoc bs=1 seek=60 conv=notrunc 2>/dev/null"
+                WORKING_DIRECTORY ${DIR})
+foreach(s empty garbage truncated wrong_magic flipped missing)
+  expect(1 info ${s}.isoc)
+  expect(1 decode ${s}.isoc -o x_%d.off)
+endforeach()
+
+# Bad volumes and arguments.
+expect(1 encode cube.raw ${raw} --isovalue 500 -o out.isoc)    # above the data: empty
+expect(1 encode cube.raw ${raw} --isovalue 10 -o out.isoc)     # below the data: empty
+expect(1 encode cube.raw --raw-dims 17,16,16 --raw-type uint8 --isovalue 110 -o out.isoc)
+expect(1 encode cube.raw --raw-dims 16,16,16 --raw-type complex --isovalue 110 -o out.isoc)
+expect(1 encode cube.raw --raw-dims 9999,9999,9999 --raw-type uint8 --isovalue 110 -o out.isoc)
+expect(1 encode garbage.isoc --isovalue 1 -o out.isoc)
+expect(1 encode cube.raw ${raw} --isovalue 110 --step 0 -o out.isoc)
+expect(1 encode cube.raw ${raw} --isovalue 110 --step nan -o out.isoc)
+expect(1 encode cube.raw ${raw} --isovalue 110 -o out.isoc --frobnicate)
+expect(1 decode cube.isoc -o single.off)                           # 3 frames, no %d
+expect(1 decode cube.isoc -o x_%d.off --level 99)
+expect(1 decode cube.isoc -o x_%s.off)
+expect(1 frobnicate)
+if(SHARED AND EXISTS ${SHARED}/volumes/mri_static/HeadMRVolume.mhd)
+  expect(0 encode ${SHARED}/volumes/mri_static/HeadMRVolume.mhd --isovalues 40,90 -o head.isoc)
+  expect(0 decode head.isoc -o head_%d.off)
+  expect(1 encode ${SHARED}/volumes/mri_static/HeadMRVolume.raw --isovalue 40 -o x.isoc)
+endif()
+if(SHARED AND EXISTS ${SHARED}/volumes/mri_4d/pcasl.nii.gz)
+  expect(0 encode ${SHARED}/volumes/mri_4d/pcasl.nii.gz --isovalue 200 -o asl.isoc)
+  file(WRITE ${DIR}/broken.nii.gz "not gzip")
+  expect(1 encode broken.nii.gz --isovalue 1 -o x.isoc)
+endif()
