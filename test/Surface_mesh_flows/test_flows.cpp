@@ -1,1 +1,306 @@
+// Layer 2 integrators and the fairing application: exact recoveries, monotone energies,
+// analytic rates, invariances, the visitor, the self-intersection guard and bad input.
+#include <CGAL/Surface_mesh_flows/Area_energy.h>
+#include <CGAL/Surface_mesh_flows/L2_prior.h>
+#include <CGAL/Surface_mesh_flows/Point_constraint_energy.h>
+#include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
+#include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_flows/Volume_controlled_prior.h>
+#include <CGAL/Surface_mesh_flows/explicit_euler_flow.h>
+#include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
+#include <CGAL/Surface_mesh_flows/implicit_fairing.h>
 
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+
+#include "Mesh_noise.h"
+#include "test_fixtures.h"
+
+#include <gtest/gtest.h>
+
+namespace SMF = CGAL::Surface_mesh_flows;
+using SMF::Discrete_geometry;
+using SMF::Vertex_matrix;
+
+namespace {
+
+fixtures::Matrices shifted_sphere(int levels) {
+  fixtures::Matrices m = fixtures::icosphere(levels);
+  m.V.col(1) *= 1.6;  // an ellipsoid, so rotations are visible in the energy
+  m.V.rowwise() += Eigen::RowVector3d(0.5, 0.2, -0.3);
+  return m;
+}
+
+// A user-defined energy (a model of FlowEnergy written outside the library): the area plus a
+// mass-weighted anchor to the initial positions, whose minimizer is a smoothed, not collapsed,
+// shape: E = A(X) + w sum_i M0_ii |x_i - x0_i|^2.
+class Anchored_area_energy {
+public:
+  Anchored_area_energy(const Discrete_geometry& g, double weight)
+      : anchor_(SMF::Point_constraint_energy::all_vertices(g.positions(), weight * g.mass())) {}
+  double value(const Discrete_geometry& g) const { return area_.value(g) + anchor_.value(g); }
+  void differential(const Discrete_geometry& g, Vertex_matrix& dE) const {
+    Vertex_matrix d2;
+    area_.differential(g, dE);
+    anchor_.differential(g, d2);
+    dE += d2;
+  }
+  void linearization(const Discrete_geometry& g, SMF::Sparse_matrix& A, Vertex_matrix& B) const {
+    SMF::Sparse_matrix A2;
+    Vertex_matrix B2;
+    area_.linearization(g, A, B);
+    anchor_.linearization(g, A2, B2);
+    A += A2;
+    B += B2;
+  }
+
+private:
+  SMF::Area_energy area_;
+  SMF::Point_constraint_energy anchor_;
+};
+
+// Records every accepted energy, to check monotonicity.
+struct Energy_recorder {
+  std::vector<double>* energies;
+  bool operator()(const SMF::Flow_step& s) const {
+    energies->push_back(s.energy);
+    return true;
+  }
+};
+
+bool non_increasing(double initial, const std::vector<double>& e) {
+  double previous = initial;
+  for (double x : e) {
+    if (!(x <= previous)) return false;
+    previous = x;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(ExplicitFlow, RigidPriorRecoversRigidMotionsExactly) {
+  const fixtures::Matrices m = shifted_sphere(3);
+  Discrete_geometry rest(m.V, m.F);
+  SMF::Flow_options options;
+  options.relative_energy_tolerance = 0;
+  options.gradient_tolerance = 1e-14;
+  const double diagonal = rest.bounding_box_diagonal();
+  // A translation is in the prior's cheap subspace: recovered in a few steps even with a tiny
+  // penalty. A finite rotation is not exactly a linear field, so the non-rigid rest must
+  // converge too, at the pace the penalty ratio allows (explicit steps are limited by the
+  // amplified rigid part): a moderate penalty.
+  struct Case {
+    Eigen::Matrix3d R;
+    Eigen::RowVector3d t;
+    double penalty;
+    int iterations;
+  };
+  for (const Case& c : {Case{Eigen::Matrix3d::Identity(), {0.4, -0.3, 0.8}, 1e-4, 50},
+                        Case{fixtures::rotation(50, {1, 2, 0.5}), {0.4, -0.3, 0.8}, 0.05, 3000}}) {
+    const Vertex_matrix target = fixtures::rigidly_moved(m.V, c.R, c.t);
+    const auto energy = SMF::Point_constraint_energy::all_vertices(target, rest.mass());
+    Discrete_geometry g = rest;
+    SMF::Quasi_rigid_prior prior(SMF::Quasi_rigid_penalties{c.penalty, c.penalty, c.penalty});
+    const SMF::Flow_result r = SMF::explicit_euler_flow(
+        g, energy, prior, options, CGAL::parameters::number_of_iterations(c.iterations));
+    ASSERT_TRUE(r.ok()) << SMF::to_string(r.status);
+    EXPECT_LT((g.positions() - target).rowwise().norm().maxCoeff(), 1e-9 * diagonal)
+        << "penalty " << c.penalty << " after " << r.iterations << " steps";
+  }
+}
+
+TEST(ImplicitFlow, RigidPriorRecoversATranslationAndRotationMatrixFree) {
+  const fixtures::Matrices m = shifted_sphere(2);
+  Discrete_geometry g(m.V, m.F);
+  const Vertex_matrix target =
+      fixtures::rigidly_moved(m.V, fixtures::rotation(30, {0, 0, 1}), {1.0, 0.5, 0});
+  const auto energy = SMF::Point_constraint_energy::all_vertices(target, g.mass());
+  SMF::Quasi_rigid_prior prior;
+  SMF::Flow_options options;
+  options.time_step = 10.0;
+  options.relative_energy_tolerance = 0;
+  const SMF::Flow_result r =
+      SMF::implicit_euler_flow(g, energy, prior, options, CGAL::parameters::number_of_iterations(200));
+  ASSERT_TRUE(r.ok()) << SMF::to_string(r.status);
+  EXPECT_LT((g.positions() - target).rowwise().norm().maxCoeff(), 1e-9 * g.bounding_box_diagonal());
+}
+
+TEST(Flows, EnergyDecreasesMonotonicallyForEveryPriorAndIntegrator) {
+  const fixtures::Matrices m = shifted_sphere(3);
+  fixtures::Matrices noisy = m;
+  noisy.V += fixtures::random_field(m.V.rows(), 0.01, 17);
+  auto run = [&](auto& prior, const char* name, bool implicit) {
+    Discrete_geometry g(noisy.V, noisy.F);
+    std::vector<double> energies;
+    SMF::Flow_options options;
+    options.time_step = implicit ? 1e-3 : 0;
+    const Anchored_area_energy energy(g, 10.0);
+    auto np = CGAL::parameters::number_of_iterations(15).visitor(Energy_recorder{&energies});
+    const SMF::Flow_result r = implicit ? SMF::implicit_euler_flow(g, energy, prior, options, np)
+                                        : SMF::explicit_euler_flow(g, energy, prior, options, np);
+    EXPECT_TRUE(r.ok()) << name << ": " << SMF::to_string(r.status);
+    EXPECT_GE(energies.size(), 5u) << name;
+    EXPECT_TRUE(non_increasing(r.initial_energy, energies)) << name;
+    EXPECT_LT(r.final_energy, r.initial_energy) << name;
+  };
+  SMF::L2_prior l2;
+  SMF::Quasi_rigid_prior rigid;
+  SMF::Sobolev_prior<> h1(1e-3), h2(1e-3, 1e-6);
+  SMF::Volume_controlled_prior volume(1e-3);
+  for (bool implicit : {false, true}) {
+    run(l2, "L2", implicit);
+    run(rigid, "quasi-rigid", implicit);
+    run(h1, "H1", implicit);
+    run(h2, "H2", implicit);
+  }
+  run(volume, "volume-controlled", true);
+}
+
+TEST(Flows, VisitorCanStopTheFlow) {
+  const fixtures::Matrices m = shifted_sphere(2);
+  Discrete_geometry g(m.V, m.F);
+  SMF::L2_prior prior;
+  const SMF::Flow_result r = SMF::explicit_euler_flow(
+      g, SMF::Area_energy(), prior, SMF::Flow_options(),
+      CGAL::parameters::visitor([](const SMF::Flow_step& s) { return s.iteration < 3; }));
+  EXPECT_EQ(r.status, SMF::Flow_status::stopped_by_visitor);
+  EXPECT_EQ(r.iterations, 3);
+}
+
+TEST(Flows, SelfIntersectionGuardRefusesStepsThatCreateIntersections) {
+  // A flat ellipsoid whose upper half is pulled far below its lower half: the unguarded flow
+  // passes the sheets through each other, the guarded one stops before they touch.
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V.col(2) *= 0.1;
+  Vertex_matrix target = m.V;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (m.V(i, 2) > 0.02) target(i, 2) -= 0.5;
+  auto run = [&](bool guard) {
+    Discrete_geometry g(m.V, m.F);
+    const auto energy = SMF::Point_constraint_energy::all_vertices(target, g.mass());
+    SMF::Sobolev_prior<> prior(1e-4);
+    SMF::explicit_euler_flow(g, energy, prior, SMF::Flow_options(),
+                             CGAL::parameters::number_of_iterations(60).do_self_intersection_tests(guard));
+    fixtures::Matrices out{g.positions(), g.faces()};
+    return CGAL::Polygon_mesh_processing::does_self_intersect(fixtures::to_mesh(out));
+  };
+  EXPECT_TRUE(run(false));
+  EXPECT_FALSE(run(true));
+}
+
+TEST(Fairing, SphereShrinksAtTheAnalyticMeanCurvatureFlowRate) {
+  // Mean-curvature flow of a sphere: dr/dt = -2/r, so r(T)^2 = r0^2 - 4T.
+  const double r0 = 1.0;
+  fixtures::Mesh mesh = fixtures::to_mesh(fixtures::icosphere(4, r0));
+  SMF::Fairing_options options;
+  options.time_step = 1e-4;  // relative to the initial area
+  const int steps = 20;
+  const double area = Discrete_geometry::from_mesh(mesh).area();
+  ASSERT_TRUE(SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(steps)).ok());
+  const double T = steps * options.time_step * area;
+  double mean_radius = 0;
+  for (auto v : mesh.vertices()) mean_radius += std::sqrt((mesh.point(v) - CGAL::ORIGIN).squared_length());
+  mean_radius /= num_vertices(mesh);
+  EXPECT_NEAR(mean_radius, std::sqrt(r0 * r0 - 4 * T), 5e-3);
+}
+
+TEST(Fairing, VolumeControlKeepsVolumeWherePlainFairingShrinks) {
+  fixtures::Mesh noisy = fixtures::to_mesh(fixtures::icosphere(4));
+  command_line::add_normal_noise(noisy, 0.003, 5);
+  const double v0 = Discrete_geometry::from_mesh(noisy).volume();
+  auto fair = [&](double lambda) {
+    fixtures::Mesh m = noisy;
+    SMF::Fairing_options options;
+    options.volume_control = lambda;
+    options.time_step = 2e-4;
+    EXPECT_TRUE(SMF::implicit_fairing(m, options, CGAL::parameters::number_of_iterations(10)).ok());
+    return Discrete_geometry::from_mesh(m);
+  };
+  Discrete_geometry plain = fair(1.0), controlled = fair(1e-6);
+  EXPECT_LT(plain.volume(), 0.9 * v0);
+  EXPECT_NEAR(controlled.volume(), v0, 0.01 * v0);
+  // both remove the noise: the area (and so the Dirichlet energy) falls
+  const double a0 = Discrete_geometry::from_mesh(noisy).area();
+  EXPECT_LT(plain.area(), a0);
+  EXPECT_LT(controlled.area(), a0);
+}
+
+TEST(Fairing, VolumeControlOnANoisyCgalMesh) {
+  const std::string path = fixtures::cgal_sample_mesh("homer.off");
+  if (path.empty()) GTEST_SKIP() << "CGAL sample meshes (libcgal-demo) not installed";
+  fixtures::Mesh noisy;
+  ASSERT_TRUE(CGAL::IO::read_polygon_mesh(path, noisy));
+  command_line::add_normal_noise(noisy, 0.002, 1);
+  const double v0 = Discrete_geometry::from_mesh(noisy).volume();
+  fixtures::Mesh plain = noisy, controlled = noisy;
+  SMF::Fairing_options options;
+  ASSERT_TRUE(SMF::implicit_fairing(plain, options, CGAL::parameters::number_of_iterations(10)).ok());
+  options.volume_control = 1e-6;
+  ASSERT_TRUE(SMF::implicit_fairing(controlled, options, CGAL::parameters::number_of_iterations(10)).ok());
+  EXPECT_LT(Discrete_geometry::from_mesh(plain).volume(), 0.9 * v0);
+  EXPECT_NEAR(Discrete_geometry::from_mesh(controlled).volume(), v0, 0.01 * v0);
+}
+
+TEST(Fairing, IsInvariantUnderRigidMotionAndScaling) {
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V += fixtures::random_field(m.V.rows(), 0.01, 2);
+  const Eigen::Matrix3d R = fixtures::rotation(70, {0.2, 1, 0.4});
+  const Eigen::RowVector3d t(3, -2, 5);
+  for (double lambda : {1.0, 1e-6}) {
+    SMF::Fairing_options options;
+    options.volume_control = lambda;
+    auto fair = [&](const Vertex_matrix& V) {
+      fixtures::Mesh mesh = fixtures::to_mesh({V, m.F});
+      EXPECT_TRUE(SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(3)).ok());
+      return Discrete_geometry::from_mesh(mesh).positions();
+    };
+    const Vertex_matrix reference = fair(m.V);
+    const Vertex_matrix moved = fair(fixtures::rigidly_moved(m.V, R, t));
+    EXPECT_LT((moved - fixtures::rigidly_moved(reference, R, t)).norm(), 1e-9 * reference.norm());
+    for (double s : {1e-8, 1e8})
+      EXPECT_LT((fair(s * m.V) / s - reference).norm(), 1e-9 * reference.norm()) << s;
+  }
+}
+
+TEST(Fairing, HigherOrderFormSmoothsLessAggressivelyThanH1AtTheSameStep) {
+  fixtures::Mesh noisy = fixtures::to_mesh(fixtures::icosphere(3));
+  command_line::add_normal_noise(noisy, 0.005, 8);
+  const double a0 = Discrete_geometry::from_mesh(noisy).area();
+  fixtures::Mesh h1 = noisy, h2 = noisy;
+  SMF::Fairing_options options;
+  ASSERT_TRUE(SMF::implicit_fairing(h1, options, CGAL::parameters::number_of_iterations(5)).ok());
+  options.higher_order = 1e-6;
+  ASSERT_TRUE(SMF::implicit_fairing(h2, options, CGAL::parameters::number_of_iterations(5)).ok());
+  const double a1 = Discrete_geometry::from_mesh(h1).area(), a2 = Discrete_geometry::from_mesh(h2).area();
+  EXPECT_LT(a1, a0);
+  EXPECT_LT(a2, a0);
+  EXPECT_GT(a2, a1);  // the extra term penalizes (damps) the high-frequency velocities
+}
+
+TEST(Fairing, WorksOnPolyhedronLikeOnSurfaceMesh) {
+  fixtures::Matrices m = fixtures::icosphere(2);
+  m.V += fixtures::random_field(m.V.rows(), 0.01, 4);
+  fixtures::Mesh sm = fixtures::to_mesh(m);
+  fixtures::Polyhedron poly = fixtures::to_mesh<fixtures::Polyhedron>(m);
+  SMF::Fairing_options options;
+  options.volume_control = 1e-6;
+  ASSERT_TRUE(SMF::implicit_fairing(sm, options, CGAL::parameters::number_of_iterations(2)).ok());
+  ASSERT_TRUE(SMF::implicit_fairing(poly, options, CGAL::parameters::number_of_iterations(2)).ok());
+  EXPECT_NEAR(Discrete_geometry::from_mesh(sm).volume(), Discrete_geometry::from_mesh(poly).volume(), 1e-12);
+}
+
+TEST(BadInput, FairingRejectsOpenMeshesForVolumeControlAndBadOptions) {
+  fixtures::Mesh open;
+  auto p = open.add_vertex({0, 0, 0}), q = open.add_vertex({1, 0, 0}), r = open.add_vertex({0, 1, 0});
+  open.add_face(p, q, r);
+  SMF::Fairing_options options;
+  options.volume_control = 1e-6;
+  EXPECT_THROW(SMF::implicit_fairing(open, options), SMF::Invalid_input);
+  fixtures::Mesh sphere = fixtures::to_mesh(fixtures::icosphere(1));
+  const fixtures::Mesh before = sphere;
+  for (auto bad : {SMF::Fairing_options{-1.0}, SMF::Fairing_options{1e-4, 0.0},
+                   SMF::Fairing_options{1e-4, 2.0}, SMF::Fairing_options{1e-4, 0.5, 1e-6}}) {
+    EXPECT_THROW(SMF::implicit_fairing(sphere, bad), SMF::Invalid_input);
+  }
+  for (auto v : sphere.vertices()) EXPECT_EQ(sphere.point(v), before.point(v));  // untouched
+}

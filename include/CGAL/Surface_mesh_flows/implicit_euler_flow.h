@@ -37,7 +37,7 @@ bool matrix_free_implicit_step(const Discrete_geometry& g, const Prior& prior,
     if (r.squaredNorm() <= stop) return true;
     Ap = op(p);
     const double pAp = (p.array() * Ap.array()).sum();
-    if (!(pAp > 0)) return r.squaredNorm() <= stop;
+    if (!(pAp > 0)) return r.squaredNorm() <= stop;  // not SPD (degenerate mesh): give up
     const double alpha = rz / pAp;
     X += alpha * p;
     r -= alpha * Ap;

@@ -13,13 +13,13 @@ namespace Surface_mesh_flows {
 
 /// Settings of `implicit_fairing()`.
 struct Fairing_options {
-  /// Step dt relative to the squared bounding-box diagonal d: dt_abs = time_step * d^2, so the
-  /// same smoothing results at any scale.
+  /// Step dt relative to the surface area A of the input: dt_abs = time_step * A, so the same
+  /// smoothing results at any scale and in any pose.
   double time_step = 1e-4;
   /// lambda of the volume-controlled prior (SPEC 2.6) in (0, 1]: 1 = plain implicit fairing,
   /// small values keep the local volume (the text uses 1e-6). Values < 1 need a closed mesh.
   double volume_control = 1;
-  /// mu of the higher-order form relative to d^4 (0 = H1 fairing). Not combinable with volume
+  /// mu of the higher-order form relative to A^2 (0 = H1 fairing). Not combinable with volume
   /// control.
   double higher_order = 0;
   Mass_kind mass = Mass_kind::barycentric;
@@ -56,26 +56,26 @@ Flow_result implicit_fairing(TriangleMesh& mesh, const Fairing_options& options 
   Mesh_requirements requirements;
   requirements.closed = volume_controlled;
   Discrete_geometry geometry = Discrete_geometry::from_mesh(mesh, requirements, np, options.mass);
-  const double d2 = std::pow(geometry.bounding_box_diagonal(), 2);
+  const double area = geometry.area();
 
   Flow_options flow;
-  flow.time_step = options.time_step * d2;
+  flow.time_step = options.time_step * area;
   flow.relative_energy_tolerance = 0;  // a fixed number of steps, as fairing is used
   const int steps = parameters::choose_parameter(
       parameters::get_parameter(np, internal_np::number_of_iterations), 1);
   auto flow_np = np.number_of_iterations(steps);
 
-  const Area_energy area;
+  const Area_energy area_energy;
   Flow_result result;
   if (volume_controlled) {
     Volume_controlled_prior prior(options.volume_control);
-    result = implicit_euler_flow(geometry, area, prior, flow, flow_np);
+    result = implicit_euler_flow(geometry, area_energy, prior, flow, flow_np);
   } else if (options.higher_order > 0) {
-    Sobolev_prior<> prior(0, options.higher_order * d2 * d2, Sobolev_scale::absolute);
-    result = implicit_euler_flow(geometry, area, prior, flow, flow_np);
+    Sobolev_prior<> prior(0, options.higher_order, Sobolev_scale::relative_to_area);
+    result = implicit_euler_flow(geometry, area_energy, prior, flow, flow_np);
   } else {
     L2_prior prior;
-    result = implicit_euler_flow(geometry, area, prior, flow, flow_np);
+    result = implicit_euler_flow(geometry, area_energy, prior, flow, flow_np);
   }
   if (result.ok()) write_positions(geometry.positions(), mesh, np);
   return result;
