@@ -12,3 +12,25 @@ endif()
 add_test(NAME isocodec.tool COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:isocodec>
          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tool_test -DSHARED=${SHARED_DATA_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/tool_test.cmake)
+
+# libFuzzer target of the decoder, compiled with clang (whatever the project's compiler) and
+# run for a bounded time as a test.
+find_program(CLANGXX_PROGRAM NAMES clang++ clang++-16 clang++-15 clang++-14)
+if(CLANGXX_PROGRAM)
+  set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/fuzz_decoder)
+  get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  file(GLOB_RECURSE codec_headers ${PROJECT_SOURCE_DIR}/include/CGAL/Isosurface_compression/*.h)
+  add_custom_command(OUTPUT ${fuzzer}
+    COMMAND ${CLANGXX_PROGRAM} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR}/include
+            -I${eigen_includes} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_decoder.cpp -o ${fuzzer} -lz
+            -lgmp
+    DEPENDS fuzz_decoder.cpp ${codec_headers}
+    COMMENT "Building the decoder fuzzer with clang")
+  add_custom_target(fuzz_decoder ALL DEPENDS ${fuzzer})
+  add_test(NAME isocodec.fuzz_decoder COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:isocodec>
+           -DFUZZER=${fuzzer} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz -DSECONDS=20
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+else()
+  message(STATUS "clang++ not found: the decoder fuzzer is not built")
+endif()

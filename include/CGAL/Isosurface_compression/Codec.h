@@ -163,7 +163,8 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
   Decoded_frame out;
   out.isovalue = record.isovalue;
   out.connectivity =
-      decode_connectivity(Connectivity_streams{record.sections[0], record.sections[1]}, n, level);
+      decode_connectivity(Connectivity_streams{record.sections[0], record.sections[1]}, n,
+                          level, record.vertex_count);
   const Sign_grid& g = out.connectivity.signs;
   const std::uint32_t size = std::uint32_t(1) << (n - level);
   std::vector<Cell_key> crossed;

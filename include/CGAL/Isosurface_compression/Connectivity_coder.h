@@ -21,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace CGAL {
@@ -87,10 +88,12 @@ struct Connectivity_models {
 /// The traversal shared by encoder and decoder. `signs` holds the true signs (encoder) or
 /// receives them (decoder); `known` marks the points both sides know. is_leaf(level, key) is
 /// the encoder's answer for a child with agreeing corners (ignored by a decoder). Returns the
-/// cells of level `levels` that are crossed or split.
+/// cells of level `levels` that are crossed or split. Every split cell holds a crossed grid
+/// cell, so no level has more than `max_cells` (the vertex count) cells in a valid stream.
 template <class Coder, class Leaf_oracle>
 std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int levels,
-                                      Coder& points, Coder& leaves, Leaf_oracle&& is_leaf) {
+                                      Coder& points, Coder& leaves, Leaf_oracle&& is_leaf,
+                                      std::size_t max_cells) {
   const int n = signs.exponent();
   Connectivity_models models(n);
   const std::uint32_t root_size = std::uint32_t(1) << n;
@@ -155,6 +158,9 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
                   o[2] + ((c >> 2) & 1) * half}},
                 half, next);
     }
+    if (next.size() > max_cells)
+      throw Corrupt_stream("octree level " + std::to_string(level + 1) + " has more cells than the " +
+                           std::to_string(max_cells) + " vertices the frame declares");
     cells.swap(next);
   }
   return cells;
@@ -170,7 +176,7 @@ inline std::vector<Cell_key> encode_connectivity(const Sign_grid& signs, const S
   Bit_encoder points, leaves;
   auto cells = internal::traverse_octree(
       copy, known, tree.depth(), points, leaves,
-      [&](int level, Cell_key k) { return !tree.is_heterogeneous(level, k); });
+      [&](int level, Cell_key k) { return !tree.is_heterogeneous(level, k); }, SIZE_MAX);
   out.points = points.coder.finish();
   out.leaf_bits = leaves.coder.finish();
   return cells;
@@ -184,9 +190,10 @@ struct Decoded_connectivity {
 };
 
 /// Decodes the octree of a (2^n+1)^3 grid from its streams, stopping after `level`
-/// (0 .. n; n = full resolution). Throws Corrupt_stream on truncated streams.
+/// (0 .. n; n = full resolution). Throws Corrupt_stream on truncated streams and when a level
+/// has more than `max_cells` cells (pass the frame's vertex count: this bounds the work).
 inline Decoded_connectivity decode_connectivity(const Connectivity_streams& in, int exponent,
-                                                int level) {
+                                                int level, std::size_t max_cells = SIZE_MAX) {
   Decoded_connectivity out;
   out.signs = Sign_grid(exponent);
   out.level = level;
@@ -194,7 +201,7 @@ inline Decoded_connectivity decode_connectivity(const Connectivity_streams& in, 
   Bit_decoder points{Range_decoder(in.points.data(), in.points.size())};
   Bit_decoder leaves{Range_decoder(in.leaf_bits.data(), in.leaf_bits.size())};
   out.cells = internal::traverse_octree(out.signs, known, level, points, leaves,
-                                        [](int, Cell_key) { return false; });
+                                        [](int, Cell_key) { return false; }, max_cells);
   return out;
 }
 
