@@ -8,6 +8,8 @@
 
 #include <CGAL/Eigen_solver_traits.h>
 
+#include <Eigen/IterativeLinearSolvers>
+
 #include <memory>
 
 namespace CGAL {
@@ -17,9 +19,11 @@ namespace internal {
 /// The default solver for the symmetric positive-definite systems of the package.
 using Default_symmetric_solver =
     CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
-/// The default solver for the non-symmetric systems (volume-controlled prior).
-using Default_general_solver = CGAL::Eigen_solver_traits<
-    Eigen::SparseLU<CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::COLAMDOrdering<int>>>;
+/// The default solver for the non-symmetric systems (volume-controlled prior): identity plus a
+/// step-scaled Laplacian-like term, well conditioned, so ILUT-preconditioned BiCGSTAB beats a sparse
+/// LU factorization by far.
+using Default_general_solver = CGAL::Eigen_solver_traits<Eigen::BiCGSTAB<
+    CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::IncompleteLUT<double>>>;
 
 template <class SolverTraits>
 class Factored_matrix {
