@@ -16,3 +16,12 @@ function(add_package_test name)
                              ${PROJECT_SOURCE_DIR}/examples/common)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
 endfunction()
+
+# add_tool_test(NAME TOOL EXPECTED_EXIT MESSAGE_REGEX ARGS...): runs a tool and checks its exit
+# code and message (bad-input handling of the command-line tools).
+function(add_tool_test name tool expected_exit message)
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:${tool}> "-DARGS=${ARGN}"
+                   -DEXPECTED_EXIT=${expected_exit} "-DEXPECTED_MESSAGE=${message}"
+                   -P ${PROJECT_SOURCE_DIR}/cmake/Expect_tool_result.cmake)
+endfunction()

@@ -2,3 +2,23 @@ add_package_test(test_surface_mesh_flows
   test_operators.cpp
   test_priors.cpp
   test_flows.cpp)
+
+# fair_mesh on bad input: a clear message naming the problem and exit code 1.
+set(bad ${PROJECT_SOURCE_DIR}/data/bad_meshes)
+set(out ${CMAKE_CURRENT_BINARY_DIR}/fair_mesh_out.off)
+add_tool_test(fair_mesh_empty_file fair_mesh 1 "empty" ${bad}/empty.off -o ${out})
+add_tool_test(fair_mesh_missing_file fair_mesh 1 "no such file" ${bad}/missing.off -o ${out})
+add_tool_test(fair_mesh_garbage_file fair_mesh 1 "cannot be read" ${bad}/garbage.off -o ${out})
+add_tool_test(fair_mesh_truncated_file fair_mesh 1 "cannot be read" ${bad}/truncated.off -o ${out})
+add_tool_test(fair_mesh_quad_face fair_mesh 1 "only triangle meshes" ${bad}/quad.off -o ${out})
+add_tool_test(fair_mesh_nan_coordinate fair_mesh 1 "non-finite|cannot be read" ${bad}/nan.off -o ${out})
+add_tool_test(fair_mesh_zero_area_face fair_mesh 1 "zero area" ${bad}/zero_area.off -o ${out})
+add_tool_test(fair_mesh_open_with_volume_control fair_mesh 1 "open" ${bad}/open_triangle.off
+              -o ${out} --volume-control 1e-6)
+add_tool_test(fair_mesh_bad_option_value fair_mesh 1 "finite number" ${bad}/open_triangle.off
+              -o ${out} --time-step abc)
+add_tool_test(fair_mesh_unknown_option fair_mesh 1 "unknown option" ${bad}/open_triangle.off
+              -o ${out} --frobnicate)
+add_tool_test(fair_mesh_missing_output fair_mesh 1 "missing -o" ${bad}/open_triangle.off)
+add_tool_test(fair_mesh_help fair_mesh 0 "--volume-control" --help)
+add_tool_test(fair_mesh_open_mesh_plain fair_mesh 0 "volume_after" ${bad}/open_triangle.off -o ${out})

@@ -20,10 +20,35 @@ namespace internal {
 using Default_symmetric_solver =
     CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
 /// The default solver for the non-symmetric systems (volume-controlled prior): identity plus a
-/// step-scaled Laplacian-like term, well conditioned, so ILUT-preconditioned BiCGSTAB beats a sparse
-/// LU factorization by far.
-using Default_general_solver = CGAL::Eigen_solver_traits<Eigen::BiCGSTAB<
-    CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::IncompleteLUT<double>>>;
+/// step-scaled Laplacian-like term, diagonally dominant for the steps fairing uses, so
+/// Jacobi-preconditioned BiCGSTAB is far cheaper than a sparse LU or an ILUT factorization.
+/// A model of CGAL's `SparseLinearAlgebraWithFactorTraits_d`, written here because CGAL's
+/// `Eigen_solver_traits<BiCGSTAB>` has no `factor()`.
+class Default_general_solver {
+public:
+  using Matrix = CGAL::Eigen_sparse_matrix<double>;
+  using Vector = CGAL::Eigen_vector<double>;
+  using NT = double;
+
+  Default_general_solver() : solver_(std::make_shared<Solver>()) { solver_->setTolerance(1e-13); }
+
+  bool factor(const Matrix& A, NT& D) {
+    D = 1;
+    solver_->compute(A.eigen_object());
+    return solver_->info() == Eigen::Success;
+  }
+  bool linear_solver(const Vector& B, Vector& X) {
+    X = solver_->solve(B);
+    return solver_->info() == Eigen::Success || solver_->error() < 1e-9;
+  }
+  bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) {
+    return factor(A, D) && linear_solver(B, X);
+  }
+
+private:
+  using Solver = Eigen::BiCGSTAB<Matrix::EigenType, Eigen::DiagonalPreconditioner<double>>;
+  std::shared_ptr<Solver> solver_;  // Eigen solvers are not copyable; traits objects are
+};
 
 template <class SolverTraits>
 class Factored_matrix {

@@ -1,0 +1,2 @@
+add_package_executable(fair_mesh fair_mesh.cpp)
+add_package_executable(implicit_fairing_example implicit_fairing_example.cpp)

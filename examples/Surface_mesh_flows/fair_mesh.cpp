@@ -1,0 +1,146 @@
+// fair_mesh: implicit fairing of a triangle mesh, optionally with local volume control.
+#include <CGAL/Surface_mesh_flows/implicit_fairing.h>
+
+#include "Command_line.h"
+#include "Mesh_io.h"
+#include "Mesh_noise.h"
+
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace SMF = CGAL::Surface_mesh_flows;
+using namespace command_line;
+
+namespace {
+
+struct Fairing_report {
+  std::string input;
+  std::size_t vertices = 0;
+  SMF::Fairing_options options;
+  int iterations_requested = 0;
+  SMF::Flow_result result;
+  double volume_before = 0, volume_after = 0, area_before = 0, area_after = 0, seconds = 0;
+  bool closed = true;
+
+  std::string json() const {
+    std::ostringstream os;
+    os << std::setprecision(10) << "{\n"
+       << "  \"input\": \"" << input << "\",\n"
+       << "  \"vertices\": " << vertices << ",\n"
+       << "  \"time_step\": " << options.time_step << ",\n"
+       << "  \"volume_control\": " << options.volume_control << ",\n"
+       << "  \"higher_order\": " << options.higher_order << ",\n"
+       << "  \"iterations\": " << result.iterations << ",\n"
+       << "  \"rejected_steps\": " << result.rejected_steps << ",\n"
+       << "  \"status\": \"" << SMF::to_string(result.status) << "\",\n"
+       << "  \"closed\": " << (closed ? "true" : "false") << ",\n"
+       << "  \"volume_before\": " << volume_before << ",\n"
+       << "  \"volume_after\": " << volume_after << ",\n"
+       << "  \"volume_change_percent\": " << 100 * (volume_after - volume_before) / volume_before << ",\n"
+       << "  \"area_before\": " << area_before << ",\n"
+       << "  \"area_after\": " << area_after << ",\n"
+       << "  \"seconds\": " << seconds << "\n}\n";
+    return os.str();
+  }
+};
+
+Fairing_report fair(Surface_mesh& mesh, const std::string& name, const SMF::Fairing_options& options,
+                    int iterations, bool quiet) {
+  Fairing_report report;
+  report.input = name;
+  report.options = options;
+  report.iterations_requested = iterations;
+  report.vertices = num_vertices(mesh);
+  SMF::Discrete_geometry before = SMF::Discrete_geometry::from_mesh(mesh);
+  report.closed = before.is_closed();
+  report.volume_before = before.volume();
+  report.area_before = before.area();
+  Progress_bar bar("fairing", quiet);
+  Stopwatch clock;
+  report.result = SMF::implicit_fairing(
+      mesh, options,
+      CGAL::parameters::number_of_iterations(iterations).visitor([&](const SMF::Flow_step& s) {
+        std::ostringstream text;
+        text << "area " << std::setprecision(6) << s.energy;
+        bar.update(double(s.iteration) / iterations, text.str());
+        return true;
+      }));
+  report.seconds = clock.seconds();
+  bar.finish();
+  SMF::Discrete_geometry after = SMF::Discrete_geometry::from_mesh(mesh);
+  report.volume_after = after.volume();
+  report.area_after = after.area();
+  return report;
+}
+
+int run_demo(bool quiet) {
+  const std::string path = std::string(CGAL_SAMPLE_MESH_DIR) + "/homer.off";
+  Surface_mesh clean = read_mesh(path);
+  std::cout << "Demo: CGAL's homer.off (" << num_vertices(clean)
+            << " vertices) with normal noise of 0.2% of the diagonal, 10 implicit fairing steps\n"
+               "of 1e-4 (relative to the area): plain, then with local volume control.\n\n";
+  Surface_mesh noisy = clean;
+  add_normal_noise(noisy, 0.002, 1);
+  for (double lambda : {1.0, 1e-6}) {
+    Surface_mesh mesh = noisy;
+    SMF::Fairing_options options;
+    options.volume_control = lambda;
+    const Fairing_report report = fair(mesh, path, options, 10, quiet);
+    std::cout << (lambda == 1 ? "plain implicit fairing:" : "volume-controlled fairing (lambda 1e-6):")
+              << "\n" << report.json() << "\n";
+  }
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_tool("fair_mesh", [&] {
+    Arguments args(
+        "fair_mesh", "INPUT -o OUT [options]   (no arguments: run the built-in demo)",
+        "Implicit fairing (the implicit flow of the surface area) of a triangle mesh, optionally\n"
+        "with local volume control. Reads and writes OFF, OBJ, PLY, STL, ...",
+        {{"time-step", "T", "step relative to the surface area (default 1e-4)"},
+         {"iterations", "N", "number of implicit steps (default 10)"},
+         {"volume-control", "LAMBDA", "in (0,1]; 1 = plain fairing (default), 1e-6 keeps volume"},
+         {"higher-order", "MU", "weight of the higher-order term relative to area^2 (default 0)"},
+         {"report", "FILE", "write a JSON report (volumes, areas, seconds, status)"}});
+    args.parse(argc, argv);
+    if (args.help_requested()) {
+      args.print_help(std::cout);
+      return int(exit_ok);
+    }
+    if (args.positional().empty() && !args.has("o")) return run_demo(args.has("quiet"));
+    if (args.positional().size() != 1) throw Bad_input("fair_mesh: expected one INPUT mesh (see --help)");
+    if (!args.has("o")) throw Bad_input("fair_mesh: missing -o OUT");
+    const std::string input = args.positional()[0];
+
+    SMF::Fairing_options options;
+    options.time_step = args.get_double("time-step", options.time_step);
+    options.volume_control = args.get_double("volume-control", options.volume_control);
+    options.higher_order = args.get_double("higher-order", options.higher_order);
+    const long iterations = args.get_int("iterations", 10);
+    if (iterations < 1 || iterations > 1000000) throw Bad_input("fair_mesh: --iterations must be in [1, 1e6]");
+
+    Surface_mesh mesh = read_mesh(input);
+    Fairing_report report;
+    try {
+      report = fair(mesh, input, options, int(iterations), args.has("quiet"));
+    } catch (const SMF::Invalid_input& e) {
+      throw Bad_input(input + ": " + e.what());
+    }
+    if (!report.result.ok())
+      throw Failure("fair_mesh: the flow failed (" + std::string(SMF::to_string(report.result.status)) + ")");
+    write_mesh(args.get("o"), mesh);
+    if (args.has("report")) {
+      std::FILE* f = std::fopen(args.get("report").c_str(), "w");
+      if (!f) throw Failure("fair_mesh: cannot write " + args.get("report"));
+      std::fputs(report.json().c_str(), f);
+      std::fclose(f);
+    }
+    std::cout << report.json();
+    return int(exit_ok);
+  });
+}

@@ -1,0 +1,28 @@
+// Smooths a mesh by implicit fairing with local volume control (the README's example).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_flows/implicit_fairing.h>
+
+#include <iostream>
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+namespace SMF = CGAL::Surface_mesh_flows;
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::cerr << "usage: implicit_fairing_example INPUT OUTPUT\n";
+    return 1;
+  }
+  Mesh mesh;
+  if (!CGAL::IO::read_polygon_mesh(argv[1], mesh)) return 1;
+  SMF::Fairing_options options;
+  options.time_step = 1e-4;      // relative to the surface area
+  options.volume_control = 1e-6;  // lambda: 1 = plain implicit fairing, -> 0 keeps the volume
+  const SMF::Flow_result result =
+      SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(10));
+  std::cout << SMF::to_string(result.status) << " after " << result.iterations << " steps, area "
+            << result.initial_energy << " -> " << result.final_energy << "\n";
+  return result.ok() && CGAL::IO::write_polygon_mesh(argv[2], mesh) ? 0 : 2;
+}
