@@ -29,13 +29,8 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   Flow_result& result = driver.result();
   Vertex_matrix X = geometry.positions(), dE, velocity, trial;
   double E = energy.value(geometry);
-  result.initial_energy = result.final_energy = E;
-  if (!std::isfinite(E)) {
-    result.status = Flow_status::diverged;
-    return result;
-  }
+  if (!driver.start(E)) return result;
   double dt = options.time_step;
-  result.status = Flow_status::max_iterations;
   while (result.iterations < driver.max_iterations()) {
     prior.update(geometry);
     energy.differential(geometry, dE);

@@ -78,15 +78,10 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   internal::Flow_driver<NamedParameters> driver(geometry, options, np);
   Flow_result& result = driver.result();
   double E = energy.value(geometry);
-  result.initial_energy = result.final_energy = E;
-  if (!std::isfinite(E)) {
-    result.status = Flow_status::diverged;
-    return result;
-  }
+  if (!driver.start(E)) return result;
   double nominal_dt = options.time_step;
   Vertex_matrix X = geometry.positions(), trial, B;
   Sparse_matrix A;
-  result.status = Flow_status::max_iterations;
   while (result.iterations < driver.max_iterations()) {
     prior.update(geometry);
     energy.linearization(geometry, A, B);

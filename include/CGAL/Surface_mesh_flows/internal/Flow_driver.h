@@ -100,6 +100,13 @@ public:
     return options_.initial_displacement * g.bounding_box_diagonal() / vmax;
   }
 
+  /// Records the initial energy; false (status `diverged`) when it is not finite.
+  bool start(double energy) {
+    result_.initial_energy = result_.final_energy = energy;
+    result_.status = std::isfinite(energy) ? Flow_status::max_iterations : Flow_status::diverged;
+    return std::isfinite(energy);
+  }
+
   /// Records an accepted step; returns true when the flow must stop (status set).
   bool accept(double old_energy, double new_energy, double dt, double gradient_norm) {
     ++result_.iterations;
