@@ -1,0 +1,295 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// The machinery shared by the pseudo-Hausdorff and pseudo-L2 energies: soft nearest-point sums
+// f_i, g_j between a moving vertex set X and a fixed one Y, over all pairs or over nearest
+// neighbourhoods, and the accumulation of their differentials.
+#ifndef CGAL_SURFACE_MESH_MATCHING_INTERNAL_SOFT_CORRESPONDENCE_H
+#define CGAL_SURFACE_MESH_MATCHING_INTERNAL_SOFT_CORRESPONDENCE_H
+
+#include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
+#include <CGAL/Surface_mesh_matching/Distance_options.h>
+#include <CGAL/Surface_mesh_matching/internal/parallel_for.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Fuzzy_sphere.h>
+#include <CGAL/Kd_tree.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
+#include <CGAL/Search_traits_3.h>
+#include <CGAL/Search_traits_adapter.h>
+#include <CGAL/property_map.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace CGAL {
+namespace Surface_mesh_matching {
+namespace internal {
+
+using Surface_mesh_flows::Discrete_geometry;
+using Surface_mesh_flows::Vector;
+using Surface_mesh_flows::Vertex_matrix;
+
+/// Smoothed pointwise Gaussian curvature ((1 - beta) Id + beta h^2 K) K_G, made dimensionless
+/// by scale^2 (K = M^-1 L_d, h^2 = mean vertex area).
+inline Vector dimensionless_curvature(const Discrete_geometry& g, double beta, double scale) {
+  const Vector KG = g.gaussian_curvature();
+  const double h2 = g.area() / double(g.number_of_vertices());
+  const Vector smoothed =
+      (1 - beta) * KG + beta * h2 * g.mass().cwiseInverse().asDiagonal() * (g.cotangent_laplacian() * KG);
+  return smoothed * scale * scale;
+}
+
+/// Numerically safe accumulation of log(sum exp(t_k)).
+struct Log_sum {
+  double max = -std::numeric_limits<double>::infinity(), sum = 0;
+  void add(double t) {
+    if (t == -std::numeric_limits<double>::infinity()) return;
+    if (t <= max) {
+      sum += std::exp(t - max);
+    } else {
+      sum = sum * std::exp(max - t) + 1;
+      max = t;
+    }
+  }
+  double value() const { return sum > 0 ? max + std::log(sum) : -std::numeric_limits<double>::infinity(); }
+};
+
+/// Coordinates are divided by the target's bounding-box diagonal s, so that the sums are
+/// evaluated on O(1) numbers at any scale; sums of powers d^-alpha are kept as logarithms
+/// (log-sum-exp), which cannot overflow for any alpha.
+///   f_i = sum_{j in N(i)} nu_ij d_ij^-alpha,  nu_ij = M^Y_jj / (area of N(i))
+///   g_j = sum_{i in N(j)} mu_ji d_ij^-alpha,  mu_ji = M^X_ii / (area of N(j))
+/// with N = all vertices of the other set (all_pairs) or the padded nearest neighbourhood.
+class Soft_correspondence {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Point = Kernel::Point_3;
+  using Point_map = CGAL::Pointer_property_map<Point>::type;
+  using Traits = CGAL::Search_traits_adapter<std::size_t, Point_map, CGAL::Search_traits_3<Kernel>>;
+  using Tree = CGAL::Kd_tree<Traits>;
+  using Nearest = CGAL::Orthogonal_k_neighbor_search<Traits>;
+  using Sphere = CGAL::Fuzzy_sphere<Traits>;
+
+  // A fixed point set with its kd-tree (for the nearest neighbourhoods).
+  struct Indexed_points {
+    std::vector<Point> points;
+    std::unique_ptr<Tree> tree;
+    void reset(const Vertex_matrix& V, bool build_tree) {
+      points.resize(static_cast<std::size_t>(V.rows()));
+      for (Eigen::Index i = 0; i < V.rows(); ++i) points[i] = Point(V(i, 0), V(i, 1), V(i, 2));
+      tree.reset();
+      if (!build_tree) return;
+      std::vector<std::size_t> ids(points.size());
+      for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i;
+      tree = std::make_unique<Tree>(ids.begin(), ids.end(), Tree::Splitter(),
+                                    Traits(CGAL::make_property_map(points)));
+      tree->build();
+    }
+  };
+
+  // Compressed lists of neighbours with the log of their weights.
+  struct Neighbour_lists {
+    std::vector<std::size_t> offsets;
+    std::vector<int> index;
+    std::vector<double> log_weight;
+  };
+
+public:
+  Soft_correspondence(const Discrete_geometry& target, const Discrete_geometry& template_reference,
+                      const Distance_options& options)
+      : options_(options) {
+    if (!(options.alpha >= 1) || !std::isfinite(options.alpha))
+      throw Surface_mesh_flows::Invalid_input("distance: alpha must be >= 1");
+    if (!(options.epsilon > 0) || !std::isfinite(options.epsilon))
+      throw Surface_mesh_flows::Invalid_input("distance: epsilon must be positive");
+    if (!(options.padding > 0 && options.padding <= 1))
+      throw Surface_mesh_flows::Invalid_input("distance: padding must be in (0, 1]");
+    if (!(options.curvature_weight >= 0) || !(options.curvature_smoothing >= 0 && options.curvature_smoothing <= 1))
+      throw Surface_mesh_flows::Invalid_input("distance: curvature weight >= 0, smoothing in [0, 1]");
+    scale_ = target.bounding_box_diagonal();
+    if (!(scale_ > 0)) throw Surface_mesh_flows::Invalid_input("distance: the target is a single point");
+    Y_ = target.positions() / scale_;
+    my_ = target.mass() / target.area();
+    log_my_ = my_.array().log();
+    if (uses_curvature()) KY_ = dimensionless_curvature(target, options.curvature_smoothing, scale_);
+    target_points_.reset(Y_, options.neighbourhood == Neighbourhood::nearest);
+    set_template_reference(template_reference);
+  }
+
+  /// Freezes the template's masses (and curvatures) at those of `reference`: the energy is
+  /// then an exact function of the positions, consistent with its differential.
+  void set_template_reference(const Discrete_geometry& reference) {
+    mx_ = reference.mass() / reference.area();
+    log_mx_ = mx_.array().log();
+    if (uses_curvature()) KX_ = dimensionless_curvature(reference, options_.curvature_smoothing, scale_);
+    evaluated_ = false;
+  }
+
+  double scale() const { return scale_; }
+  double alpha() const { return options_.alpha; }
+  double epsilon() const { return options_.epsilon; }  // in units of the scale
+  bool uses_curvature() const { return options_.curvature_weight > 0; }
+  Eigen::Index template_size() const { return X_.rows(); }
+  Eigen::Index target_size() const { return Y_.rows(); }
+  const Vector& template_weights() const { return mx_; }  // M^X / A_X
+  const Vector& target_weights() const { return my_; }    // M^Y / A_Y
+  const Vector& log_f() const { return log_f_; }
+  const Vector& log_g() const { return log_g_; }
+
+  /// Computes the neighbourhoods (nearest form) and log f, log g for the template positions.
+  void evaluate(const Discrete_geometry& g) {
+    if (g.number_of_vertices() != mx_.size())
+      throw Surface_mesh_flows::Invalid_input("distance: the template's vertex count changed");
+    if (evaluated_ && (g.positions() / scale_ - X_).isZero(0))
+      return;  // the integrators ask for the value and then the differential of one state
+    evaluated_ = true;
+    X_ = g.positions() / scale_;
+    if (options_.neighbourhood == Neighbourhood::nearest) build_neighbourhoods();
+    const double alpha = options_.alpha;
+    log_f_.resize(X_.rows());
+    parallel_for(std::size_t(X_.rows()), [&](std::size_t i) {
+      Log_sum sum;
+      for_forward(int(i), [&](int j, double log_w) { sum.add(log_w - alpha * log_d(int(i), j)); });
+      log_f_(i) = sum.value();
+    });
+    log_g_.resize(Y_.rows());
+    parallel_for(std::size_t(Y_.rows()), [&](std::size_t j) {
+      Log_sum sum;
+      for_backward(int(j), [&](int i, double log_w) { sum.add(log_w - alpha * log_d(i, int(j))); });
+      log_g_(j) = sum.value();
+    });
+  }
+
+  /// grad_i = sum_{j in N(i)} w_ij (x'_i - y'_j) + sum_{j : i in N(j)} w'_ji (x'_i - y'_j) with
+  ///   w_ij  = exp(log_a_i + log nu_ij - (alpha+1) log d_ij) kappa_ij
+  ///   w'_ji = exp(log_b_j + log mu_ji - (alpha+1) log d_ij) kappa_ij
+  /// (x' = x / s; kappa the curvature factor). log_b_j = -inf drops the second sum. When
+  /// `weight_sums` is given, also W_i = sum of all weights of i and WY_i = sum weights * y'_j.
+  void accumulate(const Vector& log_a, const Vector& log_b, Vertex_matrix& gradient,
+                  Vector* weight_sums = nullptr, Vertex_matrix* weighted_targets = nullptr) const {
+    const double alpha = options_.alpha;
+    gradient.setZero(X_.rows(), 3);
+    if (weight_sums) weight_sums->setZero(X_.rows());
+    if (weighted_targets) weighted_targets->setZero(X_.rows(), 3);
+    const bool with_backward = std::isfinite(log_b.maxCoeff());
+    parallel_for(std::size_t(X_.rows()), [&](std::size_t ii) {
+      const int i = int(ii);
+      Eigen::RowVector3d grad = Eigen::RowVector3d::Zero(), wy = Eigen::RowVector3d::Zero();
+      double wsum = 0;
+      auto add = [&](int j, double log_weight) {
+        const double w = std::exp(log_weight - (alpha + 1) * log_d(i, j)) * kappa(i, j);
+        grad += w * (X_.row(i) - Y_.row(j));
+        wsum += w;
+        wy += w * Y_.row(j);
+      };
+      for_forward(i, [&](int j, double log_w) { add(j, log_a(i) + log_w); });
+      if (with_backward) for_affecting(i, [&](int j, double log_w) { add(j, log_b(j) + log_w); });
+      gradient.row(i) = grad;
+      if (weight_sums) (*weight_sums)(i) = wsum;
+      if (weighted_targets) weighted_targets->row(i) = wy;
+    });
+  }
+
+private:
+  double kappa(int i, int j) const {
+    if (!uses_curvature()) return 1;
+    const double dk = KX_(i) - KY_(j);
+    return 1 + options_.curvature_weight * dk * dk;
+  }
+  double log_d(int i, int j) const {
+    return std::log(kappa(i, j) * (X_.row(i) - Y_.row(j)).squaredNorm() +
+                    options_.epsilon * options_.epsilon);
+  }
+
+  template <class Fn> void for_forward(int i, const Fn& fn) const {
+    if (options_.neighbourhood == Neighbourhood::all_pairs) {
+      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, log_my_(j));
+      return;
+    }
+    for (std::size_t k = forward_.offsets[i]; k < forward_.offsets[i + 1]; ++k)
+      fn(forward_.index[k], forward_.log_weight[k]);
+  }
+  template <class Fn> void for_backward(int j, const Fn& fn) const {
+    if (options_.neighbourhood == Neighbourhood::all_pairs) {
+      for (int i = 0; i < int(X_.rows()); ++i) fn(i, log_mx_(i));
+      return;
+    }
+    for (std::size_t k = backward_.offsets[j]; k < backward_.offsets[j + 1]; ++k)
+      fn(backward_.index[k], backward_.log_weight[k]);
+  }
+  // The j whose neighbourhood N(j) contains i, with log mu_ji.
+  template <class Fn> void for_affecting(int i, const Fn& fn) const {
+    if (options_.neighbourhood == Neighbourhood::all_pairs) {
+      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, log_mx_(i));
+      return;
+    }
+    for (std::size_t k = affecting_.offsets[i]; k < affecting_.offsets[i + 1]; ++k)
+      fn(affecting_.index[k], affecting_.log_weight[k]);
+  }
+
+  // N(q) = { p : |q - p| <= (1 + delta) min |q - p'| } in `points`, with weights mass / mass sum.
+  void padded_neighbourhoods(const Vertex_matrix& queries, const Indexed_points& points,
+                             const Vector& masses, Neighbour_lists& lists) const {
+    const std::size_t n = static_cast<std::size_t>(queries.rows());
+    std::vector<std::vector<int>> found(n);
+    parallel_for(n, [&](std::size_t q) {
+      const Point query(queries(q, 0), queries(q, 1), queries(q, 2));
+      Nearest nearest(*points.tree, query, 1, 0, true, points.tree->traits().point_property_map());
+      const double d_min = std::sqrt(nearest.begin()->second);
+      const double radius = (1 + options_.padding) * d_min + 1e-12;
+      std::vector<std::size_t> ids;
+      points.tree->search(std::back_inserter(ids), Sphere(query, radius, 0, points.tree->traits()));
+      found[q].assign(ids.begin(), ids.end());
+      if (found[q].empty()) found[q].push_back(int(nearest.begin()->first));
+    });
+    lists.offsets.assign(n + 1, 0);
+    for (std::size_t q = 0; q < n; ++q) lists.offsets[q + 1] = lists.offsets[q] + found[q].size();
+    lists.index.resize(lists.offsets[n]);
+    lists.log_weight.resize(lists.offsets[n]);
+    parallel_for(n, [&](std::size_t q) {
+      double area = 0;
+      for (int p : found[q]) area += masses(p);
+      std::size_t k = lists.offsets[q];
+      for (int p : found[q]) {
+        lists.index[k] = p;
+        lists.log_weight[k++] = std::log(masses(p) / area);
+      }
+    });
+  }
+
+  void build_neighbourhoods() {
+    padded_neighbourhoods(X_, target_points_, my_, forward_);
+    Indexed_points template_points;
+    template_points.reset(X_, true);
+    padded_neighbourhoods(Y_, template_points, mx_, backward_);
+    // transpose backward (j -> i) into affecting (i -> j)
+    const std::size_t P = std::size_t(X_.rows()), Q = std::size_t(Y_.rows());
+    affecting_.offsets.assign(P + 1, 0);
+    for (int i : backward_.index) ++affecting_.offsets[std::size_t(i) + 1];
+    for (std::size_t i = 0; i < P; ++i) affecting_.offsets[i + 1] += affecting_.offsets[i];
+    affecting_.index.resize(backward_.index.size());
+    affecting_.log_weight.resize(backward_.index.size());
+    std::vector<std::size_t> cursor(affecting_.offsets.begin(), affecting_.offsets.end() - 1);
+    for (std::size_t j = 0; j < Q; ++j)
+      for (std::size_t k = backward_.offsets[j]; k < backward_.offsets[j + 1]; ++k) {
+        const std::size_t slot = cursor[std::size_t(backward_.index[k])]++;
+        affecting_.index[slot] = int(j);
+        affecting_.log_weight[slot] = backward_.log_weight[k];
+      }
+  }
+
+  Distance_options options_;
+  bool evaluated_ = false;
+  double scale_ = 1;
+  Vertex_matrix Y_, X_;
+  Vector my_, log_my_, mx_, log_mx_, KY_, KX_;
+  Vector log_f_, log_g_;
+  Indexed_points target_points_;
+  Neighbour_lists forward_, backward_, affecting_;
+};
+
+}  // namespace internal
+}  // namespace Surface_mesh_matching
+}  // namespace CGAL
+
+#endif

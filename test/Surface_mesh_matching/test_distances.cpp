@@ -1,0 +1,214 @@
+// Layer 3 distances: differentials against finite differences, the neighbourhood form against
+// the exact one, convergence to the Hausdorff distance, symmetry and identity.
+#include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
+#include <CGAL/Surface_mesh_matching/Pseudo_hausdorff_energy.h>
+
+#include <CGAL/Polygon_mesh_processing/distance.h>
+
+#include "test_fixtures.h"
+
+#include <gtest/gtest.h>
+
+namespace SMF = CGAL::Surface_mesh_flows;
+namespace SMM = CGAL::Surface_mesh_matching;
+using SMF::Discrete_geometry;
+using SMF::Vertex_matrix;
+
+namespace {
+
+Discrete_geometry perturbed_sphere(int levels, double noise, unsigned seed,
+                                   Eigen::RowVector3d shift = Eigen::RowVector3d::Zero()) {
+  fixtures::Matrices m = fixtures::icosphere(levels);
+  m.V += fixtures::random_field(m.V.rows(), noise, seed);
+  m.V.rowwise() += shift;
+  return Discrete_geometry(m.V, m.F);
+}
+
+// Exact Hausdorff distance between the vertex sets (brute force).
+double vertex_hausdorff(const Vertex_matrix& X, const Vertex_matrix& Y) {
+  auto one_sided = [](const Vertex_matrix& A, const Vertex_matrix& B) {
+    double worst = 0;
+    for (Eigen::Index i = 0; i < A.rows(); ++i)
+      worst = std::max(worst, (B.rowwise() - A.row(i)).rowwise().squaredNorm().minCoeff());
+    return std::sqrt(worst);
+  };
+  return std::max(one_sided(X, Y), one_sided(Y, X));
+}
+
+template <class Energy>
+void expect_gradient_matches_central_differences(const Energy& energy, Discrete_geometry g,
+                                                 const char* name) {
+  Vertex_matrix dE;
+  energy.differential(g, dE);
+  const Vertex_matrix X = g.positions();
+  const double h = 1e-6 * g.bounding_box_diagonal();
+  double worst = 0;
+  for (Eigen::Index i = 0; i < X.rows(); i += std::max<Eigen::Index>(1, X.rows() / 25))
+    for (int c = 0; c < 3; ++c) {
+      Vertex_matrix Xp = X, Xm = X;
+      Xp(i, c) += h;
+      Xm(i, c) -= h;
+      g.set_positions(Xp);
+      const double ep = energy.value(g);
+      g.set_positions(Xm);
+      const double em = energy.value(g);
+      worst = std::max(worst, std::abs((ep - em) / (2 * h) - dE(i, c)));
+    }
+  EXPECT_LT(worst, 1e-6 * dE.cwiseAbs().maxCoeff()) << name;
+}
+
+}  // namespace
+
+TEST(PseudoHausdorff, DifferentialMatchesFiniteDifferences) {
+  const Discrete_geometry X = perturbed_sphere(2, 0.05, 1, {0.2, 0, 0});
+  const Discrete_geometry Y = perturbed_sphere(2, 0.05, 2);
+  for (double alpha : {2.0, 4.0}) {
+    SMM::Distance_options options;
+    options.alpha = alpha;
+    options.epsilon = 1e-2;
+    expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options), X, "all pairs");
+    options.curvature_weight = 0.5;
+    options.curvature_smoothing = 0.3;
+    expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options), X, "curvature");
+  }
+}
+
+TEST(PseudoL2, DifferentialMatchesFiniteDifferencesBothSides) {
+  const Discrete_geometry X = perturbed_sphere(2, 0.05, 3, {0, 0.1, 0});
+  const Discrete_geometry Y = perturbed_sphere(2, 0.05, 4);
+  SMM::Distance_options options;
+  options.epsilon = 1e-2;
+  expect_gradient_matches_central_differences(SMM::Pseudo_L2_energy(Y, X, options), X, "symmetric");
+  expect_gradient_matches_central_differences(
+      SMM::Pseudo_L2_energy(Y, X, options, SMM::L2_sides::one_sided), X, "one-sided");
+}
+
+TEST(PseudoHausdorff, NearestNeighbourhoodDifferentialMatchesFiniteDifferences) {
+  // Within one neighbourhood configuration the restricted energy is smooth: steps of 1e-6
+  // of the diagonal do not change the sets on this generic configuration.
+  const Discrete_geometry X = perturbed_sphere(2, 0.03, 5, {0.02, 0, 0});
+  const Discrete_geometry Y = perturbed_sphere(3, 0.0, 6);
+  SMM::Distance_options options;
+  options.neighbourhood = SMM::Neighbourhood::nearest;
+  expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options), X, "nearest");
+}
+
+TEST(PseudoHausdorff, NearestNeighbourhoodAgreesWithExactFormOnAlignedShapes) {
+  // Stated tolerance: the differentials point the same way (cosine > 0.97) at every alpha; the
+  // values differ by the normalization (the all-pairs sums are averages over the whole target,
+  // which inflates the soft minimum by up to Q^(1/(2 alpha))), so they meet as alpha grows:
+  // within 6% at alpha = 64.
+  const Discrete_geometry X = perturbed_sphere(3, 0.01, 7, {0.01, 0, 0});
+  const Discrete_geometry Y = perturbed_sphere(3, 0.01, 8);
+  double previous_gap = std::numeric_limits<double>::infinity();
+  for (double alpha : {4.0, 16.0, 64.0}) {
+    SMM::Distance_options options;
+    options.alpha = alpha;
+    const SMM::Pseudo_hausdorff_energy exact(Y, X, options);
+    options.neighbourhood = SMM::Neighbourhood::nearest;
+    options.padding = 1.0;
+    const SMM::Pseudo_hausdorff_energy nearest(Y, X, options);
+    Vertex_matrix a, b;
+    exact.differential(X, a);
+    nearest.differential(X, b);
+    EXPECT_GT(a.cwiseProduct(b).sum() / (a.norm() * b.norm()), 0.97) << alpha;
+    const double gap = std::abs(nearest.value(X) - exact.value(X)) / exact.value(X);
+    EXPECT_LT(gap, previous_gap) << alpha;
+    previous_gap = gap;
+  }
+  EXPECT_LT(previous_gap, 0.06);
+}
+
+TEST(PseudoHausdorff, ApproachesTheVertexHausdorffDistanceAsAlphaGrows) {
+  const Discrete_geometry X = perturbed_sphere(2, 0.0, 1, {0.15, 0, 0});
+  const Discrete_geometry Y = perturbed_sphere(2, 0.02, 9);
+  const double exact = vertex_hausdorff(X.positions(), Y.positions());
+  double previous_error = std::numeric_limits<double>::infinity();
+  for (double alpha : {2.0, 8.0, 32.0, 128.0, 512.0}) {
+    SMM::Distance_options options;
+    options.alpha = alpha;
+    options.epsilon = 1e-4;
+    const double value = SMM::Pseudo_hausdorff_energy(Y, X, options).value(X);
+    const double error = std::abs(value - exact);
+    EXPECT_LT(error, previous_error) << alpha;
+    previous_error = error;
+  }
+  EXPECT_LT(previous_error, 0.03 * exact);
+}
+
+TEST(PseudoHausdorff, IsCloseToCgalsSurfaceHausdorffDistanceOnDenseMeshes) {
+  fixtures::Matrices mx = fixtures::icosphere(4), my = fixtures::icosphere(4);
+  mx.V.col(0) *= 1.1;
+  const Discrete_geometry X(mx.V, mx.F), Y(my.V, my.F);
+  SMM::Distance_options options;
+  options.alpha = 128;
+  options.epsilon = 1e-4;
+  options.neighbourhood = SMM::Neighbourhood::nearest;
+  const double soft = SMM::Pseudo_hausdorff_energy(Y, X, options).value(X);
+  const double cgal = CGAL::Polygon_mesh_processing::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+      fixtures::to_mesh(mx), fixtures::to_mesh(my), 1e-5);
+  EXPECT_NEAR(soft, cgal, 0.05 * cgal);
+}
+
+TEST(Distances, AreSymmetricAndNearZeroForIdenticalMeshes) {
+  const Discrete_geometry X = perturbed_sphere(2, 0.04, 10, {0.1, 0.2, 0});
+  const Discrete_geometry Y = perturbed_sphere(2, 0.04, 11);
+  SMM::Distance_options tiny_epsilon;  // eps is relative to the target: make it negligible
+  tiny_epsilon.epsilon = 1e-9;
+  const double h_xy = SMM::Pseudo_hausdorff_energy(Y, X, tiny_epsilon).value(X);
+  EXPECT_NEAR(h_xy, SMM::Pseudo_hausdorff_energy(X, Y, tiny_epsilon).value(Y), 1e-7 * h_xy);
+  const double l_xy = SMM::Pseudo_L2_energy(Y, X, tiny_epsilon).value(X);
+  EXPECT_NEAR(l_xy, SMM::Pseudo_L2_energy(X, Y, tiny_epsilon).value(Y), 1e-7 * l_xy);
+  SMM::Distance_options options;
+  const double scale = Y.bounding_box_diagonal();
+  const double self_h = SMM::Pseudo_hausdorff_energy(Y, Y, options).value(Y);
+  const double self_l2 = SMM::Pseudo_L2_energy(Y, Y, options).value(Y);
+  EXPECT_GE(self_h, -1e-15);
+  EXPECT_LT(self_h, 2 * options.epsilon * scale);
+  EXPECT_LT(std::abs(self_l2), 2 * options.epsilon * scale);
+  EXPECT_GT(SMM::Pseudo_hausdorff_energy(Y, X, options).value(X), 10 * self_h);
+}
+
+TEST(PseudoL2, OneSidedIgnoresMissingPartsOfTheTarget) {
+  // The template is the upper cap of the target: one-sided ~ 0, symmetric clearly not.
+  fixtures::Matrices full = fixtures::icosphere(3);
+  std::vector<int> keep(full.V.rows(), -1);
+  std::vector<Eigen::RowVector3i> faces;
+  for (Eigen::Index f = 0; f < full.F.rows(); ++f)
+    if (full.V(full.F(f, 0), 2) > 0.3 && full.V(full.F(f, 1), 2) > 0.3 && full.V(full.F(f, 2), 2) > 0.3)
+      faces.push_back(full.F.row(f));
+  Vertex_matrix V(0, 3);
+  SMF::Face_matrix F(Eigen::Index(faces.size()), 3);
+  int n = 0;
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      int& k = keep[faces[f](c)];
+      if (k < 0) {
+        V.conservativeResize(++n, 3);
+        V.row(k = n - 1) = full.V.row(faces[f](c));
+      }
+      F(Eigen::Index(f), c) = k;
+    }
+  const Discrete_geometry cap(V, F), sphere(full.V, full.F);
+  SMM::Distance_options options;
+  const double one = SMM::Pseudo_L2_energy(sphere, cap, options, SMM::L2_sides::one_sided).value(cap);
+  const double both = SMM::Pseudo_L2_energy(sphere, cap, options).value(cap);
+  EXPECT_LT(std::abs(one), 2 * options.epsilon * sphere.bounding_box_diagonal());
+  EXPECT_GT(both, 20 * std::abs(one));
+}
+
+TEST(BadInput, DistanceOptionsAreChecked) {
+  const Discrete_geometry Y = perturbed_sphere(1, 0, 1);
+  auto make = [&](SMM::Distance_options o) { return SMM::Pseudo_hausdorff_energy(Y, Y, o); };
+  SMM::Distance_options o;
+  o.alpha = 0.5;
+  EXPECT_THROW(make(o), SMF::Invalid_input);
+  o = {};
+  o.epsilon = 0;
+  EXPECT_THROW(make(o), SMF::Invalid_input);
+  o = {};
+  o.padding = 2;
+  EXPECT_THROW(make(o), SMF::Invalid_input);
+  const SMM::Pseudo_hausdorff_energy energy(Y, Y);
+  EXPECT_THROW(energy.value(perturbed_sphere(2, 0, 1)), SMF::Invalid_input);  // wrong vertex count
+}
