@@ -1,0 +1,1 @@
+add_package_executable(make_pose_pair make_pose_pair.cpp)
