@@ -86,6 +86,12 @@ void expect_invalid(F f, const std::string& text) {
   }
 }
 
+double mean_cotangent_weight(const Discrete_geometry& g) {
+  double mean = 0;
+  for (const auto& [i, j] : g.edges()) mean += g.cotangent_laplacian().coeff(i, j);
+  return mean / static_cast<double>(g.edges().size());
+}
+
 struct Energy_recorder {
   std::vector<double>* energies;
   bool operator()(const SMF::Flow_step& s) const {
@@ -238,6 +244,31 @@ TEST(QuasiArticulatedPrior, ArticulatedMotionsMoveByExactlyTheDocumentedFactors)
   EXPECT_LT(relative(velocity_of(g, prior, non_articulated), non_articulated), 1e-10);
 }
 
+TEST(QuasiArticulatedPrior, BlendedJointsMakeTheVelocityContinuous) {
+  Discrete_geometry g = limb_geometry();
+  const std::vector<int> labels = slab_labels(g, {-1.2, 1.2});
+  // A pull on part 30 only: its articulated (rotation about the joint) response is large.
+  Vertex_matrix pull = Vertex_matrix::Zero(g.number_of_vertices(), 3);
+  for (Eigen::Index i = 0; i < pull.rows(); ++i)
+    if (labels[i] == 30) pull.row(i) << 0, 1, 0;
+  auto largest_relative_jump = [&](double width) {
+    const Part_segmentation s(g, labels, band(width));
+    SMF::Quasi_articulated_prior prior(s);
+    prior.update(g);
+    // The joint part of the velocity: articulated minus rigid (the non-articulated rest is the
+    // pull itself, at speed 1; the rigid part is continuous anyway).
+    const Vertex_matrix velocity = velocity_of(g, prior, pull);
+    const Vertex_matrix v =
+        prior.articulated_projection(g, velocity) - prior.projections().rigid(velocity);
+    double jump = 0;
+    for (const auto& [i, j] : g.edges()) jump = std::max(jump, (v.row(i) - v.row(j)).norm());
+    return jump / v.rowwise().norm().maxCoeff();
+  };
+  const double hard = largest_relative_jump(0), blended = largest_relative_jump(0.05);
+  EXPECT_GT(hard, 0.05);
+  EXPECT_LT(blended, 0.5 * hard);
+}
+
 TEST(QuasiArticulatedPrior, ProjectionIsIdempotentAndMassOrthogonal) {
   Discrete_geometry g = limb_geometry();
   const Part_segmentation s(g, slab_labels(g, {-1.2, 1.2, 2.1}), band(0.05));
@@ -327,6 +358,18 @@ TEST(QuasiIsometricPrior, LengthPreservingFieldsCostNothingAndStretchingCosts) {
   // Random fields: the edge term is never negative (clamped weights keep ML SPD).
   for (unsigned seed : {1u, 2u, 3u})
     EXPECT_GT(edge_energy(g, prior, fixtures::random_field(g.number_of_vertices(), 1.0, seed)), 0.0);
+  // The stretched mesh has negative cotangent weights; their edges get 0.1 x the mean weight.
+  const SMF::Sparse_matrix ML = prior.interleaved_metric_matrix(g);
+  const double mean = mean_cotangent_weight(g);
+  int negative = 0;
+  for (const auto& [i, j] : g.edges()) {
+    if (g.cotangent_laplacian().coeff(i, j) >= 0) continue;
+    ++negative;
+    const Eigen::Vector3d d = (g.positions().row(i) - g.positions().row(j)).transpose();
+    const Eigen::Matrix3d block = Eigen::MatrixXd(ML.block(3 * i, 3 * j, 3, 3));
+    EXPECT_NEAR(-d.dot(block * d) / (50 * d.squaredNorm() * d.squaredNorm()), 0.1 * mean, 1e-12 * mean);
+  }
+  EXPECT_GT(negative, 0);
 
   // A flat sheet bending out of its plane keeps every edge length to first order.
   const int n = 12;
@@ -354,11 +397,9 @@ TEST(QuasiIsometricPrior, LengthPreservingFieldsCostNothingAndStretchingCosts) {
   shear.col(2).setZero();
   const double e = edge_energy(flat, sheet_prior, shear);
   EXPECT_GT(e, 0.0);
-  double mean = 0;
-  for (const auto& [i, j] : flat.edges()) mean += flat.cotangent_laplacian().coeff(i, j);
-  mean /= static_cast<double>(flat.edges().size());
+  const double mean_flat = mean_cotangent_weight(flat);
   const Eigen::RowVector3d dx = flat.positions().row(0) - flat.positions().row(n * n - 1);
-  const double extra = 50 * mean * std::pow((shear.row(0) - shear.row(n * n - 1)).dot(dx), 2);
+  const double extra = 50 * mean_flat * std::pow((shear.row(0) - shear.row(n * n - 1)).dot(dx), 2);
   EXPECT_NEAR(edge_energy(flat, sheet_prior_extra, shear) - e, extra, 1e-9 * (e + extra));
 }
 
