@@ -282,6 +282,7 @@ TEST(PosePair, ResampleChangesTheSamplingAndKeepsTheSurface) {
   const Mesh mesh = capsule();
   Mesh resampled = mesh;
   SMM::resample(resampled, 0.35);
+  EXPECT_FALSE(resampled.has_garbage());  // indices 0..n-1, as the other functions need
   EXPECT_TRUE(CGAL::is_closed(resampled));
   EXPECT_TRUE(CGAL::is_triangle_mesh(resampled));
   const double ratio = double(resampled.number_of_vertices()) / mesh.number_of_vertices();
@@ -331,8 +332,17 @@ TEST(PosePair, TheTargetIsReorderedResampledAndCropped) {
   EXPECT_EQ(sorted(truth), sorted(target));  // ... the same points
   EXPECT_TRUE(CGAL::is_closed(pair.target));
 
-  options.seed = 0;
   options.remesh_edge_length = 0.04;
+  const SMM::Pose_pair<Mesh> resampled = SMM::make_pose_pair(mesh, bends, options);
+  EXPECT_TRUE(CGAL::is_closed(resampled.target));
+  EXPECT_NE(resampled.target.number_of_vertices(), mesh.number_of_vertices());
+  const CGAL::Bbox_3 box = CGAL::Polygon_mesh_processing::bbox(pair.ground_truth);
+  for (const Vector3d& p : positions(resampled.target))
+    EXPECT_TRUE(p.x() >= box.xmin() - 1e-3 && p.x() <= box.xmax() + 1e-3 && p.y() >= box.ymin() - 1e-3 &&
+                p.y() <= box.ymax() + 1e-3 && p.z() >= box.zmin() - 1e-3 && p.z() <= box.zmax() + 1e-3)
+        << p.transpose();
+
+  options.seed = 0;
   options.crop = SMM::Crop_region::ball({-4, 0, 0}, 1);
   const SMM::Pose_pair<Mesh> scan = SMM::make_pose_pair(mesh, bends, options);
   EXPECT_NE(scan.target.number_of_vertices(), mesh.number_of_vertices());

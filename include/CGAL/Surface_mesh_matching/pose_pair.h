@@ -223,7 +223,8 @@ std::vector<int> part_labels(const TriangleMesh& mesh, const std::vector<Joint_b
 /// Resamples `mesh` in place with CGAL::Polygon_mesh_processing::isotropic_remeshing to the
 /// absolute target `edge_length` (`iterations` rounds of split, collapse, flip, tangential
 /// relaxation and projection onto the input), so that the sampling differs from the input's;
-/// a closed manifold mesh stays closed and manifold.
+/// a closed manifold mesh stays closed and manifold. The result is compact (no removed
+/// elements), vertex indices 0 to n-1.
 /// \throws Invalid_input on a non-triangle, empty or non-finite mesh, an edge length that is
 ///         not positive and finite, or one so small that the result would exceed 10^7 faces.
 template <class TriangleMesh>
@@ -238,6 +239,9 @@ void resample(TriangleMesh& mesh, double edge_length, unsigned int iterations = 
                         std::to_string(std::llround(faces_expected)) + " faces)");
   CGAL::Polygon_mesh_processing::isotropic_remeshing(
       faces(mesh), edge_length, mesh, CGAL::parameters::number_of_iterations(iterations));
+  TriangleMesh compact;  // without the elements the remeshing removed: indices 0..n-1 again
+  CGAL::copy_face_graph(mesh, compact);
+  mesh = std::move(compact);
 }
 
 /// Removes from `mesh` every face with a vertex in `region`, and the vertices left without a

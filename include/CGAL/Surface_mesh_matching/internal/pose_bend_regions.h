@@ -53,6 +53,9 @@ struct Pose_mesh_view {
     points.resize(num_vertices(mesh));
     for (auto v : vertices(mesh)) {
       const std::size_t i = get(index, v);
+      if (i >= points.size())
+        throw Invalid_input("the vertex indices are not 0 to n-1 (a Surface_mesh with removed "
+                            "elements: call collect_garbage() first)");
       const auto& p = get(vpm, v);
       points[i] = Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()),
                                   CGAL::to_double(p.z()));
