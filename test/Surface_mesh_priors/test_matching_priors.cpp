@@ -174,6 +174,12 @@ TEST(PartSegmentation, GivenTreeGivesDepthsAndNestedSubtreeWeights) {
   const Eigen::MatrixXd phi = Eigen::MatrixXd(s.weights()), sub = Eigen::MatrixXd(s.subtree_weights());
   EXPECT_LT((sub.col(2) - phi.col(2) - phi.col(3)).norm(), 1e-14);
   EXPECT_TRUE(((sub.col(3).array()) <= sub.col(2).array() + 1e-15).all());
+  // The tree carries over to another resolution of the same shape through the labels.
+  const Part_segmentation::Tree expected{{10, 20}, {30, 20}, {40, 30}};
+  EXPECT_EQ(s.tree(), expected);
+  Discrete_geometry coarse = limb_geometry(3);
+  const Part_segmentation c(coarse, slab_labels(coarse, {-1.2, 1.2, 2.1}), s.tree());
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(c.parent(k), s.parent(k)) << k;
 }
 
 TEST(PartSegmentation, RejectsBadLabelsAndTreesWithClearMessages) {

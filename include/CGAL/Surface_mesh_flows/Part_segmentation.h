@@ -83,6 +83,14 @@ public:
   int depth(int k) const { return depth_[static_cast<std::size_t>(k)]; }
   /// All parts, root first, in breadth-first order (parents before children).
   const std::vector<int>& breadth_first_order() const { return order_; }
+  /// The tree as (child label, parent label) pairs, in breadth-first order: with the labels of
+  /// another mesh of the same shape (a multiresolution level) it rebuilds the same tree there.
+  Tree tree() const {
+    Tree t;
+    for (int k : order_)
+      if (k != root_) t.emplace_back(label_of_part(k), label_of_part(parent(k)));
+    return t;
+  }
   /// The edges (vertex pairs) between a non-root part and its parent.
   const std::vector<std::pair<int, int>>& joint_edges(int k) const {
     return joint_edges_[static_cast<std::size_t>(k)];
