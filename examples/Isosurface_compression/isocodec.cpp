@@ -200,7 +200,7 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
   for (const auto& fr : s.frames) {
     vertices += fr.vertices;
     conn += fr.connectivity_bytes();
-    geom += fr.geometry_bytes;
+    geom += fr.geometry_section_bytes();
   }
   const double bpv = 8.0 * double(s.bytes.size()) / double(vertices);
   std::cerr << "isocodec: " << s.frames.size() << " frames, " << vertices << " vertices, "
@@ -222,7 +222,8 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
       r << (i ? "," : "") << "\n    {\"isovalue\": " << f.frames[i].isovalue
         << ", \"vertices\": " << fr.vertices << ", \"triangles\": " << meshes[i].triangles.size()
         << ", \"point_bytes\": " << fr.point_bytes << ", \"leaf_bytes\": " << fr.leaf_bytes
-        << ", \"geometry_bytes\": " << fr.geometry_bytes << ", \"normal_step\": " << fr.normal_step
+        << ", \"geometry_bytes\": " << fr.geometry_bytes
+        << ", \"triangulation_bytes\": " << fr.diagonal_bytes << ", \"normal_step\": " << fr.normal_step
         << ", \"tangential_step\": " << fr.tangential_step << "}";
     }
     r << "\n  ]\n}\n";
@@ -275,10 +276,11 @@ int info(const std::vector<std::string>& files) {
     const auto& f = s.frames[i];
     const std::size_t conn = f.sections[0].size() + f.sections[1].size();
     const double v = std::max<double>(1, f.vertex_count);
+    const std::size_t geometry = f.sections[2].size() + f.sections[3].size();
     std::cout << "frame " << i << ": I-frame, isovalue " << f.isovalue << ", " << f.vertex_count
               << " vertices, connectivity " << conn << " B (" << std::setprecision(4)
-              << 8 * conn / v << " bits/vertex), geometry " << f.sections[2].size() << " B ("
-              << 8 * double(f.sections[2].size()) / v << " bits/vertex), steps "
+              << 8 * conn / v << " bits/vertex), geometry " << geometry << " B (" << 8 * double(geometry) / v
+              << " bits/vertex, of which triangulation " << f.sections[3].size() << " B), steps "
               << f.normal_step << " normal / " << f.tangential_step << " tangential\n";
   }
   return 0;

@@ -386,6 +386,10 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       const ic::Stream_header h = header_of(s.volume, f.signs.exponent(), ic::Inside::below);
       const ic::Decoded_frame d = ic::decode_frame(h, f.record);
       ASSERT_EQ(d.mesh.points, f.decoded_positions) << "decoder and encoder disagree";
+      // The decoded triangles are exactly those of the uncompressed surface.
+      const ic::Triangle_soup exact = ic::internal::contour_cells(
+          f.signs, d.connectivity.cells, 1, f.exact_positions);
+      EXPECT_EQ(d.mesh.triangles, exact.triangles);
       // Per-component bound in each vertex's local frame.
       std::size_t i = 0;
       double worst_n = 0, worst_t = 0;
@@ -518,7 +522,7 @@ TEST(Stream, HostileHeadersWithValidChecksumsAreRejected) {
   std::memcpy(dims.data() + 8, &big, 4);
   auto frames = bytes;
   std::memcpy(frames.data() + 44, &big, 4);
-  auto section = bytes;  // first section length of frame 0 at 48 + 1 + 24 + 4 + 1
+  auto section = bytes;  // first section length of frame 0 at 48 + 1 + 24 + 4 + 1 = 78
   std::memcpy(section.data() + 78, &big, 4);
   for (auto* b : {&exponent, &dims, &frames, &section}) {
     fix_checksum(*b);
@@ -530,7 +534,7 @@ TEST(Stream, CorruptSectionsNeverCrashTheDecoder) {
   // Mutated section bytes with a recomputed checksum: decoding throws or yields a mesh.
   const auto bytes = small_stream();
   std::mt19937 rng(13);
-  const std::size_t sections_begin = 48 + 1 + 24 + 4 + 1 + 12;
+  const std::size_t sections_begin = 78 + 4 * 4;
   for (int it = 0; it < 300; ++it) {
     auto b = bytes;
     for (int k = 0; k < 1 + int(rng() % 4); ++k)

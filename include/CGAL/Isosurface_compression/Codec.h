@@ -6,7 +6,7 @@
 // of the crossed grid cells (dual_contouring.h) -> local-frame residuals (Geometry_coder.h);
 // all in the container of Stream.h. Decoding may stop after any octree level L: the surface
 // of the sign grid at spacing 2^(n-L), vertices at their predicted positions; at L = n the
-// coded geometry is applied.
+// coded geometry and triangulation flips are applied.
 // Quantization: normal_step (lattice units, i.e. voxels) and tangential_step =
 // tangential_factor * normal_step; or, with bits_per_vertex > 0, the normal step whose total
 // rate (connectivity + geometry) is closest to that target, found by bisection on log(step).
@@ -37,9 +37,11 @@ struct Encoder_options {
 
 struct Frame_statistics {
   std::size_t vertices = 0;
-  std::size_t point_bytes = 0, leaf_bytes = 0, geometry_bytes = 0;
+  std::size_t point_bytes = 0, leaf_bytes = 0, geometry_bytes = 0, diagonal_bytes = 0;
   double normal_step = 0, tangential_step = 0;
   std::size_t connectivity_bytes() const { return point_bytes + leaf_bytes; }
+  /// Vertex positions and the triangulation flips.
+  std::size_t geometry_section_bytes() const { return geometry_bytes + diagonal_bytes; }
 };
 
 /// One input frame: a volume (not copied; must outlive the call) and its isovalue.
@@ -98,13 +100,16 @@ inline Encoded_frame encode_frame(const Signed_field& field, double isovalue,
   } else {
     q = code(options.normal_step, geometry);
   }
+  std::vector<std::uint8_t> diagonals = encode_diagonals(
+      out.signs, cells, out.decoded_positions, exact_diagonals(out.signs, cells, out.exact_positions));
   out.record.isovalue = isovalue;
   out.record.normal_step = q.normal_step;
   out.record.tangential_step = q.tangential_step;
   out.record.vertex_count = std::uint32_t(n);
   out.statistics = {n, conn.points.size(), conn.leaf_bits.size(), geometry.size(),
-                    q.normal_step, q.tangential_step};
-  out.record.sections = {std::move(conn.points), std::move(conn.leaf_bits), std::move(geometry)};
+                    diagonals.size(), q.normal_step, q.tangential_step};
+  out.record.sections = {std::move(conn.points), std::move(conn.leaf_bits), std::move(geometry),
+                         std::move(diagonals)};
   return out;
 }
 
@@ -172,16 +177,16 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
     const unsigned c = cell_configuration(g, cell_origin(k), size);
     if (c != 0 && c != 255) crossed.push_back(k);
   }
-  std::vector<std::array<double, 3>> positions;
   if (level == n) {
     if (internal::vertex_count(g, crossed, 1) != record.vertex_count)
       throw Corrupt_stream("vertex count does not match the connectivity");
-    positions = decode_geometry(record.sections[2], g, crossed,
-                                Quantization{record.normal_step, record.tangential_step});
+    out.mesh = decode_surface(record.sections[3], g, crossed,
+                              decode_geometry(record.sections[2], g, crossed,
+                                              Quantization{record.normal_step, record.tangential_step}));
   } else {
-    positions = internal::predicted_positions(g, crossed, size);
+    out.mesh = internal::contour_cells(g, crossed, size,
+                                       internal::predicted_positions(g, crossed, size));
   }
-  out.mesh = internal::contour_cells(g, crossed, size, std::move(positions));
   return out;
 }
 

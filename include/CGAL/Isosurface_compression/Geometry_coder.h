@@ -12,10 +12,18 @@
 // vertex leaves its cell by at most that much). The q are coded with
 // code_integer(), the normal component in contexts of the configuration c (256 context
 // sets), the tangential ones in one context set each.
+// Triangulation: each quad of the exact surface is split along its shorter diagonal. The
+// decoder guesses the same rule on the decoded positions; where the guess differs (nearly
+// equal diagonals), a flip bit corrects it, so the decoded mesh has exactly the encoder's
+// triangles. Flip bits are coded in 12 contexts of the guess's margin
+// |d02^2 - d13^2| / (d02^2 + d13^2) (log2 buckets); they cost about 0.3 bit per vertex at
+// the default steps, less at finer ones. This needs the decoder to reproduce the encoder's reconstructed doubles exactly,
+// which IEEE-754 arithmetic does (no -ffast-math, no differing FMA contraction).
 #ifndef CGAL_ISOSURFACE_COMPRESSION_GEOMETRY_CODER_H
 #define CGAL_ISOSURFACE_COMPRESSION_GEOMETRY_CODER_H
 
 #include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
+#include <CGAL/Isosurface_compression/Errors.h>
 #include <CGAL/Isosurface_compression/internal/Contouring.h>
 
 #include <algorithm>
@@ -66,7 +74,60 @@ void code_geometry(Coder& coder, const Sign_grid& g, const std::vector<Cell_key>
   });
 }
 
+/// Chooses quad diagonals during contouring; codes (encoder) or applies (decoder) the flips
+/// of the shorter-diagonal guess. `exact` holds the encoder's choices, null in a decoder.
+template <class Coder>
+struct Diagonal_split {
+  Coder& coder;
+  const std::vector<bool>* exact = nullptr;
+  std::size_t next = 0;
+  std::array<Adaptive_bit_model, 12> models{};
+
+  bool operator()(const std::vector<Vec3>& P, const std::array<std::uint32_t, 4>& q) {
+    const double a = squared_distance(P[q[0]], P[q[2]]), b = squared_distance(P[q[1]], P[q[3]]);
+    const bool guess = a <= b;
+    const double margin = std::abs(a - b) / (a + b + 1e-300);
+    const unsigned ctx = margin > 0 ? unsigned(std::min(11.0, std::floor(-std::log2(margin)))) : 11;
+    if (exact && next >= exact->size()) throw Invalid_input("diagonal choices do not match the quads");
+    const bool flip = coder.code(exact && (*exact)[next] != guess, models[ctx]);
+    ++next;
+    return guess != flip;
+  }
+};
+
 }  // namespace internal
+
+/// The diagonal choices of the exact surface, in quad order.
+inline std::vector<bool> exact_diagonals(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                                         const std::vector<std::array<double, 3>>& exact) {
+  std::vector<bool> choices;
+  internal::contour_cells(g, cells, 1, exact,
+                          [&](const std::vector<internal::Vec3>& P, const std::array<std::uint32_t, 4>& q) {
+                            choices.push_back(internal::shorter_diagonal_02(P, q));
+                            return choices.back();
+                          });
+  return choices;
+}
+
+/// Codes the flips that turn the decoder's diagonal guesses on `decoded` into `exact`.
+inline std::vector<std::uint8_t> encode_diagonals(const Sign_grid& g,
+                                                  const std::vector<Cell_key>& cells,
+                                                  const std::vector<std::array<double, 3>>& decoded,
+                                                  const std::vector<bool>& exact) {
+  Bit_encoder coder;
+  internal::Diagonal_split<Bit_encoder> split{coder, &exact};
+  internal::contour_cells(g, cells, 1, decoded, split);
+  return coder.coder.finish();
+}
+
+/// The decoded surface: positions and the triangulation corrected by the flip stream.
+inline Triangle_soup decode_surface(const std::vector<std::uint8_t>& flips, const Sign_grid& g,
+                                    const std::vector<Cell_key>& cells,
+                                    std::vector<std::array<double, 3>> decoded) {
+  Bit_decoder coder{Range_decoder(flips.data(), flips.size())};
+  internal::Diagonal_split<Bit_decoder> split{coder};
+  return internal::contour_cells(g, cells, 1, std::move(decoded), split);
+}
 
 /// Codes the vertices of the crossed grid cells `cells` (stream order); `positions` are
 /// replaced by what the decoder will reconstruct.

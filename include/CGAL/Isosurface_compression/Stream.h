@@ -6,7 +6,7 @@
 //   frame    u8 type (0 = I-frame: coded statically)  f64 isovalue
 //            f64 normal step  f64 tangential step  u32 vertex count
 //            u8 section count, then per section u32 length, then the sections' bytes
-//            (I-frame: connectivity points, leaf bits, geometry)
+//            (I-frame: connectivity points, leaf bits, geometry, triangulation flips)
 //   trailer  u32 CRC-32 (zlib) of every byte before it
 // A frame type names its sections, so a predicted frame type (P-frame: motion vectors,
 // prediction residuals) is added by a new type code without changing the layout. Every read
@@ -106,7 +106,7 @@ inline std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
   return std::uint32_t(crc);
 }
 
-inline std::size_t section_count_of(Frame_type t) { return t == Frame_type::intra ? 3 : 0; }
+inline std::size_t section_count_of(Frame_type t) { return t == Frame_type::intra ? 4 : 0; }
 
 }  // namespace internal
 

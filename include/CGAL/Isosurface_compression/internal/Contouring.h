@@ -49,11 +49,35 @@ inline std::size_t vertex_count(const Sign_grid& g, const std::vector<Cell_key>&
   return n;
 }
 
+/// Predicted vertex positions (the frames' origins) of the crossed cells: the surface of the
+/// sign grid alone.
+inline std::vector<Vec3> predicted_positions(const Sign_grid& g,
+                                             const std::vector<Cell_key>& cells,
+                                             std::uint32_t size) {
+  std::vector<Vec3> out;
+  const Cell_tables& t = cell_tables();
+  for_each_cell_vertex(g, cells, size, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
+                                           unsigned config, unsigned p) {
+    const Vec3& f = t.frames[config][p].origin;
+    out.push_back({{o[0] + size * f[0], o[1] + size * f[1], o[2] + size * f[2]}});
+  });
+  return out;
+}
+
+/// Dual contouring of the crossed cells `cells` (edge `size`) of a sign grid; `positions`
+/// The split of a quad (q0 q1 q2 q3, counter-clockwise) along its shorter diagonal: true for
+/// q0-q2.
+inline bool shorter_diagonal_02(const std::vector<Vec3>& P, const std::array<std::uint32_t, 4>& q) {
+  return squared_distance(P[q[0]], P[q[2]]) <= squared_distance(P[q[1]], P[q[3]]);
+}
+
 /// Dual contouring of the crossed cells `cells` (edge `size`) of a sign grid; `positions`
 /// holds one point per (cell, patch) in for_each_cell_vertex order. Watertight and manifold
-/// as long as every crossed cell of that size is listed.
-inline Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_key>& cells,
-                                   std::uint32_t size, std::vector<Vec3> positions) {
+/// as long as every crossed cell of that size is listed. split(points, quad) chooses each
+/// quad's diagonal (true: q0-q2), called once per quad in a fixed order.
+template <class Split>
+Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                            std::uint32_t size, std::vector<Vec3> positions, Split&& split) {
   const Cell_tables& t = cell_tables();
   std::vector<std::pair<Cell_key, std::uint32_t>> base;  // cell -> first vertex, sorted
   base.reserve(cells.size());
@@ -112,9 +136,8 @@ inline Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_ke
       }
       if (!complete) continue;  // only when the caller's cell list is incomplete
       if (!start_inside) std::swap(v[1], v[3]);  // outward normal along -axis d
-      const auto& P = soup.points;
       const auto u = [&](int q) { return std::uint32_t(v[q]); };
-      if (squared_distance(P[u(0)], P[u(2)]) <= squared_distance(P[u(1)], P[u(3)])) {
+      if (split(soup.points, std::array<std::uint32_t, 4>{{u(0), u(1), u(2), u(3)}})) {
         soup.triangles.push_back({{u(0), u(1), u(2)}});
         soup.triangles.push_back({{u(0), u(2), u(3)}});
       } else {
@@ -126,19 +149,10 @@ inline Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_ke
   return soup;
 }
 
-/// Predicted vertex positions (the frames' origins) of the crossed cells: the surface of the
-/// sign grid alone.
-inline std::vector<Vec3> predicted_positions(const Sign_grid& g,
-                                             const std::vector<Cell_key>& cells,
-                                             std::uint32_t size) {
-  std::vector<Vec3> out;
-  const Cell_tables& t = cell_tables();
-  for_each_cell_vertex(g, cells, size, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
-                                           unsigned config, unsigned p) {
-    const Vec3& f = t.frames[config][p].origin;
-    out.push_back({{o[0] + size * f[0], o[1] + size * f[1], o[2] + size * f[2]}});
-  });
-  return out;
+/// Dual contouring with every quad split along its shorter diagonal.
+inline Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                                   std::uint32_t size, std::vector<Vec3> positions) {
+  return contour_cells(g, cells, size, std::move(positions), shorter_diagonal_02);
 }
 
 }  // namespace internal

@@ -1,0 +1,302 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Rate/distortion benchmark of the isosurface codec against Draco and an xz baseline, on
+// the dual-contouring surface of real and analytic volumes. Writes JSON.
+//
+// Distortion of a decoded mesh: symmetric RMS of vertex-to-surface distances and the
+// bounded-error symmetric Hausdorff distance (CGAL, error bound 5% of the largest vertex
+// distance; surfaces under 300k vertices), both to the uncompressed dual-contouring surface
+// and relative to its bounding-box diagonal.
+// Peers, on the same surface: Draco (library, best-compression speed 0, position quantization
+// bits varied) and the sign grid compressed with xz plus each vertex quantized in its cell
+// (b bits per coordinate, bit-packed, xz-compressed).
+#include "Analytic_volumes.h"
+#include "Command_line.h"
+#include "Draco_peer.h"
+#include "Volume_io.h"
+
+#include <CGAL/Isosurface_compression/Codec.h>
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <lzma.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace ic = CGAL::Isosurface_compression;
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_face_graph_triangle_primitive<Mesh>>>;
+
+namespace {
+
+struct Dataset {
+  std::string name, kind;
+  std::vector<ic::Scalar_grid> volumes;  // one
+  double isovalue;
+  ic::Inside inside;
+};
+
+struct Distortion {
+  double rms = 0, hausdorff = 0;
+};
+
+class Reference {
+public:
+  explicit Reference(const ic::Triangle_soup& soup) {
+    ic::to_polygon_mesh(soup, mesh_);
+    tree_ = std::make_unique<Tree>(faces(mesh_).first, faces(mesh_).second, mesh_);
+    tree_->accelerate_distance_queries();
+    const CGAL::Bbox_3 b = PMP::bbox(mesh_);
+    diagonal_ = std::sqrt(CGAL::square(b.xmax() - b.xmin()) + CGAL::square(b.ymax() - b.ymin()) +
+                          CGAL::square(b.zmax() - b.zmin()));
+  }
+  double diagonal() const { return diagonal_; }
+  const Mesh& mesh() const { return mesh_; }
+
+  Distortion distortion(const ic::Triangle_soup& soup, bool hausdorff) const {
+    Mesh m;
+    ic::to_polygon_mesh(soup, m);
+    Tree t(faces(m).first, faces(m).second, m);
+    t.accelerate_distance_queries();
+    double sum = 0, worst = 0;
+    for (auto v : m.vertices()) {
+      const double d2 = tree_->squared_distance(m.point(v));
+      sum += d2;
+      worst = std::max(worst, d2);
+    }
+    for (auto v : mesh_.vertices()) {
+      const double d2 = t.squared_distance(mesh_.point(v));
+      sum += d2;
+      worst = std::max(worst, d2);
+    }
+    Distortion d;
+    d.rms = std::sqrt(sum / double(m.number_of_vertices() + mesh_.number_of_vertices())) / diagonal_;
+    // The largest vertex distance is a lower bound of the Hausdorff distance; CGAL's bounded
+    // error computation then refines it to within 5% of that bound.
+    if (hausdorff)
+      d.hausdorff = PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+                        m, mesh_, std::max(0.05 * std::sqrt(worst), 1e-9 * diagonal_)) /
+                    diagonal_;
+    return d;
+  }
+
+private:
+  Mesh mesh_;
+  std::unique_ptr<Tree> tree_;
+  double diagonal_ = 1;
+};
+
+std::vector<std::uint8_t> xz(const std::vector<std::uint8_t>& in) {
+  std::vector<std::uint8_t> out(in.size() + in.size() / 2 + 1024);
+  std::size_t pos = 0;
+  if (lzma_easy_buffer_encode(9 | LZMA_PRESET_EXTREME, LZMA_CHECK_NONE, nullptr, in.data(),
+                              in.size(), out.data(), &pos, out.size()) != LZMA_OK)
+    throw std::runtime_error("xz compression failed");
+  out.resize(pos);
+  return out;
+}
+
+struct Rate_point {
+  std::string parameter;
+  double value = 0;
+  std::size_t bytes = 0, connectivity_bytes = 0, geometry_bytes = 0;
+  double encode_seconds = 0, decode_seconds = 0;
+  Distortion distortion;
+};
+
+// Draco on the reference surface with `bits` position quantization bits.
+Rate_point draco_point(const ic::Triangle_soup& ref, int bits, const Reference& r, bool hausdorff) {
+  Rate_point out;
+  out.parameter = "quantization_bits";
+  out.value = bits;
+  const Draco_result d = draco_round_trip(ref, bits);
+  out.bytes = d.bytes;
+  out.encode_seconds = d.encode_seconds;
+  out.decode_seconds = d.decode_seconds;
+  out.distortion = r.distortion(d.decoded, hausdorff);
+  return out;
+}
+
+// The xz baseline: sign bits of the volume + b-bit in-cell coordinates, each part xz-compressed.
+Rate_point xz_point(const ic::Scalar_grid& v, const ic::Sign_grid& g,
+                    const std::vector<ic::Cell_key>& cells,
+                    const std::vector<std::array<double, 3>>& exact, int bits, const Reference& r,
+                    bool hausdorff) {
+  Rate_point out;
+  out.parameter = "bits_per_coordinate";
+  out.value = bits;
+  command_line::Stopwatch watch;
+  std::vector<std::uint8_t> signs((v.values.size() + 7) / 8, 0);
+  std::size_t i = 0;
+  for (std::size_t z = 0; z < v.dims[2]; ++z)
+    for (std::size_t y = 0; y < v.dims[1]; ++y)
+      for (std::size_t x = 0; x < v.dims[0]; ++x, ++i)
+        if (g.get(std::uint32_t(x + 1), std::uint32_t(y + 1), std::uint32_t(z + 1)))
+          signs[i / 8] |= std::uint8_t(1u << (i % 8));
+  std::vector<std::uint8_t> packed;
+  std::uint64_t acc = 0;
+  int filled = 0;
+  std::vector<std::array<double, 3>> decoded;
+  const double levels = double(1u << bits);
+  ic::internal::for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
+                                                      unsigned, unsigned) {
+    const auto& p = exact[decoded.size()];
+    std::array<double, 3> d;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t q = std::uint32_t(std::clamp(std::floor((p[k] - o[k]) * levels), 0.0, levels - 1));
+      d[k] = o[k] + (q + 0.5) / levels;
+      acc |= std::uint64_t(q) << filled;
+      filled += bits;
+      while (filled >= 8) {
+        packed.push_back(std::uint8_t(acc));
+        acc >>= 8;
+        filled -= 8;
+      }
+    }
+    decoded.push_back(d);
+  });
+  if (filled > 0) packed.push_back(std::uint8_t(acc));
+  out.connectivity_bytes = xz(signs).size();
+  out.geometry_bytes = xz(packed).size();
+  out.bytes = out.connectivity_bytes + out.geometry_bytes;
+  out.encode_seconds = watch.seconds();
+  ic::Triangle_soup soup = ic::internal::contour_cells(g, cells, 1, decoded);
+  ic::to_world(soup, v.spacing);
+  out.distortion = r.distortion(soup, hausdorff);
+  return out;
+}
+
+Rate_point codec_point(const ic::Signed_field& field, const Dataset& d, double step,
+                       const Reference& r, bool hausdorff) {
+  Rate_point out;
+  out.parameter = "normal_step";
+  out.value = step;
+  ic::Encoder_options o;
+  o.normal_step = step;
+  command_line::Stopwatch enc_watch;
+  const ic::Encoded_stream s = ic::encode_isosurfaces({{&d.volumes[0], d.isovalue}}, d.inside, o);
+  out.encode_seconds = enc_watch.seconds();
+  out.bytes = s.bytes.size();
+  out.connectivity_bytes = s.frames[0].connectivity_bytes();
+  out.geometry_bytes = s.frames[0].geometry_section_bytes();
+  command_line::Stopwatch dec_watch;
+  const auto meshes = ic::decode_isosurfaces(s.bytes);
+  out.decode_seconds = dec_watch.seconds();
+  (void)field;
+  out.distortion = r.distortion(meshes[0], hausdorff);
+  return out;
+}
+
+void write_points(std::ostream& os, const char* name, const std::vector<Rate_point>& points,
+                  std::size_t vertices) {
+  os << "      \"" << name << "\": [";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Rate_point& p = points[i];
+    os << (i ? "," : "") << "\n        {\"" << p.parameter << "\": " << p.value
+       << ", \"bytes\": " << p.bytes << ", \"connectivity_bytes\": " << p.connectivity_bytes
+       << ", \"geometry_bytes\": " << p.geometry_bytes
+       << ", \"bits_per_vertex\": " << 8.0 * double(p.bytes) / double(vertices)
+       << ", \"rms\": " << p.distortion.rms << ", \"hausdorff\": " << p.distortion.hausdorff
+       << ", \"encode_seconds\": " << p.encode_seconds
+       << ", \"decode_seconds\": " << p.decode_seconds << "}";
+  }
+  os << "\n      ]";
+}
+
+std::vector<Dataset> datasets(const std::string& shared, bool quick) {
+  std::vector<Dataset> out;
+  const std::string v = shared + "/volumes/";
+  auto add_file = [&](const std::string& name, const std::string& kind, const std::string& file,
+                      std::vector<double> isovalues, const isocodec::Raw_layout& raw = {}) {
+    if (!std::filesystem::exists(file)) {
+      std::cerr << "benchmark: skipping " << name << " (" << file << " not found)\n";
+      return;
+    }
+    auto volumes = isocodec::read_volume(file, raw);
+    volumes.resize(1);
+    for (double iso : isovalues)
+      out.push_back({name + " @" + std::to_string(int(iso)), kind, volumes, iso, ic::Inside::above});
+  };
+  add_file("avg152T1 MRI head", "MRI head", v + "mri_static/avg152T1_RL_nifti.nii.gz", {50, 100});
+  add_file("MNI152 2009 MRI head", "MRI head", v + "mri_static/MNI152_2009_template.nii.gz", {300, 700});
+  isocodec::Raw_layout iron;
+  iron.dims = {{68, 68, 68}};
+  iron.type = "uint8";
+  iron.offset = 210;
+  add_file("ironProt density", "simulation density", v + "sim_static/ironProt.vtk", {50, 128}, iron);
+  if (!quick)
+    add_file("HeadMRVolume MRI head", "MRI head", v + "mri_static/HeadMRVolume.mhd", {40, 90});
+  const std::size_t n = quick ? 64 : 128;
+  out.push_back({"sphere", "analytic", {test_volumes::sphere(n, 0.37 * double(n))}, 0, ic::Inside::below});
+  out.push_back({"torus", "analytic", {test_volumes::torus(n, 0.3 * double(n), 0.11 * double(n))}, 0,
+                 ic::Inside::below});
+  out.push_back({"gyroid", "analytic", {test_volumes::gyroid(n, double(n) / 4)}, 0, ic::Inside::below});
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return command_line::run_tool("benchmark_isosurface_compression", [&] {
+    command_line::Arguments a("benchmark_isosurface_compression", "-o RESULTS.json [--quick]",
+                              "Rate/distortion of the isosurface codec vs Draco and an xz baseline.",
+                              {{"quick", "", "smaller analytic grids, no large head"},
+                               {"shared", "DIR", "shared data directory (default: the build's)"}});
+    a.parse(argc, argv);
+    if (a.help_requested()) {
+      a.print_help(std::cout);
+      return 0;
+    }
+    if (!a.has("o")) throw command_line::Bad_input("benchmark: -o RESULTS.json is required");
+    std::ofstream os(a.get("o"));
+    os << std::setprecision(6) << "{\n  \"datasets\": [";
+    bool first = true;
+    for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"))) {
+      std::cerr << "benchmark: " << d.name << "\n";
+      const ic::Scalar_grid& vol = d.volumes[0];
+      const ic::Signed_field field(vol, d.isovalue, d.inside);
+      const ic::Encoded_frame f = ic::encode_frame(field, d.isovalue, {});
+      const ic::Sign_octree tree(f.signs);
+      ic::Connectivity_streams unused;
+      const std::vector<ic::Cell_key> cells = ic::encode_connectivity(f.signs, tree, unused);
+      ic::Triangle_soup ref = ic::internal::contour_cells(f.signs, cells, 1, f.exact_positions);
+      ic::to_world(ref, vol.spacing);
+      const Reference r(ref);
+      const bool hausdorff = ref.points.size() < 300000;
+      std::vector<Rate_point> codec, draco, baseline;
+      for (double step : {0.25, 1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128, 1.0 / 256})
+        codec.push_back(codec_point(field, d, step, r, hausdorff));
+      for (int bits : {8, 9, 10, 11, 12, 13, 14, 16})
+        draco.push_back(draco_point(ref, bits, r, hausdorff));
+      for (int bits : {2, 3, 4, 5, 6, 8})
+        baseline.push_back(xz_point(vol, f.signs, cells, f.exact_positions, bits, r, hausdorff));
+      os << (first ? "" : ",") << "\n    {\"name\": \"" << d.name << "\", \"kind\": \"" << d.kind
+         << "\", \"dims\": [" << vol.dims[0] << ", " << vol.dims[1] << ", " << vol.dims[2]
+         << "], \"isovalue\": " << d.isovalue << ", \"vertices\": " << ref.points.size()
+         << ", \"triangles\": " << ref.triangles.size()
+         << ", \"bbox_diagonal\": " << r.diagonal()
+         << ", \"hausdorff_measured\": " << (hausdorff ? "true" : "false") << ",\n";
+      write_points(os, "codec", codec, ref.points.size());
+      os << ",\n";
+      write_points(os, "draco", draco, ref.points.size());
+      os << ",\n";
+      write_points(os, "xz_baseline", baseline, ref.points.size());
+      os << "\n    }";
+      os.flush();
+      first = false;
+    }
+    os << "\n  ]\n}\n";
+    return 0;
+  });
+}

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds and runs the isosurface-compression benchmark (this codec vs Draco vs xz), writing
+# results/results.json here and the table and plot into doc/Isosurface_compression/.
+# Usage: run_benchmark.sh [BUILD_DIR] [--quick]
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="${1:-$root/build}"
+shift || true
+cmake --build "$build" --target benchmark_isosurface_compression -j "${JOBS:-2}"
+mkdir -p "$here/results" "$root/doc/Isosurface_compression"
+"$build/bin/benchmark_isosurface_compression" -o "$here/results/results.json" "$@"
+python3 "$here/make_report.py" "$here/results/results.json" \
+  "$root/doc/Isosurface_compression/benchmark_table.md" \
+  "$root/doc/Isosurface_compression/rate_distortion.svg"
+echo "wrote $here/results/results.json and doc/Isosurface_compression/benchmark_table.md, rate_distortion.svg"
