@@ -481,10 +481,12 @@ TEST(MatchingPriors, ApplyInvertsApplyInverseAndTheInverseIsSymmetricPositive) {
   SMF::Quasi_articulated_prior articulated(
       Part_segmentation(g, slab_labels(g, {-1.2, 1.2, 2.1}), band(0.05)), {1e-3, 1e-2, 10.0});
   SMF::Quasi_isometric_prior<> isometric;
+  SMF::Quasi_isometric_prior<SMF::internal::Quasi_isometric_solver> isometric_pcg;
   SMF::Rigid_sobolev_prior<> rigid_h1(1e-3, 1e-2);
   SMF::Rigid_sobolev_prior<> rigid_h2(1e-3, 1e-2, 1e-4);
   check(articulated, "quasi-articulated");
   check(isometric, "quasi-isometric");
+  check(isometric_pcg, "quasi-isometric, PCG");
   check(rigid_h1, "rigid + H1");
   check(rigid_h2, "rigid + H2");
 }

@@ -32,8 +32,11 @@ struct Quasi_isometric_options {
 /// The edge term vanishes exactly on fields that keep every edge length to first order
 /// ((v_i - v_j).d_ij = 0: infinitesimal rigid motions, bending of a flat sheet) and grows with
 /// stretching. It couples the coordinates: ML is assembled as a 3P x 3P sparse SPD matrix on
-/// interleaved coordinates (row 3i+c) and (ML)^-1 dE is solved by PCG (default) or any CGAL
-/// sparse solver traits for SPD systems.
+/// interleaved coordinates (row 3i+c) and (ML)^-1 dE is solved with a CGAL sparse solver traits
+/// for SPD systems: by default a sparse LDLT factored once per `update()`; the PCG of the text
+/// is `internal::Quasi_isometric_solver`. The direct solver was measured faster for explicit
+/// and, by far, for implicit steps (which solve once per CG iteration, as the preconditioner);
+/// the numbers are in doc/Surface_mesh_flows/priors_for_matching.md.
 ///
 /// Weights: w_ij = the cotangent weights (cot a_ij + cot b_ij)/2 of the package's Laplacian,
 /// raised to at least `minimum_weight_fraction` times their mean. Negative cotangents (obtuse
@@ -47,9 +50,9 @@ struct Quasi_isometric_options {
 ///
 /// A model of `FlowPrior` with `apply()` (ML v by one sparse product; implicit steps run
 /// matrix-free CG), no `metric_matrix()` (ML is not coordinatewise). `update()` assembles ML in
-/// O(E) and prepares the solver (incomplete Cholesky); each `apply_inverse()` is one PCG solve.
-/// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default: IC-preconditioned CG)
-template <class SolverTraits = internal::Quasi_isometric_solver>
+/// O(E) and factors it; each `apply_inverse()` is one solve.
+/// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default SimplicialLDLT)
+template <class SolverTraits = internal::Default_symmetric_solver>
 class Quasi_isometric_prior {
 public:
   explicit Quasi_isometric_prior(Quasi_isometric_options options = {},
@@ -64,7 +67,7 @@ public:
   void update(const Discrete_geometry& g) {
     metric_ = interleaved_metric_matrix(g);
     if (!factored_.factor(metric_))
-      throw std::runtime_error("quasi-isometric prior: preparing the solver for ML failed");
+      throw std::runtime_error("quasi-isometric prior: the factorization of ML failed");
   }
 
   /// out = (ML)^-1 dE

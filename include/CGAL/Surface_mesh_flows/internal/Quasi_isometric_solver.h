@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// The default solver of the quasi-isometric prior's coupled 3P x 3P system.
+// The iterative solver of the text for the quasi-isometric prior's coupled 3P x 3P system.
 #ifndef CGAL_SURFACE_MESH_FLOWS_INTERNAL_QUASI_ISOMETRIC_SOLVER_H
 #define CGAL_SURFACE_MESH_FLOWS_INTERNAL_QUASI_ISOMETRIC_SOLVER_H
 
