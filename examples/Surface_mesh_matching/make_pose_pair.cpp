@@ -2,6 +2,8 @@
 // resampled, optionally cropped copy of it (target), for testing shape matching.
 #include <CGAL/Surface_mesh_matching/pose_pair.h>
 
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+
 #include "Command_line.h"
 #include "Mesh_io.h"
 
@@ -71,10 +73,12 @@ int main(int argc, char** argv) {
         "about an axis through p, a band around the plane deforms freely, the rest stays fixed.\n"
         "Coordinates are those of INPUT. Reads and writes OFF, OBJ, PLY, STL, ...",
         {{"ground-truth", "GT", "write the ground truth (required)"},
-         {"bend", "\"px,py,pz,nx,ny,nz,deg\"", "a joint bend; repeat for several, applied in order"},
+         {"bend", "BEND", "\"px,py,pz,nx,ny,nz,deg\": a joint bend (INPUT coordinates); repeat\n"
+          "                              for several, applied in order (required)"},
          {"axis", "\"ax,ay,az\"|auto", "rotation axis of the matching --bend (one per bend); default:\n"
           "                              the widest direction of the band's cross-section"},
-         {"band", "W", "width of the free band, relative to the bounding-box diagonal (default " +
+         {"band", "W", "width of the free band around each plane, relative to the\n"
+          "                              bounding-box diagonal (default " +
                            std::to_string(options.band_width).substr(0, 4) + ")"},
          {"iterations", "N", "maximum ARAP iterations per bend (default " +
                                  std::to_string(options.arap_iterations) + ")"},
@@ -82,7 +86,8 @@ int main(int argc, char** argv) {
           "                              bounding-box diagonal (default 0: keep the sampling)"},
          {"labels", "LABELS", "write the part labels: one integer per INPUT vertex, one per line\n"
           "                              (0 = rest, k = the handle side of the k-th bend)"},
-         {"crop", "\"cx,cy,cz,r\"", "remove the target's faces touching this ball (a partial scan)"},
+         {"crop", "\"cx,cy,cz,r\"", "remove the target's faces touching this ball, in the new\n"
+          "                              pose's coordinates (a partial scan)"},
          {"seed", "S", "seed of the target's vertex order (default 1; 0 keeps INPUT's order)"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
@@ -135,8 +140,10 @@ int main(int argc, char** argv) {
                 << std::count(pair.labels.begin(), pair.labels.end(), int(k) + 1)
                 << " vertices labelled " << k + 1 << "\n";
     }
+    const bool self_intersects = CGAL::Polygon_mesh_processing::does_self_intersect(pair.ground_truth);
     std::cout << "ground truth: " << args.get("ground-truth") << " (" << num_vertices(pair.ground_truth)
-              << " vertices)\ntarget: " << args.get("o") << " (" << num_vertices(pair.target)
+              << " vertices" << (self_intersects ? ", self-intersecting: reduce the angles" : "")
+              << ")\ntarget: " << args.get("o") << " (" << num_vertices(pair.target)
               << " vertices, " << num_faces(pair.target) << " faces" << ", "
               << (CGAL::is_closed(pair.target) ? "closed" : "open") << ")\n"
               << "seconds: " << clock.seconds() << "\n";
