@@ -64,11 +64,14 @@ public:
       : segmentation_(std::move(segmentation)), penalties_(penalties) {
     if (!(penalties.rigid > 0 && penalties.articulated > 0 && penalties.level_factor > 0))
       throw Invalid_input("quasi-articulated prior: penalties and level factor must be positive");
-    for (int k : segmentation_.breadth_first_order()) {
-      if (k == segmentation_.root()) continue;
-      joint_parts_.push_back(k);
-      joint_penalties_.push_back(std::min(
-          1.0, penalties.articulated * std::pow(penalties.level_factor, segmentation_.depth(k) - 1)));
+    for (int k : segmentation_.breadth_first_order())
+      if (k != segmentation_.root()) joint_parts_.push_back(k);
+    joint_factors_.resize(3 * joint_count());
+    inverse_joint_factors_.resize(3 * joint_count());
+    for (Eigen::Index a = 0; a < joint_factors_.size(); ++a) {
+      const double mu = part_penalty(joint_parts_[static_cast<std::size_t>(a / 3)]);
+      joint_factors_(a) = mu - 1;
+      inverse_joint_factors_(a) = 1 / mu - 1;
     }
   }
 
@@ -101,11 +104,12 @@ public:
 
   /// out = L^-1 M^-1 dE
   void apply_inverse(const Discrete_geometry& g, const Vertex_matrix& dE, Vertex_matrix& out) const {
-    out = combine(g, g.mass().cwiseInverse().asDiagonal() * dE, 1.0 / penalties_.rigid, true);
+    out = combine(g, g.mass().cwiseInverse().asDiagonal() * dE, 1.0 / penalties_.rigid,
+                  inverse_joint_factors_);
   }
   /// out = M L v
   void apply(const Discrete_geometry& g, const Vertex_matrix& v, Vertex_matrix& out) const {
-    out = g.mass().asDiagonal() * combine(g, v, penalties_.rigid, false);
+    out = g.mass().asDiagonal() * combine(g, v, penalties_.rigid, joint_factors_);
   }
 
   /// Pi_A v: the M-orthogonal projection onto the articulated motions V_A.
@@ -126,10 +130,10 @@ public:
     return joint_field(g, a);
   }
 
-  /// mu_k of a non-root part.
+  /// mu_k of a non-root part: articulated * level_factor^(depth - 1), capped at 1.
   double part_penalty(int part) const {
-    const auto it = std::find(joint_parts_.begin(), joint_parts_.end(), part);
-    return it == joint_parts_.end() ? 1.0 : joint_penalties_[static_cast<std::size_t>(it - joint_parts_.begin())];
+    return std::min(1.0, penalties_.articulated *
+                             std::pow(penalties_.level_factor, segmentation_.depth(part) - 1));
   }
   const Part_segmentation& segmentation() const { return segmentation_; }
   const Rigid_motion_projections& projections() const { return projections_; }
@@ -170,22 +174,17 @@ private:
     const Vertex_matrix f = joint_field(g, coefficients);
     return f - projections_.rigid(f);
   }
-  // v + (rigid_factor - 1) Pi_R v + sum_k (factor_k - 1) Pi_Uk v, factor_k = mu_k or 1/mu_k.
+  // v + (rigid_factor - 1) Pi_R v + sum_k c_k Pi_Uk v (c_k = mu_k - 1 or 1/mu_k - 1).
   Vertex_matrix combine(const Discrete_geometry& g, const Vertex_matrix& v, double rigid_factor,
-                        bool inverse) const {
-    Vector c(3 * joint_count());
-    for (Eigen::Index a = 0; a < c.size(); ++a) {
-      const double mu = joint_penalties_[static_cast<std::size_t>(a / 3)];
-      c(a) = (inverse ? 1.0 / mu : mu) - 1.0;
-    }
+                        const Vector& joint_factors) const {
     const Vertex_matrix rigid = projections_.rigid(v);
-    return v + (rigid_factor - 1) * rigid + joint_component(g, v - rigid, c);
+    return v + (rigid_factor - 1) * rigid + joint_component(g, v - rigid, joint_factors);
   }
 
   Part_segmentation segmentation_;
   Quasi_articulated_penalties penalties_;
-  std::vector<int> joint_parts_;        // non-root parts, breadth-first
-  std::vector<double> joint_penalties_;  // mu_k, same order
+  std::vector<int> joint_parts_;  // non-root parts, breadth-first
+  Vector joint_factors_, inverse_joint_factors_;  // mu_k - 1 and 1/mu_k - 1, 3 per joint
   Rigid_motion_projections projections_;
   std::vector<Eigen::RowVector3d> joints_;
   Eigen::LLT<Eigen::MatrixXd> cholesky_;
