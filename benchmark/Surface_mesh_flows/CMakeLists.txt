@@ -1,0 +1,1 @@
+add_package_executable(bench_fairing bench_fairing.cpp)
