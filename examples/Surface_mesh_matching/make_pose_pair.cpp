@@ -118,9 +118,7 @@ int main(int argc, char** argv) {
     Progress_bar bar("make_pose_pair", args.has("quiet"));
     Stopwatch clock;
     SMM::Pose_pair<Surface_mesh> pair;
-    std::vector<SMM::Joint_bend> resolved;
     try {
-      resolved = SMM::resolve_bends(mesh, bends, options);
       pair = SMM::make_pose_pair(mesh, bends, options, [&](const std::string& stage, double fraction) {
         bar.update(fraction, stage);
       });
@@ -133,8 +131,8 @@ int main(int argc, char** argv) {
     if (args.has("labels")) write_labels(args.get("labels"), pair.labels);
 
     std::cout << std::setprecision(6) << input << ": " << num_vertices(mesh) << " vertices\n";
-    for (std::size_t k = 0; k < resolved.size(); ++k) {
-      const SMM::Joint_bend& b = resolved[k];
+    for (std::size_t k = 0; k < pair.bends.size(); ++k) {
+      const SMM::Joint_bend& b = pair.bends[k];
       std::cout << "bend " << k + 1 << ": " << b.degrees << " degrees about axis ("
                 << b.axis->transpose() << ") through (" << b.point.transpose() << "), "
                 << std::count(pair.labels.begin(), pair.labels.end(), int(k) + 1)

@@ -317,8 +317,10 @@ TEST(PosePair, TheTargetIsReorderedResampledAndCropped) {
   std::vector<std::string> stages;
   const SMM::Pose_pair<Mesh> pair =
       SMM::make_pose_pair(mesh, bends, options, [&](const char* s, double) { stages.push_back(s); });
-  EXPECT_EQ(stages.back(), "done");
+  EXPECT_EQ(stages, (std::vector<std::string>{"bend 1", "reorder", "done"}));
   EXPECT_EQ(pair.labels, SMM::part_labels(mesh, bends, options));
+  ASSERT_EQ(pair.bends.size(), 1u);
+  EXPECT_EQ(*pair.bends[0].axis, *SMM::resolve_bends(mesh, bends, options)[0].axis);
   const std::vector<Vector3d> truth = positions(pair.ground_truth), target = positions(pair.target);
   EXPECT_EQ(truth, positions(SMM::bend_mesh(mesh, bends, options)));
   ASSERT_EQ(truth.size(), target.size());

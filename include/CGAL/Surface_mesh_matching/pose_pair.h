@@ -109,19 +109,88 @@ struct Pose_pair_options {
 /// The result of make_pose_pair().
 template <class TriangleMesh>
 struct Pose_pair {
-  TriangleMesh ground_truth;  ///< the input's connectivity and vertex order in the new pose
-  TriangleMesh target;        ///< the new pose, resampled, cropped and reordered
-  std::vector<int> labels;    ///< per input vertex, see part_labels()
+  TriangleMesh ground_truth;      ///< the input's connectivity and vertex order in the new pose
+  TriangleMesh target;            ///< the new pose, resampled, cropped and reordered
+  std::vector<int> labels;        ///< per input vertex, see part_labels()
+  std::vector<Joint_bend> bends;  ///< the bends as used, see resolve_bends()
 };
 
 namespace internal {
 
+/// What the bends determine on the rest pose, computed once: the regions, and from them the
+/// resolved bends, the labels and the bent mesh.
 template <class TriangleMesh>
-std::vector<Bend_region> regions_of(const Pose_mesh_view<TriangleMesh>& view,
-                                    const std::vector<Joint_bend>& bends,
-                                    const Pose_pair_options& options) {
-  return bend_regions(view, bends, options.band_width * view.diagonal);
-}
+struct Bend_setup {
+  Pose_mesh_view<TriangleMesh> view;
+  std::vector<Bend_region> regions;
+
+  Bend_setup(const TriangleMesh& mesh, const std::vector<Joint_bend>& bends,
+             const Pose_pair_options& options)
+      : view(mesh), regions(bend_regions(view, bends, options.band_width * view.diagonal)) {}
+
+  std::vector<Joint_bend> resolved(const std::vector<Joint_bend>& bends) const {
+    std::vector<Joint_bend> result = bends;
+    for (std::size_t k = 0; k < bends.size(); ++k) {
+      result[k].normal = regions[k].normal;
+      result[k].axis = regions[k].axis;
+    }
+    return result;
+  }
+
+  std::vector<int> labels() const {
+    const std::size_t count = view.points.size();
+    std::vector<int> result(count, 0);
+    std::vector<std::size_t> size(count, count + 1);  // of the innermost handle side so far
+    for (std::size_t k = 0; k < regions.size(); ++k)
+      for (std::size_t v = 0; v < count; ++v)
+        if (regions[k].handle_side[v] && regions[k].handle_side_size < size[v]) {
+          result[v] = int(k) + 1;
+          size[v] = regions[k].handle_side_size;
+        }
+    return result;
+  }
+
+  /// `visitor(k)` is called before bend k.
+  template <class Visitor>
+  TriangleMesh bent(const TriangleMesh& mesh, const Pose_pair_options& options,
+                    Visitor&& visitor) const {
+    TriangleMesh posed = mesh;
+    const Pose_mesh_view<TriangleMesh> posed_view(posed);  // descriptors of the copy
+    std::vector<Eigen::Isometry3d> applied;
+    for (std::size_t k = 0; k < regions.size(); ++k) {
+      visitor(k);
+      const Bend_region& r = regions[k];
+      Eigen::Isometry3d carried = Eigen::Isometry3d::Identity();
+      for (std::size_t j = 0; j < k; ++j)
+        if (nested_in_handle(r, regions[j])) carried = applied[j] * carried;
+      const Eigen::Vector3d center = carried * r.point;
+      const Eigen::Vector3d axis = carried.linear() * r.axis;
+      const Eigen::Quaterniond rotation(Eigen::AngleAxisd(r.degrees * M_PI / 180, axis));
+      applied.push_back(Eigen::Translation3d(center) * rotation * Eigen::Translation3d(-center));
+
+      using Deformation =
+          CGAL::Surface_mesh_deformation<TriangleMesh, CGAL::Default, CGAL::Default, CGAL::SRE_ARAP>;
+      Deformation deformation(posed);
+      std::vector<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> handle, band;
+      for (std::size_t v : r.handle) handle.push_back(posed_view.descriptors[v]);
+      for (std::size_t v : r.band) band.push_back(posed_view.descriptors[v]);
+      deformation.insert_roi_vertices(band.begin(), band.end());
+      deformation.insert_roi_vertices(handle.begin(), handle.end());
+      deformation.insert_control_vertices(handle.begin(), handle.end());
+      if (!deformation.preprocess())
+        throw std::runtime_error(bend_name(k) + ": the ARAP system cannot be factored");
+      deformation.rotate(handle.begin(), handle.end(), center, rotation);
+      deformation.deform(options.arap_iterations, options.arap_tolerance);
+      for (auto v : band) {
+        const auto& p = get(CGAL::vertex_point, posed, v);
+        if (!std::isfinite(CGAL::to_double(p.x())) || !std::isfinite(CGAL::to_double(p.y())) ||
+            !std::isfinite(CGAL::to_double(p.z())))
+          throw std::runtime_error(bend_name(k) + ": ARAP produced non-finite positions");
+      }
+    }
+    return posed;
+  }
+};
 
 }  // namespace internal
 
@@ -132,14 +201,7 @@ std::vector<Bend_region> regions_of(const Pose_mesh_view<TriangleMesh>& view,
 template <class TriangleMesh>
 std::vector<Joint_bend> resolve_bends(const TriangleMesh& mesh, const std::vector<Joint_bend>& bends,
                                       const Pose_pair_options& options = {}) {
-  const internal::Pose_mesh_view<TriangleMesh> view(mesh);
-  const std::vector<internal::Bend_region> regions = internal::regions_of(view, bends, options);
-  std::vector<Joint_bend> resolved = bends;
-  for (std::size_t k = 0; k < bends.size(); ++k) {
-    resolved[k].normal = regions[k].normal;
-    resolved[k].axis = regions[k].axis;
-  }
-  return resolved;
+  return internal::Bend_setup<TriangleMesh>(mesh, bends, options).resolved(bends);
 }
 
 /// Bends `mesh` at each joint in turn with CGAL::Surface_mesh_deformation (SRE_ARAP: ARAP with
@@ -161,42 +223,7 @@ std::vector<Joint_bend> resolve_bends(const TriangleMesh& mesh, const std::vecto
 template <class TriangleMesh>
 TriangleMesh bend_mesh(const TriangleMesh& mesh, const std::vector<Joint_bend>& bends,
                        const Pose_pair_options& options = {}) {
-  const internal::Pose_mesh_view<TriangleMesh> view(mesh);
-  const std::vector<internal::Bend_region> regions = internal::regions_of(view, bends, options);
-  TriangleMesh posed = mesh;
-  const internal::Pose_mesh_view<TriangleMesh> posed_view(posed);  // descriptors of the copy
-  std::vector<Eigen::Isometry3d> applied;
-  for (std::size_t k = 0; k < regions.size(); ++k) {
-    const internal::Bend_region& r = regions[k];
-    Eigen::Isometry3d carried = Eigen::Isometry3d::Identity();
-    for (std::size_t j = 0; j < k; ++j)
-      if (internal::nested_in_handle(r, regions[j])) carried = applied[j] * carried;
-    const Eigen::Vector3d center = carried * r.point;
-    const Eigen::Vector3d axis = carried.linear() * r.axis;
-    const Eigen::Quaterniond rotation(Eigen::AngleAxisd(r.degrees * M_PI / 180, axis));
-    applied.push_back(Eigen::Translation3d(center) * rotation * Eigen::Translation3d(-center));
-
-    using Deformation =
-        CGAL::Surface_mesh_deformation<TriangleMesh, CGAL::Default, CGAL::Default, CGAL::SRE_ARAP>;
-    Deformation deformation(posed);
-    std::vector<typename boost::graph_traits<TriangleMesh>::vertex_descriptor> handle, band;
-    for (std::size_t v : r.handle) handle.push_back(posed_view.descriptors[v]);
-    for (std::size_t v : r.band) band.push_back(posed_view.descriptors[v]);
-    deformation.insert_roi_vertices(band.begin(), band.end());
-    deformation.insert_roi_vertices(handle.begin(), handle.end());
-    deformation.insert_control_vertices(handle.begin(), handle.end());
-    if (!deformation.preprocess())
-      throw std::runtime_error(internal::bend_name(k) + ": the ARAP system cannot be factored");
-    deformation.rotate(handle.begin(), handle.end(), center, rotation);
-    deformation.deform(options.arap_iterations, options.arap_tolerance);
-    for (auto v : band) {
-      const auto& p = get(CGAL::vertex_point, posed, v);
-      if (!std::isfinite(CGAL::to_double(p.x())) || !std::isfinite(CGAL::to_double(p.y())) ||
-          !std::isfinite(CGAL::to_double(p.z())))
-        throw std::runtime_error(internal::bend_name(k) + ": ARAP produced non-finite positions");
-    }
-  }
-  return posed;
+  return internal::Bend_setup<TriangleMesh>(mesh, bends, options).bent(mesh, options, [](std::size_t) {});
 }
 
 /// Per-vertex part labels implied by the bends, in `mesh`'s vertex order: 0 for the rest, k+1
@@ -207,17 +234,7 @@ TriangleMesh bend_mesh(const TriangleMesh& mesh, const std::vector<Joint_bend>& 
 template <class TriangleMesh>
 std::vector<int> part_labels(const TriangleMesh& mesh, const std::vector<Joint_bend>& bends,
                              const Pose_pair_options& options = {}) {
-  const internal::Pose_mesh_view<TriangleMesh> view(mesh);
-  const std::vector<internal::Bend_region> regions = internal::regions_of(view, bends, options);
-  std::vector<int> labels(view.points.size(), 0);
-  std::vector<std::size_t> size(view.points.size(), view.points.size() + 1);
-  for (std::size_t k = 0; k < regions.size(); ++k)
-    for (std::size_t v = 0; v < labels.size(); ++v)
-      if (regions[k].handle_side[v] && regions[k].handle_side_size < size[v]) {
-        labels[v] = int(k) + 1;
-        size[v] = regions[k].handle_side_size;
-      }
-  return labels;
+  return internal::Bend_setup<TriangleMesh>(mesh, bends, options).labels();
 }
 
 /// Resamples `mesh` in place with CGAL::Polygon_mesh_processing::isotropic_remeshing to the
@@ -305,26 +322,28 @@ void shuffle_elements(TriangleMesh& mesh, unsigned int seed) {
   mesh = std::move(shuffled);
 }
 
-/// Makes a pose pair from `mesh`: ground truth = bend_mesh(), labels = part_labels(), target =
-/// the ground truth resampled (Pose_pair_options::remesh_edge_length), cropped
-/// (Pose_pair_options::crop) and reordered (Pose_pair_options::seed), in that order.
-/// `visitor(stage, fraction)` is called with the stage name ("bend", "remesh", "crop",
-/// "reorder") and the fraction of the work done, for progress reporting.
+/// Makes a pose pair from `mesh`: ground truth = bend_mesh(), labels = part_labels(), bends =
+/// resolve_bends(), target = the ground truth resampled (Pose_pair_options::remesh_edge_length),
+/// cropped (Pose_pair_options::crop) and reordered (Pose_pair_options::seed), in that order.
+/// `visitor(stage, fraction)` is called with the stage name ("bend 1", ..., "remesh", "crop",
+/// "reorder", "done") and the fraction of the work done, for progress reporting.
 /// \throws Invalid_input and std::runtime_error as the functions it calls.
 template <class TriangleMesh, class Visitor>
 Pose_pair<TriangleMesh> make_pose_pair(const TriangleMesh& mesh, const std::vector<Joint_bend>& bends,
                                        const Pose_pair_options& options, Visitor&& visitor) {
   if (!(options.remesh_edge_length >= 0) || !std::isfinite(options.remesh_edge_length))
     throw Invalid_input("the remeshing edge length must be non-negative and finite");
+  const internal::Bend_setup<TriangleMesh> setup(mesh, bends, options);
   Pose_pair<TriangleMesh> pair;
-  pair.labels = part_labels(mesh, bends, options);
-  visitor("bend", 0.0);
-  pair.ground_truth = bend_mesh(mesh, bends, options);
+  pair.labels = setup.labels();
+  pair.bends = setup.resolved(bends);
+  pair.ground_truth = setup.bent(mesh, options, [&](std::size_t k) {
+    visitor(internal::bend_name(k).c_str(), 0.6 * double(k) / double(bends.size()));
+  });
   pair.target = pair.ground_truth;
   if (options.remesh_edge_length > 0) {
     visitor("remesh", 0.6);
-    const internal::Pose_mesh_view<TriangleMesh> view(mesh);
-    resample(pair.target, options.remesh_edge_length * view.diagonal, options.remesh_iterations);
+    resample(pair.target, options.remesh_edge_length * setup.view.diagonal, options.remesh_iterations);
   }
   if (options.crop.shape != Crop_region::Shape::none) {
     visitor("crop", 0.9);
