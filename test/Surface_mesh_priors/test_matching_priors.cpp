@@ -201,6 +201,17 @@ TEST(PartSegmentation, RejectsBadLabelsAndTreesWithClearMessages) {
   expect_invalid([&] { Part_segmentation(g, labels, {{10, 20}, {10, 30}}); }, "two parents");
   expect_invalid([&] { Part_segmentation(g, labels, {{10, 30}, {30, 20}}); }, "shares no edge");
   expect_invalid([&] { Part_segmentation(g, labels, band(-1)); }, "band_width");
+  // Two spheres in one mesh, one part each: no adjacency reaches the second.
+  const fixtures::Matrices a = fixtures::icosphere(1), b = fixtures::icosphere(1, 1.0, {3, 0, 0});
+  fixtures::Matrices two;
+  two.V.resize(a.V.rows() + b.V.rows(), 3);
+  two.V << a.V, b.V;
+  two.F.resize(a.F.rows() + b.F.rows(), 3);
+  two.F << a.F, (b.F.array() + static_cast<int>(a.V.rows())).matrix();
+  std::vector<int> halves(static_cast<std::size_t>(two.V.rows()), 1);
+  std::fill(halves.begin() + a.V.rows(), halves.end(), 2);
+  expect_invalid([&] { Part_segmentation(Discrete_geometry(two.V, two.F), halves); },
+                 "label 2 is not connected to the root part (label 1)");
   // A segmentation for another mesh.
   Discrete_geometry other = limb_geometry(2);
   SMF::Quasi_articulated_prior prior{Part_segmentation(g, labels)};

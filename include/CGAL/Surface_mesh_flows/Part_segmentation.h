@@ -188,7 +188,8 @@ private:
       if (parent_[k] == -2)
         throw Invalid_input("part with label " + label_name(k) +
                             " is not connected to the root part (label " + label_name(root_) +
-                            ") through adjacent parts; give the part tree explicitly");
+                            ") through adjacent parts (a mesh of several components is not "
+                            "supported)");
   }
 
   void set_tree(const Tree& tree) {
