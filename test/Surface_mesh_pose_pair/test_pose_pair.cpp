@@ -4,6 +4,7 @@
 #include "test_fixtures.h"
 
 #include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/boost/graph/helpers.h>
 
 #include <gtest/gtest.h>
@@ -392,6 +393,42 @@ TEST(PosePair, HandThumbBendWhenCgalDataIsPresent) {
     if (s <= -half) EXPECT_EQ(y[v], x[v]) << v;
     if (s >= half && labels[v] == 1)
       EXPECT_LT((y[v] - rigid * x[v]).norm(), 1e-6 * diag) << v;
+  }
+}
+
+// The pose pairs of the user manual (doc/Surface_mesh_matching/make_pose_pair.md).
+TEST(PosePair, ManualExamplesGiveCleanPosesWhenCgalDataIsPresent) {
+  struct Example {
+    std::string mesh;
+    std::vector<SMM::Joint_bend> bends;
+    double remesh;
+    std::vector<long> labelled;  // vertices per label 1, 2, ...
+  };
+  const std::vector<Example> examples = {
+      {"hand.off",
+       {bend_at({0.2, -0.21, 0.25}, {0, -1, 0}, 30), bend_at({0.2, -0.32, 0.2}, {0, -1, 0}, 45),
+        bend_at({0, 0, -0.35}, {0, 0, 1}, 30)},
+       0.015,
+       {83, 58, 947}},
+      {"armadillo.off",
+       {bend_at({-52, 65, -20}, {0, 0, -1}, 45), bend_at({52, 65, -15}, {0, 0, -1}, -45),
+        bend_at({-32, -25, 11}, {0, -1, 0}, 40, Vector3d::UnitX())},
+       0.008,
+       {1846, 1586, 1935}}};
+  for (const Example& example : examples) {
+    const std::string path = fixtures::cgal_sample_mesh(example.mesh);
+    if (path.empty()) GTEST_SKIP() << "CGAL's " << example.mesh << " not installed (libcgal-demo)";
+    Mesh mesh;
+    ASSERT_TRUE(CGAL::IO::read_polygon_mesh(path, mesh));
+    SMM::Pose_pair_options options;
+    options.remesh_edge_length = example.remesh;
+    const SMM::Pose_pair<Mesh> pair = SMM::make_pose_pair(mesh, example.bends, options);
+    for (std::size_t k = 0; k < example.labelled.size(); ++k)
+      EXPECT_EQ(std::count(pair.labels.begin(), pair.labels.end(), int(k) + 1), example.labelled[k])
+          << example.mesh << " label " << k + 1;
+    EXPECT_FALSE(CGAL::Polygon_mesh_processing::does_self_intersect(pair.ground_truth)) << example.mesh;
+    EXPECT_TRUE(CGAL::is_closed(pair.target)) << example.mesh;
+    EXPECT_NE(pair.target.number_of_vertices(), mesh.number_of_vertices()) << example.mesh;
   }
 }
 
