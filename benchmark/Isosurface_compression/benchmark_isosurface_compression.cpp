@@ -3,8 +3,8 @@
 // the dual-contouring surface of real and analytic volumes. Writes JSON.
 //
 // Distortion of a decoded mesh: symmetric RMS of vertex-to-surface distances and the
-// bounded-error symmetric Hausdorff distance (CGAL, error bound 5% of the largest vertex
-// distance; surfaces under 300k vertices), both to the uncompressed dual-contouring surface
+// bounded-error symmetric Hausdorff distance (CGAL, error bound 10% of the largest vertex
+// distance or 2e-5 of the diagonal; surfaces under 200k vertices), both to the uncompressed dual-contouring surface
 // and relative to its bounding-box diagonal.
 // Peers, on the same surface: Draco (library, best-compression speed 0, position quantization
 // bits varied) and the sign grid compressed with xz plus each vertex quantized in its cell
@@ -83,10 +83,10 @@ public:
     Distortion d;
     d.rms = std::sqrt(sum / double(m.number_of_vertices() + mesh_.number_of_vertices())) / diagonal_;
     // The largest vertex distance is a lower bound of the Hausdorff distance; CGAL's bounded
-    // error computation then refines it to within 5% of that bound.
+    // error computation then refines it to within 10% of that bound.
     if (hausdorff)
       d.hausdorff = PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
-                        m, mesh_, std::max(0.05 * std::sqrt(worst), 1e-9 * diagonal_)) /
+                        m, mesh_, std::max(0.1 * std::sqrt(worst), 2e-5 * diagonal_)) /
                     diagonal_;
     return d;
   }
@@ -228,20 +228,20 @@ std::vector<Dataset> datasets(const std::string& shared, bool quick) {
     for (double iso : isovalues)
       out.push_back({name + " @" + std::to_string(int(iso)), kind, volumes, iso, ic::Inside::above});
   };
-  add_file("avg152T1 MRI head", "MRI head", v + "mri_static/avg152T1_RL_nifti.nii.gz", {50, 100});
-  add_file("MNI152 2009 MRI head", "MRI head", v + "mri_static/MNI152_2009_template.nii.gz", {300, 700});
+  add_file("HeadMRVolume MRI head", "MRI head", v + "mri_static/HeadMRVolume.mhd", {40, 90});
   isocodec::Raw_layout iron;
   iron.dims = {{68, 68, 68}};
   iron.type = "uint8";
   iron.offset = 210;
   add_file("ironProt density", "simulation density", v + "sim_static/ironProt.vtk", {50, 128}, iron);
-  if (!quick)
-    add_file("HeadMRVolume MRI head", "MRI head", v + "mri_static/HeadMRVolume.mhd", {40, 90});
-  const std::size_t n = quick ? 64 : 128;
+  add_file("avg152T1 MRI head", "MRI head", v + "mri_static/avg152T1_RL_nifti.nii.gz", {50, 100});
+  const std::size_t n = quick ? 64 : 96;
   out.push_back({"sphere", "analytic", {test_volumes::sphere(n, 0.37 * double(n))}, 0, ic::Inside::below});
   out.push_back({"torus", "analytic", {test_volumes::torus(n, 0.3 * double(n), 0.11 * double(n))}, 0,
                  ic::Inside::below});
   out.push_back({"gyroid", "analytic", {test_volumes::gyroid(n, double(n) / 4)}, 0, ic::Inside::below});
+  if (!quick)
+    add_file("MNI152 2009 MRI head", "MRI head", v + "mri_static/MNI152_2009_template.nii.gz", {500});
   return out;
 }
 
@@ -273,14 +273,14 @@ int main(int argc, char** argv) {
       ic::Triangle_soup ref = ic::internal::contour_cells(f.signs, cells, 1, f.exact_positions);
       ic::to_world(ref, vol.spacing);
       const Reference r(ref);
-      const bool hausdorff = ref.points.size() < 300000;
+      const bool hausdorff = ref.points.size() < 200000;
       std::vector<Rate_point> codec, draco, baseline;
-      for (double step : {0.25, 1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128, 1.0 / 256})
+      for (double step : {0.25, 1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128})
         codec.push_back(codec_point(field, d, step, r, hausdorff));
-      for (int bits : {8, 9, 10, 11, 12, 13, 14, 16})
+      for (int bits : {8, 9, 10, 11, 12, 13, 14})
         draco.push_back(draco_point(ref, bits, r, hausdorff));
-      for (int bits : {2, 3, 4, 5, 6, 8})
-        baseline.push_back(xz_point(vol, f.signs, cells, f.exact_positions, bits, r, hausdorff));
+      for (int bits : {2, 3, 4, 5, 6})
+        baseline.push_back(xz_point(vol, f.signs, cells, f.exact_positions, bits, r, false));
       os << (first ? "" : ",") << "\n    {\"name\": \"" << d.name << "\", \"kind\": \"" << d.kind
          << "\", \"dims\": [" << vol.dims[0] << ", " << vol.dims[1] << ", " << vol.dims[2]
          << "], \"isovalue\": " << d.isovalue << ", \"vertices\": " << ref.points.size()

@@ -10,8 +10,7 @@
 // reconstructed as o + f.origin + q_n normal_step normal + sum q_t tangential_step tangent_i
 // (not clamped: each component of the reconstruction error is at most half its step, so a
 // vertex leaves its cell by at most that much). The q are coded with
-// code_integer(), the normal component in contexts of the configuration c (256 context
-// sets), the tangential ones in one context set each.
+// code_integer(), each component in its own context set per configuration c (3 x 256 sets).
 // Triangulation: each quad of the exact surface is split along its shorter diagonal. The
 // decoder guesses the same rule on the decoded positions; where the guess differs (nearly
 // equal diagonals), a flip bit corrects it, so the decoded mesh has exactly the encoder's
@@ -53,7 +52,7 @@ void code_geometry(Coder& coder, const Sign_grid& g, const std::vector<Cell_key>
                    const Quantization& q, std::vector<Vec3>& positions) {
   const Cell_tables& t = cell_tables();
   std::vector<Integer_models> normal(256);
-  Integer_models tangential[2];
+  std::vector<Integer_models> tangential(512);  // [config][component]
   std::size_t i = 0;
   for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
                                         unsigned config, unsigned patch) {
@@ -65,9 +64,9 @@ void code_geometry(Coder& coder, const Sign_grid& g, const std::vector<Cell_key>
     const std::int32_t qn =
         code_integer(coder, std::int32_t(std::lround(along(f.normal) / q.normal_step)), normal[config]);
     const std::int32_t q1 = code_integer(
-        coder, std::int32_t(std::lround(along(f.tangent1) / q.tangential_step)), tangential[0]);
+        coder, std::int32_t(std::lround(along(f.tangent1) / q.tangential_step)), tangential[2 * config]);
     const std::int32_t q2 = code_integer(
-        coder, std::int32_t(std::lround(along(f.tangent2) / q.tangential_step)), tangential[1]);
+        coder, std::int32_t(std::lround(along(f.tangent2) / q.tangential_step)), tangential[2 * config + 1]);
     for (int k = 0; k < 3; ++k)
       x[k] = base[k] + qn * q.normal_step * f.normal[k] + q1 * q.tangential_step * f.tangent1[k] +
              q2 * q.tangential_step * f.tangent2[k];
