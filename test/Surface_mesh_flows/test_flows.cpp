@@ -1,6 +1,7 @@
 // Layer 2 integrators and the fairing application: exact recoveries, monotone energies,
 // analytic rates, invariances, the visitor, the self-intersection guard and bad input.
 #include <CGAL/Surface_mesh_flows/Area_energy.h>
+#include <CGAL/Surface_mesh_flows/Energy_sum.h>
 #include <CGAL/Surface_mesh_flows/L2_prior.h>
 #include <CGAL/Surface_mesh_flows/Point_constraint_energy.h>
 #include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
@@ -30,32 +31,23 @@ fixtures::Matrices shifted_sphere(int levels) {
   return m;
 }
 
-// A user-defined energy (a model of FlowEnergy written outside the library): the area plus a
-// mass-weighted anchor to the initial positions, whose minimizer is a smoothed, not collapsed,
-// shape: E = A(X) + w sum_i M0_ii |x_i - x0_i|^2.
+// A user-defined energy (a model of FlowEnergy written outside the library): a mass-weighted
+// anchor to the initial positions, so that the area flow smooths without collapsing:
+// E = A(X) + w sum_i M0_ii |x_i - x0_i|^2.
 class Anchored_area_energy {
 public:
   Anchored_area_energy(const Discrete_geometry& g, double weight)
       : anchor_(SMF::Point_constraint_energy::all_vertices(g.positions(), weight * g.mass())) {}
-  double value(const Discrete_geometry& g) const { return area_.value(g) + anchor_.value(g); }
-  void differential(const Discrete_geometry& g, Vertex_matrix& dE) const {
-    Vertex_matrix d2;
-    area_.differential(g, dE);
-    anchor_.differential(g, d2);
-    dE += d2;
-  }
+  double value(const Discrete_geometry& g) const { return sum_.value(g); }
+  void differential(const Discrete_geometry& g, Vertex_matrix& dE) const { sum_.differential(g, dE); }
   void linearization(const Discrete_geometry& g, SMF::Sparse_matrix& A, Vertex_matrix& B) const {
-    SMF::Sparse_matrix A2;
-    Vertex_matrix B2;
-    area_.linearization(g, A, B);
-    anchor_.linearization(g, A2, B2);
-    A += A2;
-    B += B2;
+    sum_.linearization(g, A, B);
   }
 
 private:
   SMF::Area_energy area_;
   SMF::Point_constraint_energy anchor_;
+  SMF::Energy_sum<SMF::Area_energy, SMF::Point_constraint_energy> sum_{area_, anchor_};
 };
 
 // Records every accepted energy, to check monotonicity.
@@ -103,7 +95,8 @@ TEST(ExplicitFlow, RigidPriorRecoversRigidMotionsExactly) {
     SMF::Quasi_rigid_prior prior(SMF::Quasi_rigid_penalties{c.penalty, c.penalty, c.penalty});
     const SMF::Flow_result r = SMF::explicit_euler_flow(
         g, energy, prior, options, CGAL::parameters::number_of_iterations(c.iterations));
-    ASSERT_TRUE(r.ok()) << SMF::to_string(r.status);
+    // at the rounding floor no step can lower the energy any more: `stalled` is an honest end
+    ASSERT_TRUE(r.ok() || r.status == SMF::Flow_status::stalled) << SMF::to_string(r.status);
     EXPECT_LT((g.positions() - target).rowwise().norm().maxCoeff(), 1e-9 * diagonal)
         << "penalty " << c.penalty << " after " << r.iterations << " steps";
   }

@@ -1,1 +1,1 @@
-add_package_test(test_surface_mesh_matching test_distances.cpp)
+add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp)

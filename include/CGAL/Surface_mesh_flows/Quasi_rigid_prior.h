@@ -5,6 +5,8 @@
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 #include <CGAL/Surface_mesh_flows/Rigid_motion_projections.h>
 
+#include <Eigen/Geometry>
+
 namespace CGAL {
 namespace Surface_mesh_flows {
 
@@ -39,6 +41,27 @@ public:
   void apply(const Discrete_geometry& g, const Vertex_matrix& v, Vertex_matrix& out) const {
     out = g.mass().asDiagonal() *
           combine(v, penalties_.translation, penalties_.rotation, penalties_.scaling);
+  }
+
+  /// X' for the velocity v over dt, with the rigid part of v applied exactly: with v = t +
+  /// omega x r + s r + n (the projections of the last update, r = x - c),
+  ///   x'_i = c - dt t + Rot(-dt omega) (1 - dt s) r_i - dt n_i
+  /// which agrees with X - dt v to first order in dt, so the flow is unchanged for small steps
+  /// but large rotations do not inflate the shape.
+  void move(const Vertex_matrix& X, const Vertex_matrix& v, double dt, Vertex_matrix& out) const {
+    const Eigen::RowVector3d t = projections_.translation_of(v);
+    const Eigen::RowVector3d omega = projections_.angular_velocity_of(v);
+    const double s = projections_.scaling_rate_of(v);
+    const Vertex_matrix n = v - projections_.translation_field(t) -
+                            projections_.rotation_field(omega) - projections_.scaling_field(s);
+    const double angle = omega.norm() * dt;
+    const Eigen::Matrix3d rotation =
+        angle > 0 ? Eigen::AngleAxisd(-angle, omega.transpose() / omega.norm()).toRotationMatrix()
+                  : Eigen::Matrix3d::Identity();
+    const Eigen::RowVector3d& c = projections_.center();
+    out = ((1 - dt * s) * (X.rowwise() - c)) * rotation.transpose();
+    out.rowwise() += c - dt * t;
+    out -= dt * n;
   }
 
   const Rigid_motion_projections& projections() const { return projections_; }

@@ -12,7 +12,9 @@ namespace Surface_mesh_flows {
 /// with step control on the energy: a trial step is shortened (dt *= step_shrink) until
 /// E(X') <= E(X) - armijo dt ||grad_L E||_L^2 (and, with `do_self_intersection_tests`, until it
 /// creates no new self-intersection); a step that does not decrease the energy is never taken.
-/// After an accepted step dt grows by step_growth. The geometry ends at the last accepted state.
+/// After a step accepted at its first trial length dt grows by step_growth. A prior with
+/// `move(X, v, dt, X')` replaces X - dt v (the quasi-rigid prior applies its rigid part as an
+/// exact rigid motion). The geometry ends at the last accepted state.
 ///
 /// \tparam Energy a model of `FlowEnergy`;  \tparam Prior a model of `FlowPrior`
 /// \param geometry the mesh state, updated in place
@@ -51,9 +53,10 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
     }
     if (dt <= 0) dt = driver.automatic_step(geometry, velocity);
     bool accepted = false;
+    int reductions = 0;
     double trial_energy = E;
-    for (int r = 0; r <= options.max_step_reductions && !accepted; ++r) {
-      trial = X - dt * velocity;
+    for (; reductions <= options.max_step_reductions && !accepted; ++reductions) {
+      internal::move_along(prior, X, velocity, dt, trial);
       geometry.set_positions(trial);
       trial_energy = energy.value(geometry);
       accepted = std::isfinite(trial_energy) && trial_energy <= E - options.armijo * dt * slope &&
@@ -71,8 +74,9 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
     X.swap(trial);
     const double old_energy = E;
     E = trial_energy;
-    if (driver.accept(old_energy, E, dt, result.final_gradient_norm)) break;
-    dt *= options.step_growth;
+    const bool full_step = reductions == 1;
+    if (driver.accept(old_energy, E, dt, result.final_gradient_norm, full_step)) break;
+    if (full_step) dt *= options.step_growth;  // grow only when the last length was accepted
   }
   result.final_energy = E;
   return result;

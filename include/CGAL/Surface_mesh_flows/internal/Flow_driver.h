@@ -43,6 +43,24 @@ struct has_inverse_matrix<Prior, std::void_t<decltype(std::declval<const Prior&>
     std::declval<const Discrete_geometry&>()))>> : std::true_type {};
 
 template <class Prior, class = void>
+struct has_move : std::false_type {};
+template <class Prior>
+struct has_move<Prior, std::void_t<decltype(std::declval<const Prior&>().move(
+    std::declval<const Vertex_matrix&>(), std::declval<const Vertex_matrix&>(), 0.0,
+    std::declval<Vertex_matrix&>()))>> : std::true_type {};
+
+/// X' = X - dt v, or the prior's own `move(X, v, dt, X')` for the state X it was last updated
+/// at (e.g. rigid components applied as exact rigid motions rather than linearized ones).
+template <class Prior>
+void move_along(const Prior& prior, const Vertex_matrix& X, const Vertex_matrix& velocity,
+                double dt, Vertex_matrix& out) {
+  if constexpr (has_move<Prior>::value)
+    prior.move(X, velocity, dt, out);
+  else
+    out = X - dt * velocity;
+}
+
+template <class Prior, class = void>
 struct has_apply : std::false_type {};
 template <class Prior>
 struct has_apply<Prior, std::void_t<decltype(std::declval<const Prior&>().apply(
@@ -107,8 +125,11 @@ public:
     return std::isfinite(energy);
   }
 
-  /// Records an accepted step; returns true when the flow must stop (status set).
-  bool accept(double old_energy, double new_energy, double dt, double gradient_norm) {
+  /// Records an accepted step; returns true when the flow must stop (status set). The energy
+  /// criterion is only tested on a step taken at its first trial length (`full_step`): a step
+  /// shortened by the step control changes the energy little without being near a minimum.
+  bool accept(double old_energy, double new_energy, double dt, double gradient_norm,
+              bool full_step = true) {
     ++result_.iterations;
     result_.time += dt;
     result_.final_energy = new_energy;
@@ -117,7 +138,7 @@ public:
       result_.status = Flow_status::stopped_by_visitor;
       return true;
     }
-    if (options_.relative_energy_tolerance > 0 &&
+    if (full_step && options_.relative_energy_tolerance > 0 &&
         std::abs(old_energy - new_energy) <=
             options_.relative_energy_tolerance * std::abs(old_energy)) {
       result_.status = Flow_status::converged_energy;

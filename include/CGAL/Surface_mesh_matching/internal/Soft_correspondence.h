@@ -56,8 +56,9 @@ struct Log_sum {
 };
 
 /// Coordinates are divided by the target's bounding-box diagonal s, so that the sums are
-/// evaluated on O(1) numbers at any scale; sums of powers d^-alpha are kept as logarithms
-/// (log-sum-exp), which cannot overflow for any alpha.
+/// evaluated on O(1) numbers at any scale; the sums of powers d^-alpha are returned as
+/// logarithms, computed with plain products where they cannot overflow and by log-sum-exp
+/// otherwise (large alpha with small eps).
 ///   f_i = sum_{j in N(i)} nu_ij d_ij^-alpha,  nu_ij = M^Y_jj / (area of N(i))
 ///   g_j = sum_{i in N(j)} mu_ji d_ij^-alpha,  mu_ji = M^X_ii / (area of N(j))
 /// with N = all vertices of the other set (all_pairs) or the padded nearest neighbourhood.
@@ -91,7 +92,7 @@ class Soft_correspondence {
   struct Neighbour_lists {
     std::vector<std::size_t> offsets;
     std::vector<int> index;
-    std::vector<double> log_weight;
+    std::vector<double> weight, log_weight;
   };
 
 public:
@@ -106,6 +107,8 @@ public:
       throw Surface_mesh_flows::Invalid_input("distance: padding must be in (0, 1]");
     if (!(options.curvature_weight >= 0) || !(options.curvature_smoothing >= 0 && options.curvature_smoothing <= 1))
       throw Surface_mesh_flows::Invalid_input("distance: curvature weight >= 0, smoothing in [0, 1]");
+    // Plain products stay within double range while eps^(4 alpha) does; beyond, logarithms.
+    linear_ = options.alpha * -std::log10(options.epsilon) < 60;
     scale_ = target.bounding_box_diagonal();
     if (!(scale_ > 0)) throw Surface_mesh_flows::Invalid_input("distance: the target is a single point");
     Y_ = target.positions() / scale_;
@@ -148,15 +151,15 @@ public:
     const double alpha = options_.alpha;
     log_f_.resize(X_.rows());
     parallel_for(std::size_t(X_.rows()), [&](std::size_t i) {
-      Log_sum sum;
-      for_forward(int(i), [&](int j, double log_w) { sum.add(log_w - alpha * log_d(int(i), j)); });
-      log_f_(i) = sum.value();
+      log_f_(i) = soft_sum([&](auto&& add) {
+        for_forward(int(i), [&](int j, double w, double log_w) { add(int(i), j, w, log_w, alpha); });
+      });
     });
     log_g_.resize(Y_.rows());
     parallel_for(std::size_t(Y_.rows()), [&](std::size_t j) {
-      Log_sum sum;
-      for_backward(int(j), [&](int i, double log_w) { sum.add(log_w - alpha * log_d(i, int(j))); });
-      log_g_(j) = sum.value();
+      log_g_(j) = soft_sum([&](auto&& add) {
+        for_backward(int(j), [&](int i, double w, double log_w) { add(i, int(j), w, log_w, alpha); });
+      });
     });
   }
 
@@ -172,18 +175,24 @@ public:
     if (weight_sums) weight_sums->setZero(X_.rows());
     if (weighted_targets) weighted_targets->setZero(X_.rows(), 3);
     const bool with_backward = std::isfinite(log_b.maxCoeff());
+    const Vector b = log_b.array().exp();
     parallel_for(std::size_t(X_.rows()), [&](std::size_t ii) {
       const int i = int(ii);
+      const double a = std::exp(log_a(i));
       Eigen::RowVector3d grad = Eigen::RowVector3d::Zero(), wy = Eigen::RowVector3d::Zero();
       double wsum = 0;
-      auto add = [&](int j, double log_weight) {
-        const double w = std::exp(log_weight - (alpha + 1) * log_d(i, j)) * kappa(i, j);
-        grad += w * (X_.row(i) - Y_.row(j));
-        wsum += w;
-        wy += w * Y_.row(j);
+      // coefficient * pair weight * d^-(alpha+1) * kappa, in the linear or the log domain
+      auto add = [&](int j, double coefficient, double log_coefficient, double w, double log_w) {
+        const double weight = (linear_ ? coefficient * w * power(d(i, j), -(alpha + 1))
+                                       : std::exp(log_coefficient + log_w - (alpha + 1) * std::log(d(i, j)))) *
+                              kappa(i, j);
+        grad += weight * (X_.row(i) - Y_.row(j));
+        wsum += weight;
+        wy += weight * Y_.row(j);
       };
-      for_forward(i, [&](int j, double log_w) { add(j, log_a(i) + log_w); });
-      if (with_backward) for_affecting(i, [&](int j, double log_w) { add(j, log_b(j) + log_w); });
+      for_forward(i, [&](int j, double w, double log_w) { add(j, a, log_a(i), w, log_w); });
+      if (with_backward)
+        for_affecting(i, [&](int j, double w, double log_w) { add(j, b(j), log_b(j), w, log_w); });
       gradient.row(i) = grad;
       if (weight_sums) (*weight_sums)(i) = wsum;
       if (weighted_targets) weighted_targets->row(i) = wy;
@@ -196,35 +205,57 @@ private:
     const double dk = KX_(i) - KY_(j);
     return 1 + options_.curvature_weight * dk * dk;
   }
-  double log_d(int i, int j) const {
-    return std::log(kappa(i, j) * (X_.row(i) - Y_.row(j)).squaredNorm() +
-                    options_.epsilon * options_.epsilon);
+  double d(int i, int j) const {
+    return kappa(i, j) * (X_.row(i) - Y_.row(j)).squaredNorm() + options_.epsilon * options_.epsilon;
+  }
+  // x^p, by multiplications for the usual integer exponents (no transcendental per pair)
+  static double power(double x, double p) {
+    const double n = std::abs(p);
+    if (n == std::floor(n) && n <= 32) {
+      double r = 1, base = p < 0 ? 1 / x : x;
+      for (int e = int(n); e > 0; e >>= 1, base *= base)
+        if (e & 1) r *= base;
+      return r;
+    }
+    return std::pow(x, p);
+  }
+  // log sum_k w_k d_k^-alpha over the pairs `visit` hands to its callback
+  template <class Visit>
+  double soft_sum(const Visit& visit) const {
+    if (linear_) {
+      double sum = 0;
+      visit([&](int i, int j, double w, double, double alpha) { sum += w * power(d(i, j), -alpha); });
+      return std::log(sum);
+    }
+    Log_sum sum;
+    visit([&](int i, int j, double, double log_w, double alpha) { sum.add(log_w - alpha * std::log(d(i, j))); });
+    return sum.value();
   }
 
   template <class Fn> void for_forward(int i, const Fn& fn) const {
     if (options_.neighbourhood == Neighbourhood::all_pairs) {
-      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, log_my_(j));
+      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, my_(j), log_my_(j));
       return;
     }
     for (std::size_t k = forward_.offsets[i]; k < forward_.offsets[i + 1]; ++k)
-      fn(forward_.index[k], forward_.log_weight[k]);
+      fn(forward_.index[k], forward_.weight[k], forward_.log_weight[k]);
   }
   template <class Fn> void for_backward(int j, const Fn& fn) const {
     if (options_.neighbourhood == Neighbourhood::all_pairs) {
-      for (int i = 0; i < int(X_.rows()); ++i) fn(i, log_mx_(i));
+      for (int i = 0; i < int(X_.rows()); ++i) fn(i, mx_(i), log_mx_(i));
       return;
     }
     for (std::size_t k = backward_.offsets[j]; k < backward_.offsets[j + 1]; ++k)
-      fn(backward_.index[k], backward_.log_weight[k]);
+      fn(backward_.index[k], backward_.weight[k], backward_.log_weight[k]);
   }
   // The j whose neighbourhood N(j) contains i, with log mu_ji.
   template <class Fn> void for_affecting(int i, const Fn& fn) const {
     if (options_.neighbourhood == Neighbourhood::all_pairs) {
-      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, log_mx_(i));
+      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, mx_(i), log_mx_(i));
       return;
     }
     for (std::size_t k = affecting_.offsets[i]; k < affecting_.offsets[i + 1]; ++k)
-      fn(affecting_.index[k], affecting_.log_weight[k]);
+      fn(affecting_.index[k], affecting_.weight[k], affecting_.log_weight[k]);
   }
 
   // N(q) = { p : |q - p| <= (1 + delta) min |q - p'| } in `points`, with weights mass / mass sum.
@@ -245,6 +276,7 @@ private:
     lists.offsets.assign(n + 1, 0);
     for (std::size_t q = 0; q < n; ++q) lists.offsets[q + 1] = lists.offsets[q] + found[q].size();
     lists.index.resize(lists.offsets[n]);
+    lists.weight.resize(lists.offsets[n]);
     lists.log_weight.resize(lists.offsets[n]);
     parallel_for(n, [&](std::size_t q) {
       double area = 0;
@@ -252,6 +284,7 @@ private:
       std::size_t k = lists.offsets[q];
       for (int p : found[q]) {
         lists.index[k] = p;
+        lists.weight[k] = masses(p) / area;
         lists.log_weight[k++] = std::log(masses(p) / area);
       }
     });
@@ -268,18 +301,21 @@ private:
     for (int i : backward_.index) ++affecting_.offsets[std::size_t(i) + 1];
     for (std::size_t i = 0; i < P; ++i) affecting_.offsets[i + 1] += affecting_.offsets[i];
     affecting_.index.resize(backward_.index.size());
+    affecting_.weight.resize(backward_.index.size());
     affecting_.log_weight.resize(backward_.index.size());
     std::vector<std::size_t> cursor(affecting_.offsets.begin(), affecting_.offsets.end() - 1);
     for (std::size_t j = 0; j < Q; ++j)
       for (std::size_t k = backward_.offsets[j]; k < backward_.offsets[j + 1]; ++k) {
         const std::size_t slot = cursor[std::size_t(backward_.index[k])]++;
         affecting_.index[slot] = int(j);
+        affecting_.weight[slot] = backward_.weight[k];
         affecting_.log_weight[slot] = backward_.log_weight[k];
       }
   }
 
   Distance_options options_;
   bool evaluated_ = false;
+  bool linear_ = true;
   double scale_ = 1;
   Vertex_matrix Y_, X_;
   Vector my_, log_my_, mx_, log_mx_, KY_, KX_;

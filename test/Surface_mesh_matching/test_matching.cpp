@@ -1,0 +1,128 @@
+// The matcher: recovery of known motions between differently sampled shapes, monotone stages,
+// correspondences on the target, bad input.
+#include <CGAL/Surface_mesh_flows/L2_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
+#include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_matching/match_meshes.h>
+
+#include <CGAL/Polygon_mesh_processing/distance.h>
+
+#include "test_fixtures.h"
+
+#include <gtest/gtest.h>
+
+namespace SMF = CGAL::Surface_mesh_flows;
+namespace SMM = CGAL::Surface_mesh_matching;
+using SMF::Vertex_matrix;
+
+namespace {
+
+// An ellipsoid with semi-axes (1.6, 1, 0.7) sampled by a subdivided icosahedron.
+fixtures::Matrices ellipsoid(int levels) {
+  fixtures::Matrices m = fixtures::icosphere(levels);
+  m.V.col(0) *= 1.6;
+  m.V.col(2) *= 0.7;
+  return m;
+}
+
+double rms(const Vertex_matrix& a, const Vertex_matrix& b) {
+  return std::sqrt((a - b).rowwise().squaredNorm().mean());
+}
+
+}  // namespace
+
+TEST(MatchMeshes, RigidPriorRecoversARigidMotionBetweenDifferentSamplings) {
+  // A vertex-based distance lets vertices slide along the surface towards target samples, so
+  // the pose is judged by the best rigid fit of the result and the fit to the target surface.
+  const fixtures::Matrices rest = ellipsoid(2);
+  const Eigen::Matrix3d R = fixtures::rotation(25, {0.3, 1, 0.2});
+  const Eigen::RowVector3d t(0.3, -0.2, 0.15);
+  fixtures::Matrices moved = ellipsoid(3);  // four times as many vertices, other positions
+  moved.V = fixtures::rigidly_moved(moved.V, R, t);
+  fixtures::Mesh template_mesh = fixtures::to_mesh(rest), target = fixtures::to_mesh(moved);
+  SMF::Quasi_rigid_prior prior;
+  const SMM::Matching_result r = SMM::match_meshes(template_mesh, target, prior);
+  ASSERT_TRUE(r.ok()) << SMF::to_string(r.status);
+  const Vertex_matrix result = SMF::Discrete_geometry::from_mesh(template_mesh).positions();
+  const double diagonal = SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal();
+  const Eigen::Matrix4d fit = Eigen::umeyama(rest.V.transpose(), result.transpose(), false);
+  const double angle_error = Eigen::AngleAxisd(fit.topLeftCorner<3, 3>() * R.transpose()).angle() * 180 / M_PI;
+  EXPECT_LT(angle_error, 2.0);
+  EXPECT_LT((fit.topRightCorner<3, 1>().transpose() - t).norm(), 0.03 * diagonal);
+  EXPECT_LT(CGAL::Polygon_mesh_processing::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+                template_mesh, target, 1e-4 * diagonal),
+            0.02 * diagonal);
+  EXPECT_LT(r.final_distance, 0.5 * r.initial_distance);
+  // The correspondence lies on the target, next to the deformed vertex.
+  ASSERT_EQ(r.correspondence.size(), std::size_t(rest.V.rows()));
+  for (std::size_t i = 0; i < r.correspondence.size(); ++i) {
+    const auto& c = r.correspondence[i];
+    EXPECT_NEAR(c.barycentric[0] + c.barycentric[1] + c.barycentric[2], 1.0, 1e-9);
+    EXPECT_LT((c.point - result.row(Eigen::Index(i))).norm(), 0.02 * diagonal);
+  }
+}
+
+TEST(MatchMeshes, EveryStageDecreasesTheEnergyAndTheVisitorSeesEachStep) {
+  const fixtures::Matrices rest = ellipsoid(2);
+  fixtures::Matrices moved = ellipsoid(3);
+  moved.V = fixtures::rigidly_moved(moved.V, fixtures::rotation(10, {0, 0, 1}), {0.1, 0, 0});
+  fixtures::Mesh template_mesh = fixtures::to_mesh(rest), target = fixtures::to_mesh(moved);
+  for (int prior_kind = 0; prior_kind < 3; ++prior_kind) {
+    fixtures::Mesh m = template_mesh;
+    std::vector<double> energies;
+    int steps_seen = 0;
+    auto np = CGAL::parameters::visitor([&](const SMF::Flow_step&) { ++steps_seen; return true; });
+    SMM::Matching_result r;
+    if (prior_kind == 0) { SMF::L2_prior p; r = SMM::match_meshes(m, target, p, SMM::Matching_options(), np); }
+    if (prior_kind == 1) { SMF::Quasi_rigid_prior p; r = SMM::match_meshes(m, target, p, SMM::Matching_options(), np); }
+    if (prior_kind == 2) { SMF::Sobolev_prior<> p(1e-3); r = SMM::match_meshes(m, target, p, SMM::Matching_options(), np); }
+    ASSERT_TRUE(r.ok()) << prior_kind;
+    EXPECT_EQ(steps_seen, r.iterations) << prior_kind;
+    for (const SMF::Flow_result& s : r.stages) EXPECT_LE(s.final_energy, s.initial_energy) << prior_kind;
+    EXPECT_LT(r.final_distance, r.initial_distance) << prior_kind;
+  }
+}
+
+TEST(MatchMeshes, LandmarksResolveWhatTheDistanceCannotSee) {
+  // A shape of revolution about z turned by 90 degrees about z: the distance cannot tell the
+  // turn (the surfaces coincide), the landmarks can.
+  auto spheroid = [](int levels) {
+    fixtures::Matrices m = fixtures::icosphere(levels);
+    m.V.col(2) *= 0.6;
+    return m;
+  };
+  const fixtures::Matrices rest = spheroid(2);
+  fixtures::Matrices moved = spheroid(3);
+  const Eigen::Matrix3d R = fixtures::rotation(90, {0, 0, 1});
+  moved.V = fixtures::rigidly_moved(moved.V, R, Eigen::RowVector3d::Zero());
+  const Vertex_matrix truth = fixtures::rigidly_moved(rest.V, R, Eigen::RowVector3d::Zero());
+  auto landmark_error = [&](bool with_landmarks) {
+    fixtures::Mesh template_mesh = fixtures::to_mesh(rest), target = fixtures::to_mesh(moved);
+    SMM::Matching_options options;
+    for (int v : {0, 3, 7, 11})
+      if (with_landmarks) options.landmarks.push_back({v, truth.row(v)});
+    SMF::Quasi_rigid_prior prior;
+    EXPECT_TRUE(SMM::match_meshes(template_mesh, target, prior, options).ok());
+    const Vertex_matrix result = SMF::Discrete_geometry::from_mesh(template_mesh).positions();
+    double e = 0;
+    for (int v : {0, 3, 7, 11}) e += (result.row(v) - truth.row(v)).norm() / 4;
+    return e;
+  };
+  const double with = landmark_error(true), without = landmark_error(false);
+  EXPECT_GT(without, 0.3 * SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal());
+  EXPECT_LT(with, 0.1 * without);
+  EXPECT_LT(with, 0.03 * SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal());
+}
+
+TEST(BadInput, MatcherRejectsBadLandmarksAndEmptyStages) {
+  fixtures::Mesh a = fixtures::to_mesh(ellipsoid(1)), b = fixtures::to_mesh(ellipsoid(2));
+  SMF::L2_prior prior;
+  SMM::Matching_options options;
+  options.landmarks.push_back({1000, Eigen::RowVector3d::Zero()});
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);
+  options.landmarks.clear();
+  options.stages.clear();
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);
+  fixtures::Mesh empty;
+  EXPECT_THROW(SMM::match_meshes(a, empty, prior), SMF::Invalid_input);
+}
