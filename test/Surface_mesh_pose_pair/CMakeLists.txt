@@ -36,6 +36,13 @@ if(EXISTS ${hand})
                 --bend ${thumb} --band 0.001)
   add_tool_test(make_pose_pair_crop_count make_pose_pair 1 "--crop expects 4 comma-separated numbers" ${hand} ${outputs}
                 --bend ${thumb} --crop "0,0,0")
+  add_tool_test(make_pose_pair_axis_parallel make_pose_pair 1 "bend 1: the axis is zero or parallel" ${hand} ${outputs}
+                --bend ${thumb} --axis 0,2,0)
+  add_tool_test(make_pose_pair_negative_remesh make_pose_pair 1 "remeshing edge length" ${hand} ${outputs}
+                --bend ${thumb} --remesh -0.01)
+  add_tool_test(make_pose_pair_bad_seed make_pose_pair 1 "--seed" ${hand} ${outputs} --bend ${thumb} --seed -3)
+  add_tool_test(make_pose_pair_crop_everything make_pose_pair 1 "holds the whole mesh" ${hand} ${outputs}
+                --bend ${thumb} --crop "0,0,0,5")
   add_tool_test(make_pose_pair_hand make_pose_pair 0 "bend 1: 40 degrees.*bend 2: 30 degrees.*target: .*open"
                 ${hand} ${outputs} --bend ${thumb} --bend "0,0,-0.3,0,0,1,30" --band 0.08 --remesh 0.02
                 --crop "0,0,-0.5,0.15" --labels ${out}_labels.txt --quiet)

@@ -213,6 +213,9 @@ std::vector<Joint_bend> resolve_bends(const TriangleMesh& mesh, const std::vecto
 /// its point and axis are carried by the earlier rotations (so a chain base-to-tip bends like
 /// a finger). Returns the ground truth: `mesh`'s connectivity and vertex order, new positions.
 /// Open meshes are accepted (ARAP does not need a closed surface).
+/// Complexity: per bend O(V + E) for its region, O(B^2 V) for the nesting check of B bends,
+/// one sparse LU factorization of the region's Laplacian and per iteration one solve and one
+/// 3x3 polar decomposition per region vertex.
 /// \tparam TriangleMesh a model of `FaceListGraph` and `MutableFaceGraph` with an internal
 ///         vertex point map (Surface_mesh, Polyhedron_3).
 /// \throws Invalid_input on an empty, non-triangle or non-finite mesh, no bend, a non-finite
