@@ -159,6 +159,16 @@ TEST(PartSegmentation, InfersTheTreeJointsAndAPartitionOfUnity) {
   const Part_segmentation hard(g, slab_labels(g, {-1.2, 1.2}), band(0));
   for (Eigen::Index i = 0; i < g.number_of_vertices(); ++i)
     EXPECT_EQ(hard.weights().coeff(i, hard.part_of_vertex()[i]), 1.0);
+  // Given weights (a probabilistic segmentation) replace the blended ones.
+  Part_segmentation given = hard;
+  given.set_weights(s.weights());
+  EXPECT_LT((Eigen::MatrixXd(given.subtree_weights()) - sub).norm(), 1e-14);
+  SMF::Sparse_matrix bad = s.weights();
+  bad.coeffRef(0, 0) += 0.5;
+  expect_invalid([&] { given.set_weights(bad); }, "the weights of vertex 0 sum to");
+  bad.coeffRef(0, 0) = -0.5;
+  expect_invalid([&] { given.set_weights(bad); }, "vertex 0 has a negative");
+  expect_invalid([&] { given.set_weights(SMF::Sparse_matrix(3, 3)); }, "expected");
 }
 
 TEST(PartSegmentation, GivenTreeGivesDepthsAndNestedSubtreeWeights) {

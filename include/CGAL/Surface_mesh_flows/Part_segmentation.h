@@ -47,6 +47,7 @@ struct Part_segmentation_options {
 ///   need not be planar and the band then follows the surface.
 /// - Subtree weights s_k(i) = sum of phi_j(i) over the parts j in the subtree of k
 ///   (s_root = 1): the weight with which vertex i follows a rotation about joint c_k.
+/// Part weights of a probabilistic segmentation can replace the blended ones (`set_weights()`).
 /// Cost: O(P + E log E) for the connectivity checks and the bounded Dijkstra searches.
 /// Throws `Invalid_input` naming the problem: wrong label count, disconnected part, empty or
 /// unknown part in a given tree, a tree with a cycle, several roots or a repeated child, a
@@ -103,6 +104,28 @@ public:
   }
   /// P x K part weights phi (partition of unity); column k = part k.
   const Sparse_matrix& weights() const { return weights_; }
+  /// Replaces the blended weights by given ones (a probabilistic segmentation): P x K,
+  /// non-negative, each row summing to 1. The labels still define the parts, tree and joints.
+  void set_weights(const Sparse_matrix& phi) {
+    if (phi.rows() != number_of_vertices() || phi.cols() != number_of_parts())
+      throw Invalid_input("part weights: expected " + std::to_string(number_of_vertices()) + " x " +
+                          std::to_string(number_of_parts()) + ", got " + std::to_string(phi.rows()) +
+                          " x " + std::to_string(phi.cols()));
+    Vector row_sums = Vector::Zero(phi.rows());
+    for (int k = 0; k < phi.outerSize(); ++k)
+      for (Sparse_matrix::InnerIterator it(phi, k); it; ++it) {
+        if (!(it.value() >= 0) || !std::isfinite(it.value()))
+          throw Invalid_input("part weights: vertex " + std::to_string(it.row()) +
+                              " has a negative or non-finite weight");
+        row_sums(it.row()) += it.value();
+      }
+    for (Eigen::Index i = 0; i < row_sums.size(); ++i)
+      if (!(std::abs(row_sums(i) - 1) <= 1e-9))
+        throw Invalid_input("part weights: the weights of vertex " + std::to_string(i) +
+                            " sum to " + std::to_string(row_sums(i)) + ", not 1");
+    weights_ = phi;
+    sum_subtree_weights();
+  }
   /// P x K subtree weights s; column k = sum of the weight columns of k's subtree.
   const Sparse_matrix& subtree_weights() const { return subtree_weights_; }
 
@@ -291,20 +314,25 @@ private:
         touched.clear();
       }
     }
-    std::vector<Eigen::Triplet<double>> phi, s;
+    std::vector<Eigen::Triplet<double>> phi;
     for (std::size_t i = 0; i < P; ++i) {
       double total = 0;
       for (const auto& entry : kernel[i]) total += entry.second;
-      std::map<int, double> subtree;
-      for (const auto& [k, w] : kernel[i]) {
-        phi.emplace_back(static_cast<int>(i), k, w / total);
-        for (int a = k; a != -1; a = parent_[a]) subtree[a] += w / total;
-      }
-      for (const auto& [k, w] : subtree) s.emplace_back(static_cast<int>(i), k, k == root_ ? 1.0 : w);
+      for (const auto& [k, w] : kernel[i]) phi.emplace_back(static_cast<int>(i), k, w / total);
     }
     weights_.resize(static_cast<Eigen::Index>(P), K);
     weights_.setFromTriplets(phi.begin(), phi.end());
-    subtree_weights_.resize(static_cast<Eigen::Index>(P), K);
+    sum_subtree_weights();
+  }
+
+  // s_k = sum of the weight columns of k's subtree; s_root = 1 exactly.
+  void sum_subtree_weights() {
+    std::vector<Eigen::Triplet<double>> s;
+    for (int k = 0; k < weights_.outerSize(); ++k)
+      for (Sparse_matrix::InnerIterator it(weights_, k); it; ++it)
+        for (int a = k; a != root_; a = parent_[a]) s.emplace_back(it.row(), a, it.value());
+    for (Eigen::Index i = 0; i < weights_.rows(); ++i) s.emplace_back(static_cast<int>(i), root_, 1.0);
+    subtree_weights_.resize(weights_.rows(), weights_.cols());
     subtree_weights_.setFromTriplets(s.begin(), s.end());
   }
 
