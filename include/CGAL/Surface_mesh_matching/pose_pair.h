@@ -302,8 +302,10 @@ void crop(TriangleMesh& mesh, const Crop_region& region) {
 
 /// Reorders the vertices and the faces of `mesh` by a random permutation drawn from `seed`
 /// (std::mt19937), keeping the geometry, each face's orientation and the combinatorics.
+/// \throws Invalid_input on an empty, non-triangle or non-finite mesh.
 template <class TriangleMesh>
 void shuffle_elements(TriangleMesh& mesh, unsigned int seed) {
+  const internal::Pose_mesh_view<TriangleMesh> checked(mesh);
   using Point = typename boost::property_traits<
       typename boost::property_map<TriangleMesh, CGAL::vertex_point_t>::const_type>::value_type;
   const auto index = CGAL::get_initialized_vertex_index_map(mesh);
