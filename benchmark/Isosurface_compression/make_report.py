@@ -10,21 +10,23 @@ import math
 import sys
 
 
-def interpolate(curve, rms):
-    pts = sorted((p["rms"], p["bytes"]) for p in curve if p["rms"] > 0)
+def interpolate(curve, value, metric):
+    pts = sorted((p[metric], p["bytes"]) for p in curve if p[metric] > 0)
     for (r0, b0), (r1, b1) in zip(pts, pts[1:]):
-        if r0 <= rms <= r1:
+        if r0 <= value <= r1:
             if r1 == r0:
                 return b0
-            t = (math.log(rms) - math.log(r0)) / (math.log(r1) - math.log(r0))
+            t = (math.log(value) - math.log(r0)) / (math.log(r1) - math.log(r0))
             return math.exp(math.log(b0) + t * (math.log(b1) - math.log(b0)))
     return None
 
 
-def ratios(codec, peer):
+def ratios(codec, peer, metric="rms"):
     out = []
     for p in codec:
-        b = interpolate(peer, p["rms"])
+        if p[metric] <= 0:
+            continue
+        b = interpolate(peer, p[metric], metric)
         if b is not None:
             out.append(b / p["bytes"])
     return out
@@ -38,8 +40,8 @@ def fmt_range(r):
 
 def table(data):
     lines = [
-        "| surface | vertices | codec bits/vertex at step 1/32 (connectivity + geometry) | RMS | Hausdorff | Draco 12-bit bits/vertex | Draco RMS | bytes ratio Draco/codec at equal RMS | bytes ratio xz-baseline/codec at equal RMS |",
-        "|---|---:|---|---:|---:|---:|---:|---:|---:|",
+        "| surface | vertices | codec bits/vertex at step 1/32 (connectivity + geometry) | RMS | Hausdorff | Draco 12-bit bits/vertex | Draco RMS | bytes Draco/codec at equal RMS | bytes Draco/codec at equal Hausdorff | bytes xz-baseline/codec at equal RMS |",
+        "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for d in data["datasets"]:
         v = d["vertices"]
@@ -52,6 +54,7 @@ def table(data):
             f'| {d["name"]} | {v} | {c["bits_per_vertex"]:.2f} ({conn:.2f} + {geom:.2f}) | '
             f'{c["rms"]:.2e} | {h} | {dr["bits_per_vertex"]:.2f} | {dr["rms"]:.2e} | '
             f'{fmt_range(ratios(d["codec"], d["draco"]))} | '
+            f'{fmt_range(ratios(d["codec"], d["draco"], "hausdorff")) if d["hausdorff_measured"] else "-"} | '
             f'{fmt_range(ratios(d["codec"], d["xz_baseline"]))} |')
     return "\n".join(lines) + "\n"
 
