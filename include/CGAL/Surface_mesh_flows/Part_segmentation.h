@@ -4,6 +4,8 @@
 
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 
+#include <Eigen/Geometry>  // Discrete_geometry::volume() uses cross() without including it
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
