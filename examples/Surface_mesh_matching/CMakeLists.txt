@@ -1,1 +1,2 @@
 add_package_executable(make_pose_pair make_pose_pair.cpp)
+add_package_executable(match_meshes match_meshes.cpp)

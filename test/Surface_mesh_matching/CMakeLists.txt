@@ -1,1 +1,22 @@
 add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp)
+
+# match_meshes on bad input: a clear message and exit code 1.
+set(bad ${PROJECT_SOURCE_DIR}/data/bad_meshes)
+set(good ${PROJECT_SOURCE_DIR}/data/bad_meshes/open_triangle.off)
+set(out ${CMAKE_CURRENT_BINARY_DIR}/match_out.off)
+add_tool_test(match_meshes_help match_meshes 0 "--segmentation" --help)
+add_tool_test(match_meshes_empty_template match_meshes 1 "empty" ${bad}/empty.off ${good} -o ${out})
+add_tool_test(match_meshes_garbage_target match_meshes 1 "cannot be read" ${good} ${bad}/garbage.off -o ${out})
+add_tool_test(match_meshes_quad_template match_meshes 1 "only triangle meshes" ${bad}/quad.off ${good} -o ${out})
+add_tool_test(match_meshes_zero_area match_meshes 1 "zero area" ${bad}/zero_area.off ${good} -o ${out})
+add_tool_test(match_meshes_one_input match_meshes 1 "expected TEMPLATE and TARGET" ${good} -o ${out})
+add_tool_test(match_meshes_unknown_prior match_meshes 1 "unknown --prior" ${good} ${good} -o ${out} --prior magic)
+add_tool_test(match_meshes_articulated_without_labels match_meshes 1 "needs --segmentation"
+              ${good} ${good} -o ${out} --prior articulated)
+add_tool_test(match_meshes_label_count match_meshes 1 "labels for a template of 3 vertices"
+              ${good} ${good} -o ${out} --prior articulated --segmentation ${bad}/two_labels.txt)
+add_tool_test(match_meshes_levels match_meshes 1 "not available" ${good} ${good} -o ${out} --levels 3)
+add_tool_test(match_meshes_missing_landmarks match_meshes 1 "cannot open" ${good} ${good} -o ${out}
+              --landmarks ${bad}/missing.txt)
+add_tool_test(match_meshes_malformed_labels match_meshes 1 "integer" ${good} ${good} -o ${out}
+              --prior articulated --segmentation ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)

@@ -76,6 +76,7 @@ struct Flow_step {
   double step_size;   ///< dt of the step
   double time;        ///< flow time after the step
   double gradient_norm;
+  const Vertex_matrix* positions;  ///< the positions after the step (valid during the call)
 };
 
 }  // namespace Surface_mesh_flows

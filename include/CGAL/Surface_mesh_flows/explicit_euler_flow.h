@@ -75,7 +75,7 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
     const double old_energy = E;
     E = trial_energy;
     const bool full_step = reductions == 1;
-    if (driver.accept(old_energy, E, dt, result.final_gradient_norm, full_step)) break;
+    if (driver.accept(X, old_energy, E, dt, result.final_gradient_norm, full_step)) break;
     if (full_step) dt *= options.step_growth;  // grow only when the last length was accepted
   }
   result.final_energy = E;

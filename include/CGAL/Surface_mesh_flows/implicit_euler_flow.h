@@ -168,7 +168,7 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
     X.swap(trial);
     const double old_energy = E;
     E = trial_energy;
-    if (driver.accept(old_energy, E, dt, result.final_gradient_norm)) break;
+    if (driver.accept(X, old_energy, E, dt, result.final_gradient_norm)) break;
   }
   result.final_energy = E;
   return result;

@@ -128,13 +128,13 @@ public:
   /// Records an accepted step; returns true when the flow must stop (status set). The energy
   /// criterion is only tested on a step taken at its first trial length (`full_step`): a step
   /// shortened by the step control changes the energy little without being near a minimum.
-  bool accept(double old_energy, double new_energy, double dt, double gradient_norm,
-              bool full_step = true) {
+  bool accept(const Vertex_matrix& positions, double old_energy, double new_energy, double dt,
+              double gradient_norm, bool full_step = true) {
     ++result_.iterations;
     result_.time += dt;
     result_.final_energy = new_energy;
     result_.final_gradient_norm = gradient_norm;
-    if (!visitor_(Flow_step{result_.iterations, new_energy, dt, result_.time, gradient_norm})) {
+    if (!visitor_(Flow_step{result_.iterations, new_energy, dt, result_.time, gradient_norm, &positions})) {
       result_.status = Flow_status::stopped_by_visitor;
       return true;
     }

@@ -1,0 +1,354 @@
+// match_meshes: deforms a template mesh onto a target by the flow of a soft distance under a
+// chosen prior; with no arguments, a built-in demo on a pose pair made from CGAL's hand.
+#include <CGAL/Surface_mesh_flows/L2_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_isometric_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
+#include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
+#include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_matching/match_meshes.h>
+#include <CGAL/Surface_mesh_matching/pose_pair.h>
+
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+
+#include "Command_line.h"
+#include "Mesh_io.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace SMF = CGAL::Surface_mesh_flows;
+namespace SMM = CGAL::Surface_mesh_matching;
+namespace PMP = CGAL::Polygon_mesh_processing;
+using namespace command_line;
+
+namespace {
+
+struct Job {
+  Surface_mesh template_mesh, target;
+  std::string template_name, target_name;
+  std::string prior = "rigid";
+  std::string distance = "hausdorff";
+  std::vector<int> labels;
+  SMF::Part_segmentation::Tree part_tree;
+  bool has_part_tree = false;
+  SMM::Matching_options options;
+  std::string frames_dir;
+  bool quiet = false;
+};
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Bad_input(path + ": cannot open");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (line.find_first_not_of(" \t\r") != std::string::npos && line[line.find_first_not_of(" \t")] != '#')
+      lines.push_back(line);
+  return lines;
+}
+
+std::vector<long> integers_of(const std::string& path, const std::string& line, std::size_t count) {
+  std::istringstream is(line);
+  std::vector<long> v;
+  long x;
+  while (is >> x) v.push_back(x);
+  std::string rest;
+  if (v.size() != count || (is.clear(), is >> rest))
+    throw Bad_input(path + ": expected " + std::to_string(count) + " integer(s) per line, got '" + line + "'");
+  return v;
+}
+
+std::vector<int> read_labels(const std::string& path, std::size_t vertices) {
+  std::vector<int> labels;
+  for (const std::string& line : lines_of(path)) labels.push_back(int(integers_of(path, line, 1)[0]));
+  if (labels.size() != vertices)
+    throw Bad_input(path + ": " + std::to_string(labels.size()) + " labels for a template of " +
+                    std::to_string(vertices) + " vertices (one label per vertex, in vertex order)");
+  return labels;
+}
+
+// "template_vertex target_vertex" lines: the target vertex's position becomes the landmark.
+std::vector<SMM::Landmark> read_landmarks(const std::string& path, const Surface_mesh& tmpl,
+                                          const Surface_mesh& target) {
+  std::vector<SMM::Landmark> landmarks;
+  for (const std::string& line : lines_of(path)) {
+    const std::vector<long> v = integers_of(path, line, 2);
+    if (v[0] < 0 || v[0] >= long(num_vertices(tmpl)) || v[1] < 0 || v[1] >= long(num_vertices(target)))
+      throw Bad_input(path + ": landmark '" + line + "' refers to a vertex that does not exist");
+    const auto& p = target.point(Surface_mesh::Vertex_index(std::uint32_t(v[1])));
+    landmarks.push_back({int(v[0]), Eigen::RowVector3d(p.x(), p.y(), p.z())});
+  }
+  return landmarks;
+}
+
+SMF::Part_segmentation::Tree read_part_tree(const std::string& path) {
+  SMF::Part_segmentation::Tree tree;
+  for (const std::string& line : lines_of(path)) {
+    const std::vector<long> v = integers_of(path, line, 2);
+    tree.emplace_back(int(v[0]), int(v[1]));
+  }
+  return tree;
+}
+
+std::size_t self_intersecting_pairs(const Surface_mesh& mesh) {
+  std::vector<std::pair<Surface_mesh::Face_index, Surface_mesh::Face_index>> pairs;
+  PMP::self_intersections(mesh, std::back_inserter(pairs));
+  return pairs.size();
+}
+
+std::size_t components(Surface_mesh mesh) {
+  auto fcc = mesh.add_property_map<Surface_mesh::Face_index, std::size_t>("f:cc", 0).first;
+  return PMP::connected_components(mesh, fcc);
+}
+
+SMF::Discrete_geometry checked_geometry(const Surface_mesh& mesh, const std::string& name) {
+  try {
+    return SMF::Discrete_geometry::from_mesh(mesh);
+  } catch (const SMF::Invalid_input& e) {
+    throw Bad_input(name + ": " + e.what());
+  }
+}
+
+// Refuses far-apart or wildly scaled inputs unless asked to prealign them.
+void check_placement(const SMF::Discrete_geometry& a, const SMF::Discrete_geometry& b, bool prealign) {
+  if (prealign) return;
+  const double scale_ratio = std::sqrt(a.area() / b.area());
+  const double offset = (a.centroid() - b.centroid()).norm() / b.bounding_box_diagonal();
+  if (scale_ratio > 3 || scale_ratio < 1.0 / 3 || offset > 1)
+    throw Bad_input("the template and the target are far apart or differently scaled (size ratio " +
+                    std::to_string(scale_ratio) + ", centroid offset " + std::to_string(offset) +
+                    " diagonals): the flow starts from their placement; pass --prealign to align "
+                    "centroids and areas first");
+}
+
+struct Report {
+  std::ostringstream json;
+  void field(const std::string& key, const std::string& value, bool quote) {
+    json << (json.tellp() > 0 ? ",\n" : "{\n") << "  \"" << key << "\": " << (quote ? "\"" : "") << value << (quote ? "\"" : "");
+  }
+  void field(const std::string& key, double v) {
+    std::ostringstream os;
+    os << std::setprecision(10) << v;
+    field(key, os.str(), false);
+  }
+  void field(const std::string& key, const std::string& v) { field(key, v, true); }
+  std::string str() const { return json.str() + "\n}\n"; }
+};
+
+template <class Prior>
+SMM::Matching_result run_with(Prior& prior, Job& job, Progress_bar& bar) {
+  int frame = 0, steps = 0;
+  const int expected = int(job.options.stages.size()) * job.options.iterations_per_stage + job.options.implicit_iterations;
+  Surface_mesh frame_mesh = job.template_mesh;
+  auto visitor = [&](const SMF::Flow_step& s) {
+    ++steps;
+    std::ostringstream text;
+    text << "distance " << std::setprecision(5) << s.energy;
+    bar.update(std::min(1.0, double(steps) / expected), text.str());
+    if (!job.frames_dir.empty()) {
+      SMF::write_positions(*s.positions, frame_mesh);
+      std::ostringstream name;
+      name << job.frames_dir << "/frame_" << std::setw(5) << std::setfill('0') << frame++ << ".off";
+      write_mesh(name.str(), frame_mesh);
+    }
+    return true;
+  };
+  return SMM::match_meshes(job.template_mesh, job.target, prior, job.options,
+                           CGAL::parameters::visitor(visitor));
+}
+
+SMM::Matching_result run_prior(Job& job, const SMF::Discrete_geometry& rest, Progress_bar& bar) {
+  if (job.prior == "l2") { SMF::L2_prior p; return run_with(p, job, bar); }
+  if (job.prior == "rigid") { SMF::Quasi_rigid_prior p; return run_with(p, job, bar); }
+  if (job.prior == "h1") { SMF::Sobolev_prior<> p(1e-2); return run_with(p, job, bar); }
+  if (job.prior == "rigid-h1") { SMF::Rigid_sobolev_prior<> p; return run_with(p, job, bar); }
+  if (job.prior == "isometric") { SMF::Quasi_isometric_prior<> p; return run_with(p, job, bar); }
+  if (job.prior == "articulated") {
+    if (job.labels.empty()) throw Bad_input("--prior articulated needs --segmentation LABELS");
+    SMF::Part_segmentation segmentation = job.has_part_tree
+                                              ? SMF::Part_segmentation(rest, job.labels, job.part_tree)
+                                              : SMF::Part_segmentation(rest, job.labels);
+    SMF::Quasi_articulated_prior p(std::move(segmentation));
+    return run_with(p, job, bar);
+  }
+  if (job.prior == "volumetric")
+    throw Bad_input("--prior volumetric is not available in this version");
+  throw Bad_input("unknown --prior '" + job.prior + "' (l2, rigid, articulated, isometric, h1, rigid-h1)");
+}
+
+// Matches, writes the outputs, returns the report.
+std::string run(Job& job, const std::string& output, const std::string& correspondence_path,
+                const std::vector<std::pair<std::string, double>>& extra_fields = {}) {
+  if (job.distance == "hausdorff") job.options.distance = SMM::Matching_distance::pseudo_hausdorff;
+  else if (job.distance == "l2") job.options.distance = SMM::Matching_distance::pseudo_l2;
+  else if (job.distance == "l2-one-sided") job.options.distance = SMM::Matching_distance::pseudo_l2_one_sided;
+  else throw Bad_input("unknown --distance '" + job.distance + "' (hausdorff, l2, l2-one-sided)");
+
+  const SMF::Discrete_geometry rest = checked_geometry(job.template_mesh, job.template_name);
+  const SMF::Discrete_geometry target = checked_geometry(job.target, job.target_name);
+  check_placement(rest, target, job.options.prealign);
+  for (const auto& [mesh, name] : {std::pair<const Surface_mesh*, std::string>{&job.template_mesh, job.template_name},
+                                   {&job.target, job.target_name}}) {
+    if (const std::size_t n = components(*mesh); n > 1)
+      std::cerr << "warning: " << name << " has " << n << " connected components\n";
+    if (const std::size_t n = self_intersecting_pairs(*mesh))
+      std::cerr << "warning: " << name << " already self-intersects (" << n << " face pairs)\n";
+  }
+  if (!job.frames_dir.empty()) std::filesystem::create_directories(job.frames_dir);
+
+  Progress_bar bar("matching", job.quiet);
+  Stopwatch clock;
+  SMM::Matching_result result;
+  try {
+    result = run_prior(job, rest, bar);
+  } catch (const SMF::Invalid_input& e) {
+    throw Bad_input(std::string("match_meshes: ") + e.what());
+  }
+  const double seconds = clock.seconds();
+  bar.finish();
+  if (!result.ok())
+    throw Failure("match_meshes: the flow failed (" + std::string(SMF::to_string(result.status)) + ")");
+
+  write_mesh(output, job.template_mesh);
+  if (!correspondence_path.empty()) {
+    std::ofstream out(correspondence_path);
+    if (!out) throw Failure("cannot write " + correspondence_path);
+    out << "# template_vertex target_face b0 b1 b2 x y z\n" << std::setprecision(12);
+    for (std::size_t i = 0; i < result.correspondence.size(); ++i) {
+      const auto& c = result.correspondence[i];
+      out << i << " " << c.face << " " << c.barycentric[0] << " " << c.barycentric[1] << " "
+          << c.barycentric[2] << " " << c.point(0) << " " << c.point(1) << " " << c.point(2) << "\n";
+    }
+  }
+
+  const double diagonal = target.bounding_box_diagonal();
+  const SMF::Discrete_geometry deformed = SMF::Discrete_geometry::from_mesh(job.template_mesh);
+  SMM::Distance_options last;
+  last.alpha = job.options.stages.back().alpha;
+  last.epsilon = job.options.stages.back().epsilon;
+  const SMM::Pseudo_hausdorff_energy pseudo(target, rest, last);
+  Report report;
+  report.field("template", job.template_name);
+  report.field("target", job.target_name);
+  report.field("template_vertices", double(rest.number_of_vertices()));
+  report.field("target_vertices", double(target.number_of_vertices()));
+  report.field("prior", job.prior);
+  report.field("distance", job.distance);
+  report.field("status", SMF::to_string(result.status));
+  report.field("iterations", double(result.iterations));
+  report.field("seconds", seconds);
+  report.field("pseudo_hausdorff_initial", pseudo.value(rest));
+  report.field("pseudo_hausdorff_final", pseudo.value(deformed));
+  report.field("hausdorff_final", PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+                                      job.template_mesh, job.target, 1e-4 * diagonal));
+  report.field("bbox_diagonal", diagonal);
+  report.field("self_intersections", double(self_intersecting_pairs(job.template_mesh)));
+  for (const auto& [key, value] : extra_fields) report.field(key, value);
+  return report.str();
+}
+
+int run_demo(bool quiet) {
+  const std::string path = std::string(CGAL_SAMPLE_MESH_DIR) + "/hand.off";
+  Job job;
+  job.template_mesh = read_mesh(path);
+  job.template_name = path;
+  job.target_name = "pose pair of hand.off";
+  std::vector<SMM::Joint_bend> bends(3);
+  bends[0].point = {0.2, -0.21, 0.25}; bends[0].normal = {0, -1, 0}; bends[0].degrees = 30;
+  bends[1].point = {0.2, -0.32, 0.2};  bends[1].normal = {0, -1, 0}; bends[1].degrees = 45;
+  bends[2].point = {0, 0, -0.35};      bends[2].normal = {0, 0, 1};  bends[2].degrees = 30;
+  SMM::Pose_pair_options pose;
+  pose.remesh_edge_length = 0.03;
+  std::cout << "Demo: CGAL's hand.off (" << num_vertices(job.template_mesh)
+            << " vertices) bent at two thumb joints and the wrist (30, 45, 30 degrees),\n"
+               "remeshed; matched back with the quasi-articulated prior and the bends' part labels.\n\n";
+  SMM::Pose_pair<Surface_mesh> pair = SMM::make_pose_pair(job.template_mesh, bends, pose);
+  job.target = pair.target;
+  job.labels = pair.labels;
+  job.prior = "articulated";
+  job.quiet = quiet;
+  // correspondence error against the ground truth, filled in after the match
+  const std::string tmp = (std::filesystem::temp_directory_path() / "match_meshes_demo.off").string();
+  Surface_mesh truth = pair.ground_truth;
+  std::string report = run(job, tmp, "");
+  const SMF::Vertex_matrix result = SMF::Discrete_geometry::from_mesh(job.template_mesh).positions();
+  const SMF::Vertex_matrix expected = SMF::Discrete_geometry::from_mesh(truth).positions();
+  const double diagonal = SMF::Discrete_geometry::from_mesh(job.target).bounding_box_diagonal();
+  const double rms = std::sqrt((result - expected).rowwise().squaredNorm().mean());
+  std::size_t within = 0;
+  for (Eigen::Index i = 0; i < result.rows(); ++i) within += (result.row(i) - expected.row(i)).norm() <= 0.02 * diagonal;
+  std::filesystem::remove(tmp);
+  std::ostringstream extra;
+  extra << std::setprecision(6) << ",\n  \"correspondence_rms_percent_of_diagonal\": " << 100 * rms / diagonal
+        << ",\n  \"share_within_2_percent\": " << double(within) / result.rows() << "\n}\n";
+  report.resize(report.size() - 3);  // reopen the JSON object
+  std::cout << report << extra.str();
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_tool("match_meshes", [&] {
+    Arguments args(
+        "match_meshes", "TEMPLATE TARGET -o OUT [options]   (no arguments: run the built-in demo)",
+        "Deforms TEMPLATE onto TARGET (any sampling) by the gradient flow of a soft distance\n"
+        "under a prior; OUT has TEMPLATE's connectivity.",
+        {{"prior", "NAME", "l2, rigid (default), articulated, isometric, h1, rigid-h1"},
+         {"segmentation", "LABELS", "one integer part label per template vertex (articulated)"},
+         {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
+         {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template)"},
+         {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
+         {"landmark-weight", "W", "weight of the landmark term (default 1)"},
+         {"iterations", "N", "explicit steps per continuation stage (default 300)"},
+         {"levels", "N", "multiresolution levels (only 1 in this version)"},
+         {"prealign", "", "align centroids and areas before matching"},
+         {"report", "FILE", "write the JSON report there too"},
+         {"correspondence", "FILE", "per template vertex: target face, barycentric coordinates, point"},
+         {"frames", "DIR", "write the template after every accepted step as DIR/frame_NNNNN.off"}});
+    args.parse(argc, argv);
+    if (args.help_requested()) {
+      args.print_help(std::cout);
+      return int(exit_ok);
+    }
+    if (args.positional().empty() && !args.has("o")) return run_demo(args.has("quiet"));
+    if (args.positional().size() != 2) throw Bad_input("match_meshes: expected TEMPLATE and TARGET (see --help)");
+    if (!args.has("o")) throw Bad_input("match_meshes: missing -o OUT");
+    if (args.get_int("levels", 1) != 1)
+      throw Bad_input("match_meshes: multiresolution (--levels > 1) is not available in this version");
+    Job job;
+    job.template_name = args.positional()[0];
+    job.target_name = args.positional()[1];
+    job.template_mesh = read_mesh(job.template_name);
+    job.target = read_mesh(job.target_name);
+    job.prior = args.get("prior", job.prior);
+    job.distance = args.get("distance", job.distance);
+    job.quiet = args.has("quiet");
+    job.frames_dir = args.get("frames");
+    job.options.prealign = args.has("prealign");
+    job.options.landmark_weight = args.get_double("landmark-weight", job.options.landmark_weight);
+    const long iterations = args.get_int("iterations", job.options.iterations_per_stage);
+    if (iterations < 1) throw Bad_input("match_meshes: --iterations must be positive");
+    job.options.iterations_per_stage = int(iterations);
+    if (args.has("segmentation")) job.labels = read_labels(args.get("segmentation"), num_vertices(job.template_mesh));
+    if (args.has("part-tree")) {
+      job.part_tree = read_part_tree(args.get("part-tree"));
+      job.has_part_tree = true;
+    }
+    if (args.has("landmarks"))
+      job.options.landmarks = read_landmarks(args.get("landmarks"), job.template_mesh, job.target);
+    const std::string report = run(job, args.get("o"), args.get("correspondence"));
+    if (args.has("report")) {
+      std::ofstream out(args.get("report"));
+      if (!out) throw Failure("cannot write " + args.get("report"));
+      out << report;
+    }
+    std::cout << report;
+    return int(exit_ok);
+  });
+}
