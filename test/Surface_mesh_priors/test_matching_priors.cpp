@@ -92,6 +92,25 @@ double mean_cotangent_weight(const Discrete_geometry& g) {
   return mean / static_cast<double>(g.edges().size());
 }
 
+// apply(apply_inverse(d)) = d, <(ML)^-1 d, e> = <d, (ML)^-1 e>, ML symmetric, and positivity.
+template <class Prior>
+void expect_consistent_prior(const Discrete_geometry& g, Prior& prior, const char* name) {
+  const Vertex_matrix d = fixtures::random_field(g.number_of_vertices(), 1.0, 21);
+  const Vertex_matrix e = fixtures::random_field(g.number_of_vertices(), 1.0, 22);
+  prior.update(g);
+  Vertex_matrix v, back, w;
+  prior.apply_inverse(g, d, v);
+  prior.apply(g, v, back);
+  EXPECT_LT(relative(back, d), 1e-9) << name;
+  prior.apply_inverse(g, e, w);
+  EXPECT_NEAR(v.cwiseProduct(e).sum(), d.cwiseProduct(w).sum(), 1e-9 * v.norm() * e.norm()) << name;
+  EXPECT_GT(v.cwiseProduct(d).sum(), 0) << name;
+  const Vertex_matrix Md = metric_times(g, prior, d);
+  EXPECT_NEAR(Md.cwiseProduct(e).sum(), d.cwiseProduct(metric_times(g, prior, e)).sum(),
+              1e-10 * Md.norm() * e.norm())
+      << name;
+}
+
 struct Energy_recorder {
   std::vector<double>* energies;
   bool operator()(const SMF::Flow_step& s) const {
@@ -483,33 +502,49 @@ TEST(RigidSobolevPrior, RigidFieldsMoveByOneOverThePenaltyAndTheRestIsSmoothed) 
 
 TEST(MatchingPriors, ApplyInvertsApplyInverseAndTheInverseIsSymmetricPositive) {
   Discrete_geometry g = limb_geometry(3);
-  const Vertex_matrix d = fixtures::random_field(g.number_of_vertices(), 1.0, 21);
-  const Vertex_matrix e = fixtures::random_field(g.number_of_vertices(), 1.0, 22);
-  auto check = [&](auto& prior, const char* name) {
-    prior.update(g);
-    Vertex_matrix v, back, w;
-    prior.apply_inverse(g, d, v);
-    prior.apply(g, v, back);
-    EXPECT_LT(relative(back, d), 1e-9) << name;
-    prior.apply_inverse(g, e, w);  // <(ML)^-1 d, e> = <d, (ML)^-1 e>
-    EXPECT_NEAR(v.cwiseProduct(e).sum(), d.cwiseProduct(w).sum(), 1e-9 * v.norm() * e.norm()) << name;
-    EXPECT_GT(v.cwiseProduct(d).sum(), 0) << name;
-    // and ML itself is symmetric
-    EXPECT_NEAR(metric_times(g, prior, d).cwiseProduct(e).sum(),
-                d.cwiseProduct(metric_times(g, prior, e)).sum(),
-                1e-10 * metric_times(g, prior, d).norm() * e.norm()) << name;
-  };
   SMF::Quasi_articulated_prior articulated(
       Part_segmentation(g, slab_labels(g, {-1.2, 1.2, 2.1}), band(0.05)), {1e-3, 1e-2, 10.0});
   SMF::Quasi_isometric_prior<> isometric;
   SMF::Quasi_isometric_prior<SMF::internal::Quasi_isometric_solver> isometric_pcg;
   SMF::Rigid_sobolev_prior<> rigid_h1(1e-3, 1e-2);
   SMF::Rigid_sobolev_prior<> rigid_h2(1e-3, 1e-2, 1e-4);
-  check(articulated, "quasi-articulated");
-  check(isometric, "quasi-isometric");
-  check(isometric_pcg, "quasi-isometric, PCG");
-  check(rigid_h1, "rigid + H1");
-  check(rigid_h2, "rigid + H2");
+  expect_consistent_prior(g, articulated, "quasi-articulated");
+  expect_consistent_prior(g, isometric, "quasi-isometric");
+  expect_consistent_prior(g, isometric_pcg, "quasi-isometric, PCG");
+  expect_consistent_prior(g, rigid_h1, "rigid + H1");
+  expect_consistent_prior(g, rigid_h2, "rigid + H2");
+}
+
+TEST(MatchingPriors, OnCgalsHandWithGrownParts) {
+  const std::string path = fixtures::cgal_sample_mesh("hand.off");
+  if (path.empty()) GTEST_SKIP() << "CGAL sample meshes (libcgal-demo) not installed";
+  fixtures::Mesh mesh;
+  ASSERT_TRUE(CGAL::IO::read_polygon_mesh(path, mesh));
+  Discrete_geometry g = Discrete_geometry::from_mesh(mesh);
+  // Six connected parts grown breadth-first from spread-out seeds.
+  const auto P = static_cast<std::size_t>(g.number_of_vertices());
+  std::vector<int> labels(P, -1);
+  std::vector<std::size_t> queue;
+  for (std::size_t k = 0; k < 6; ++k) labels[queue.emplace_back(k * P / 6)] = static_cast<int>(k);
+  for (std::size_t n = 0; n < queue.size(); ++n)
+    for (int j : g.one_rings()[queue[n]])
+      if (labels[j] < 0) labels[j] = labels[queue[n]], queue.push_back(static_cast<std::size_t>(j));
+  const Part_segmentation s(g, labels);
+  SMF::Quasi_articulated_prior articulated(s, {1e-3, 1e-2, 10.0});
+  articulated.update(g);
+  for (int k = 0; k < s.number_of_parts(); ++k) {
+    if (k == s.root()) continue;
+    const Vertex_matrix f = articulated.joint_rotation_field(g, k, {0.3, -0.1, 0.5});
+    const Vertex_matrix rigid = articulated.projections().rigid(f);
+    EXPECT_LT(relative(articulated.articulated_projection(g, f), f), 1e-10) << k;
+    if (s.depth(k) == 1)  // shallowest joints: exact factor 1/mu
+      EXPECT_LT(relative(velocity_of(g, articulated, f), rigid / 1e-3 + (f - rigid) / 1e-2), 1e-9) << k;
+  }
+  SMF::Quasi_isometric_prior<> isometric;
+  SMF::Rigid_sobolev_prior<> rigid_h1;
+  expect_consistent_prior(g, articulated, "quasi-articulated on the hand");
+  expect_consistent_prior(g, isometric, "quasi-isometric on the hand");
+  expect_consistent_prior(g, rigid_h1, "rigid + H1 on the hand");
 }
 
 TEST(MatchingPriors, FlowsTowardsAnArticulatedPoseDecreaseTheEnergyMonotonically) {
