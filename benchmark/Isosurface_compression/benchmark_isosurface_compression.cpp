@@ -218,7 +218,8 @@ std::vector<Dataset> datasets(const std::string& shared, bool quick) {
   std::vector<Dataset> out;
   const std::string v = shared + "/volumes/";
   auto add_file = [&](const std::string& name, const std::string& kind, const std::string& file,
-                      std::vector<double> isovalues, const isocodec::Raw_layout& raw = {}) {
+                      std::vector<double> isovalues, const isocodec::Raw_layout& raw = {},
+                      ic::Inside inside = ic::Inside::above) {
     if (!std::filesystem::exists(file)) {
       std::cerr << "benchmark: skipping " << name << " (" << file << " not found)\n";
       return;
@@ -226,7 +227,7 @@ std::vector<Dataset> datasets(const std::string& shared, bool quick) {
     auto volumes = isocodec::read_volume(file, raw);
     volumes.resize(1);
     for (double iso : isovalues)
-      out.push_back({name + " @" + std::to_string(int(iso)), kind, volumes, iso, ic::Inside::above});
+      out.push_back({name + " @" + std::to_string(int(iso)), kind, volumes, iso, inside});
   };
   add_file("HeadMRVolume MRI head", "MRI head", v + "mri_static/HeadMRVolume.mhd", {40, 90});
   isocodec::Raw_layout iron;
@@ -235,6 +236,11 @@ std::vector<Dataset> datasets(const std::string& shared, bool quick) {
   iron.offset = 210;
   add_file("ironProt density", "simulation density", v + "sim_static/ironProt.vtk", {50, 128}, iron);
   add_file("avg152T1 MRI head", "MRI head", v + "mri_static/avg152T1_RL_nifti.nii.gz", {50, 100});
+#ifdef ISOCODEC_WITH_OPENVDB
+  for (const char* frame : {"08", "16"})
+    add_file(std::string("Enright level set frame ") + frame, "OpenVDB level set",
+             v + "synthetic_enright/enright_" + frame + ".vdb", {0}, {}, ic::Inside::below);
+#endif
   const std::size_t n = quick ? 64 : 96;
   out.push_back({"sphere", "analytic", {test_volumes::sphere(n, 0.37 * double(n))}, 0, ic::Inside::below});
   out.push_back({"torus", "analytic", {test_volumes::torus(n, 0.3 * double(n), 0.11 * double(n))}, 0,

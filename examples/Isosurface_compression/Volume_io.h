@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // Volume readers of the isocodec tool: NIfTI-1/2 (.nii, .nii.gz; 3-D and 4-D) through
-// libnifti2, MetaImage (.mhd + raw data file) and raw files of given dimensions and type.
+// libnifti2, OpenVDB float grids (.vdb, e.g. level sets) through libopenvdb, MetaImage
+// (.mhd + raw data file) and raw files of given dimensions and type.
 // MetaImage headers are a few "Key = Value" lines; Debian has no small library for them
 // (only ITK and VTK), so they are parsed here. Every size is checked before allocation.
 #ifndef ISOCODEC_VOLUME_IO_H
@@ -10,6 +11,9 @@
 
 #include "Command_line.h"
 
+#ifdef ISOCODEC_WITH_OPENVDB
+#include <openvdb/openvdb.h>
+#endif
 #ifdef ISOCODEC_WITH_NIFTI
 #include <nifti2_io.h>
 #endif
@@ -229,6 +233,52 @@ inline std::vector<Scalar_grid> read_nifti(const std::string& file) {
 }
 #endif
 
+#ifdef ISOCODEC_WITH_OPENVDB
+/// Reads the first float grid of each .vdb file, densely, on the union of their active
+/// bounding boxes grown by one voxel (so that a narrow band closes); voxels off the band take
+/// the grid's value there (the background with the level set's sign).
+inline std::vector<Scalar_grid> read_openvdb(const std::vector<std::string>& files) {
+  openvdb::initialize();
+  std::vector<openvdb::FloatGrid::Ptr> grids;
+  openvdb::CoordBBox box;
+  for (const std::string& file : files) {
+    openvdb::FloatGrid::Ptr grid;
+    try {
+      openvdb::io::File f(file);
+      f.open();
+      const openvdb::GridPtrVecPtr all = f.getGrids();  // keeps the grids alive
+      for (const auto& g : *all)
+        if ((grid = openvdb::gridPtrCast<openvdb::FloatGrid>(g))) break;
+    } catch (const openvdb::Exception& e) {
+      throw Bad_input(file + ": not a readable OpenVDB file (" + e.what() + ")");
+    }
+    if (!grid) throw Bad_input(file + ": holds no float grid");
+    const openvdb::CoordBBox b = grid->evalActiveVoxelBoundingBox();
+    if (b.empty()) throw Bad_input(file + ": the grid has no active voxel");
+    box.expand(b);
+    grids.push_back(grid);
+  }
+  box.expand(1);
+  const openvdb::Coord d = box.dim();
+  const std::array<std::size_t, 3> dims{{std::size_t(d.x()), std::size_t(d.y()), std::size_t(d.z())}};
+  check_dims(dims, grids.size(), files.front());
+  std::vector<Scalar_grid> out(grids.size());
+  for (std::size_t t = 0; t < grids.size(); ++t) {
+    const openvdb::Vec3d voxel = grids[t]->voxelSize();
+    out[t].dims = dims;
+    out[t].spacing = {{voxel.x(), voxel.y(), voxel.z()}};
+    out[t].values.resize(dims[0] * dims[1] * dims[2]);
+    auto accessor = grids[t]->getConstAccessor();
+    std::size_t i = 0;
+    for (int z = box.min().z(); z <= box.max().z(); ++z)
+      for (int y = box.min().y(); y <= box.max().y(); ++y)
+        for (int x = box.min().x(); x <= box.max().x(); ++x)
+          out[t].values[i++] = accessor.getValue(openvdb::Coord(x, y, z));
+  }
+  return out;
+}
+#endif
+
 inline bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
@@ -243,6 +293,13 @@ inline std::vector<Scalar_grid> read_volume(const std::string& file, const Raw_l
 #endif
   }
   if (ends_with(file, ".mhd")) return read_metaimage(file);
+  if (ends_with(file, ".vdb")) {
+#ifdef ISOCODEC_WITH_OPENVDB
+    return read_openvdb({file});
+#else
+    throw Bad_input(file + ": this build reads no OpenVDB (libopenvdb-dev was missing)");
+#endif
+  }
   if (raw.type.empty())
     throw Bad_input(file + ": unknown volume format (.nii, .nii.gz, .mhd, or raw with "
                            "--raw-dims and --raw-type)");

@@ -33,7 +33,8 @@ const char* synopsis =
 const char* description =
     "Progressive octree coding of isosurfaces (sign-grid octree, dual contouring, context-based\n"
     "arithmetic coding, local-frame geometry). VOLUME: .nii/.nii.gz (3-D or 4-D: one frame per\n"
-    "time point), .mhd (MetaImage), or a raw file with --raw-dims and --raw-type. Several\n"
+    "time point), .vdb (OpenVDB float grid, e.g. a level set: inside below by default), .mhd\n"
+    "(MetaImage), or a raw file with --raw-dims and --raw-type. Several\n"
     "volumes, a 4-D volume or a list of isovalues make a sequence of frames, each coded\n"
     "statically. MESH and PATTERN: .off, .obj, .ply or .stl; PATTERN may hold one %d-style\n"
     "field (e.g. frame_%03d.off) replaced by the frame number. Coordinates: voxel index times\n"
@@ -73,8 +74,11 @@ isocodec::Raw_layout raw_layout(const Arguments& a) {
   return r;
 }
 
+// Level sets (.vdb) are negative inside: their default is "below".
 ic::Inside inside_of(const Arguments& a) {
-  const std::string s = a.get("inside", "above");
+  const auto& p = a.positional();
+  const bool level_set = p.size() > 1 && isocodec::ends_with(p[1], ".vdb");
+  const std::string s = a.get("inside", level_set ? "below" : "above");
   if (s == "above") return ic::Inside::above;
   if (s == "below") return ic::Inside::below;
   throw Bad_input("isocodec: --inside expects 'above' or 'below'");
@@ -90,8 +94,14 @@ Frames load_frames(const Arguments& a, const std::vector<std::string>& files) {
   if (files.empty()) throw Bad_input("isocodec: no VOLUME given (see --help)");
   Frames f;
   const auto raw = raw_layout(a);
-  for (const auto& file : files)
-    for (auto& v : isocodec::read_volume(file, raw)) f.volumes.push_back(std::move(v));
+#ifdef ISOCODEC_WITH_OPENVDB
+  // A sequence of .vdb files is read on one common box.
+  if (std::all_of(files.begin(), files.end(), [](const std::string& s) { return isocodec::ends_with(s, ".vdb"); }))
+    f.volumes = isocodec::read_openvdb(files);
+  else
+#endif
+    for (const auto& file : files)
+      for (auto& v : isocodec::read_volume(file, raw)) f.volumes.push_back(std::move(v));
   std::vector<double> isovalues;
   if (a.has("isovalues")) isovalues = parse_list(a, a.get("isovalues"), "--isovalues");
   else if (a.has("isovalue")) isovalues = {a.get_double("isovalue", 0)};
@@ -293,7 +303,7 @@ int main(int argc, char** argv) {
     Arguments a("isocodec", synopsis, description,
                 {{"isovalue", "A", "isovalue (every frame)"},
                  {"isovalues", "A1,A2,...", "one isovalue per frame (a sequence)"},
-                 {"inside", "above|below", "inside is above (default, densities) or below the isovalue"},
+                 {"inside", "above|below", "inside is above (default; .vdb: below) or below the isovalue"},
                  {"step", "D", "normal quantization step in voxels (default 1/32)"},
                  {"tangential-factor", "F", "tangential step = F * normal step (default 4)"},
                  {"bits", "B", "target bits per vertex (all sections); replaces --step"},
