@@ -1,1 +1,2 @@
+# Fairing benchmark (doc/Surface_mesh_flows/benchmark.md); not part of the test suite.
 add_package_executable(bench_fairing bench_fairing.cpp)

@@ -16,6 +16,7 @@
 #include <CGAL/Surface_mesh_flows/implicit_fairing.h>
 
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -100,7 +101,8 @@ std::vector<Method> methods() {
 struct Run {
   Surface_mesh mesh;
   double time_step = 0;
-  double seconds = 0;
+  double seconds = 0;      // wall clock
+  double cpu_seconds = 0;  // of this process: steadier than wall clock on a loaded machine
   bool ok = false;
   Shape_measures shape;
   int evaluations = 0;  // runs spent finding the time step
@@ -121,6 +123,7 @@ Run calibrate(const Method& method, const Surface_mesh& noisy, int iterations, d
     run.mesh = noisy;
     run.time_step = std::exp(log_step);
     command_line::Stopwatch clock;
+    const std::clock_t cpu_start = std::clock();
     try {
       run.ok = method.run(run.mesh, run.time_step, iterations);
       run.shape = measure(run.mesh);
@@ -130,6 +133,7 @@ Run calibrate(const Method& method, const Surface_mesh& noisy, int iterations, d
     }
     if (!run.ok) ++best.failures;
     run.seconds = clock.seconds();
+    run.cpu_seconds = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     ++best.evaluations;
     if (verbose)
       std::cerr << "    " << method.name << " step " << run.time_step << ": "
@@ -270,7 +274,7 @@ int main(int argc, char** argv) {
           runs.push_back(calibrate(all[k], noisy, iterations, target, tolerance, guess, verbose));
           previous_steps[k] = runs.back().time_step;
         }
-        const double reference_seconds = runs.back().seconds;  // smooth_shape
+        const double reference_cpu_seconds = runs.back().cpu_seconds;  // smooth_shape
         json << (l ? "," : "") << "\n      {\"roughness_fraction\": " << levels[l]
              << ", \"roughness_target\": " << json_number(target) << ", \"methods\": [";
         for (std::size_t k = 0; k < all.size(); ++k) {
@@ -280,7 +284,7 @@ int main(int argc, char** argv) {
           std::cerr << "  " << std::left << std::setw(26) << all[k].name << " step "
                     << run.time_step << (reached ? "" : " (target not reached)") << ", volume "
                     << percent_change(run.shape.volume, noisy_shape.volume) << " %, Hausdorff "
-                    << distance << ", " << run.seconds << " s\n";
+                    << distance << ", " << run.cpu_seconds << " s cpu\n";
           json << (k ? "," : "") << "\n        {\"method\": \"" << all[k].name
                << "\", \"target_reached\": " << (reached ? "true" : "false")
                << ", \"time_step\": " << json_number(run.time_step)
@@ -297,7 +301,9 @@ int main(int argc, char** argv) {
                << json_number(percent_change(run.shape.area, clean_shape.area))
                << ",\n         \"hausdorff_to_clean\": " << json_number(distance)
                << ", \"seconds\": " << json_number(run.seconds)
-               << ", \"seconds_vs_smooth_shape\": " << json_number(run.seconds / reference_seconds)
+               << ", \"cpu_seconds\": " << json_number(run.cpu_seconds)
+               << ", \"cpu_seconds_vs_smooth_shape\": "
+               << json_number(run.cpu_seconds / reference_cpu_seconds)
                << "}";
         }
         json << "]}";
