@@ -4,7 +4,7 @@
 
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 #include <CGAL/Surface_mesh_flows/Part_segmentation.h>
-#include <CGAL/Surface_mesh_flows/Rigid_motion_projections.h>
+#include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
 
 #include <Eigen/Cholesky>
 
@@ -53,7 +53,8 @@ struct Quasi_articulated_penalties {
 /// form (implicit matrix-free steps work) and the velocity is continuous across joints; the
 /// non-rigid rest has one penalty (1) as in the text.
 ///
-/// A model of `FlowPrior` with `apply()` (no sparse matrix: implicit steps run matrix-free).
+/// A model of `FlowPrior` with `apply()` (no sparse matrix: implicit steps run matrix-free) and
+/// `move()` (explicit steps apply the global rigid part exactly, the joint rotations linearly).
 /// Cost: `update()` O(m (P + S)) with m = 3 (K-1) joint unknowns and S = total support of the
 /// subtree weights (about P times the tree depth), plus an m x m Cholesky factorization; each
 /// application O(P + S + m^2).
@@ -80,7 +81,7 @@ public:
       throw Invalid_input("quasi-articulated prior: the segmentation has " +
                           std::to_string(segmentation_.number_of_vertices()) +
                           " vertices but the mesh has " + std::to_string(g.number_of_vertices()));
-    projections_.reset(g.positions(), g.mass());
+    rigid_motion_.update(g);
     joints_.clear();
     for (int k : joint_parts_) joints_.push_back(segmentation_.joint(k, g.positions()));
     const Eigen::Index m = 3 * static_cast<Eigen::Index>(joint_parts_.size());
@@ -89,7 +90,7 @@ public:
     Eigen::MatrixXd gram(m, m);
     for (Eigen::Index a = 0; a < m; ++a) {
       const Vertex_matrix f = joint_field(g, Vector::Unit(m, a));
-      gram.col(a) = moments(g, f - projections_.rigid(f));
+      gram.col(a) = moments(g, f - projections().rigid(f));
     }
     gram = 0.5 * (gram + gram.transpose()).eval();
     cholesky_.compute(gram);
@@ -114,7 +115,7 @@ public:
 
   /// Pi_A v: the M-orthogonal projection onto the articulated motions V_A.
   Vertex_matrix articulated_projection(const Discrete_geometry& g, const Vertex_matrix& v) const {
-    const Vertex_matrix rigid = projections_.rigid(v);
+    const Vertex_matrix rigid = projections().rigid(v);
     return rigid + joint_component(g, v - rigid, Vector::Ones(3 * joint_count()));
   }
   /// The field s_k(i) omega x (x_i - c_k): part k's subtree rotating about its joint with
@@ -136,7 +137,13 @@ public:
                              std::pow(penalties_.level_factor, segmentation_.depth(part) - 1));
   }
   const Part_segmentation& segmentation() const { return segmentation_; }
-  const Rigid_motion_projections& projections() const { return projections_; }
+  /// X' for the velocity v over dt (explicit steps), with the rigid part of v applied as an
+  /// exact rigid motion and the rest linearly: `Quasi_rigid_prior::move()`.
+  void move(const Vertex_matrix& X, const Vertex_matrix& v, double dt, Vertex_matrix& out) const {
+    rigid_motion_.move(X, v, dt, out);
+  }
+
+  const Rigid_motion_projections& projections() const { return rigid_motion_.projections(); }
   const Quasi_articulated_penalties& penalties() const { return penalties_; }
 
 private:
@@ -172,12 +179,12 @@ private:
     const Vector coefficients = cholesky_.matrixU().solve(
         Vector(c.cwiseProduct(cholesky_.matrixL().solve(moments(g, n)))));
     const Vertex_matrix f = joint_field(g, coefficients);
-    return f - projections_.rigid(f);
+    return f - projections().rigid(f);
   }
   // v + (rigid_factor - 1) Pi_R v + sum_k c_k Pi_Uk v (c_k = mu_k - 1 or 1/mu_k - 1).
   Vertex_matrix combine(const Discrete_geometry& g, const Vertex_matrix& v, double rigid_factor,
                         const Vector& joint_factors) const {
-    const Vertex_matrix rigid = projections_.rigid(v);
+    const Vertex_matrix rigid = projections().rigid(v);
     return v + (rigid_factor - 1) * rigid + joint_component(g, v - rigid, joint_factors);
   }
 
@@ -185,7 +192,7 @@ private:
   Quasi_articulated_penalties penalties_;
   std::vector<int> joint_parts_;  // non-root parts, breadth-first
   Vector joint_factors_, inverse_joint_factors_;  // mu_k - 1 and 1/mu_k - 1, 3 per joint
-  Rigid_motion_projections projections_;
+  Quasi_rigid_prior rigid_motion_;  // Pi_R, and move() with the rigid part exact
   std::vector<Eigen::RowVector3d> joints_;
   Eigen::LLT<Eigen::MatrixXd> cholesky_;
 };

@@ -2,7 +2,7 @@
 #ifndef CGAL_SURFACE_MESH_FLOWS_RIGID_SOBOLEV_PRIOR_H
 #define CGAL_SURFACE_MESH_FLOWS_RIGID_SOBOLEV_PRIOR_H
 
-#include <CGAL/Surface_mesh_flows/Rigid_motion_projections.h>
+#include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
 #include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
 
 #include <Eigen/LU>
@@ -25,9 +25,9 @@ namespace Surface_mesh_flows {
 /// the same but is not the inverse of this ML.) Once the rigid component has vanished,
 /// `Sobolev_prior` alone gives the same smoothing.
 ///
-/// A model of `FlowPrior` with `apply()` (implicit steps run matrix-free CG). `update()`
-/// factors S once (one sparse Cholesky) and solves 3 columns; each application is 3 triangular
-/// solve pairs plus O(P).
+/// A model of `FlowPrior` with `apply()` (implicit steps run matrix-free CG) and `move()`
+/// (explicit steps apply the rigid part exactly). `update()` factors S once (one sparse
+/// Cholesky) and solves 3 columns; each application is 3 triangular solve pairs plus O(P).
 /// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default SimplicialLDLT)
 template <class SolverTraits = internal::Default_symmetric_solver>
 class Rigid_sobolev_prior {
@@ -42,9 +42,9 @@ public:
   }
 
   void update(const Discrete_geometry& g) {
-    projections_.reset(g.positions(), g.mass());
+    rigid_motion_.update(g);
     sobolev_.update(g);
-    const Vertex_matrix r = g.positions().rowwise() - projections_.center();
+    const Vertex_matrix r = g.positions().rowwise() - projections().center();
     sobolev_.apply_inverse(g, g.mass().asDiagonal() * r, smoothed_radii_);
     // Columns: the rigid motion (translation_of, angular_velocity_of) of S^-1 M rho for the
     // six unit rigid fields rho.
@@ -59,7 +59,7 @@ public:
   /// out = L^-1 M^-1 dE
   void apply_inverse(const Discrete_geometry& g, const Vertex_matrix& dE, Vertex_matrix& out) const {
     const Vertex_matrix v = g.mass().cwiseInverse().asDiagonal() * dE;
-    const Vertex_matrix rigid = projections_.rigid(v);
+    const Vertex_matrix rigid = projections().rigid(v);
     Vertex_matrix n;
     sobolev_.apply_inverse(g, g.mass().asDiagonal() * (v - rigid), n);
     n += smoothed_rigid_field(constraint_.solve(-rigid_coordinates(n)));
@@ -67,21 +67,27 @@ public:
   }
   /// out = ML v = lR M Pi_R v + Q^T S Q v
   void apply(const Discrete_geometry& g, const Vertex_matrix& v, Vertex_matrix& out) const {
-    const Vertex_matrix rigid = projections_.rigid(v);
+    const Vertex_matrix rigid = projections().rigid(v);
     Vertex_matrix Sn;
     sobolev_.apply(g, v - rigid, Sn);
     out = rigid_penalty_ * (g.mass().asDiagonal() * rigid) + Sn -
-          g.mass().asDiagonal() * projections_.rigid(g.mass().cwiseInverse().asDiagonal() * Sn);
+          g.mass().asDiagonal() * projections().rigid(g.mass().cwiseInverse().asDiagonal() * Sn);
   }
 
-  const Rigid_motion_projections& projections() const { return projections_; }
+  /// X' for the velocity v over dt (explicit steps), with the rigid part of v applied as an
+  /// exact rigid motion and the rest linearly: `Quasi_rigid_prior::move()`.
+  void move(const Vertex_matrix& X, const Vertex_matrix& v, double dt, Vertex_matrix& out) const {
+    rigid_motion_.move(X, v, dt, out);
+  }
+
+  const Rigid_motion_projections& projections() const { return rigid_motion_.projections(); }
   double rigid_penalty() const { return rigid_penalty_; }
 
 private:
   // (t, omega) of the rigid part Pi_R v.
   Eigen::Matrix<double, 6, 1> rigid_coordinates(const Vertex_matrix& v) const {
     Eigen::Matrix<double, 6, 1> x;
-    x << projections_.translation_of(v).transpose(), projections_.angular_velocity_of(v).transpose();
+    x << projections().translation_of(v).transpose(), projections().angular_velocity_of(v).transpose();
     return x;
   }
   // S^-1 M (t + omega x (x_i - c)) = t + omega x (S^-1 M (X - c))_i.
@@ -94,7 +100,7 @@ private:
 
   double rigid_penalty_;
   Sobolev_prior<SolverTraits> sobolev_;
-  Rigid_motion_projections projections_;
+  Quasi_rigid_prior rigid_motion_;  // Pi_R, and move() with the rigid part exact
   Vertex_matrix smoothed_radii_;  // S^-1 M (X - c)
   Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> constraint_;
 };
