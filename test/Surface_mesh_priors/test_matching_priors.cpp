@@ -496,6 +496,13 @@ TEST(RigidSobolevPrior, RigidFieldsMoveByOneOverThePenaltyAndTheRestIsSmoothed) 
   const Vertex_matrix noise_rest = noise - P.rigid(noise);
   EXPECT_LT(normalized_dirichlet(v - P.rigid(v)), 0.2 * normalized_dirichlet(noise_rest));
   EXPECT_THROW(SMF::Rigid_sobolev_prior<>(0.0), SMF::Invalid_input);
+  // Explicit steps move a rigid velocity rigidly, even a large one: edge lengths are kept.
+  Vertex_matrix moved;
+  prior.move(g.positions(), rigid, 2.0, moved);
+  for (const auto& [i, j] : g.edges())
+    EXPECT_NEAR((moved.row(i) - moved.row(j)).norm(),
+                (g.positions().row(i) - g.positions().row(j)).norm(), 1e-12);
+  EXPECT_GT((moved - g.positions()).norm(), 0.5 * g.positions().norm());
 }
 
 // ---------------------------------------------------------------- all three
