@@ -297,3 +297,17 @@ TEST(BadInput, FairingRejectsOpenMeshesForVolumeControlAndBadOptions) {
   }
   for (auto v : sphere.vertices()) EXPECT_EQ(sphere.point(v), before.point(v));  // untouched
 }
+
+TEST(Flows, ACollapsingFlowIsReportedNotSilentlyAccepted) {
+  // Long implicit fairing of a sphere shrinks it towards a point: the faces would collapse.
+  // Steps that make any face smaller than 1e-12 of the initial mean area are refused, so the
+  // flow ends `stalled` (a failure) and implicit_fairing leaves the mesh untouched.
+  fixtures::Mesh mesh = fixtures::to_mesh(fixtures::icosphere(2));
+  const fixtures::Mesh before = mesh;
+  SMF::Fairing_options options;
+  options.time_step = 1.0;
+  const SMF::Flow_result r = SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(200));
+  EXPECT_EQ(r.status, SMF::Flow_status::stalled) << SMF::to_string(r.status) << " after " << r.iterations;
+  EXPECT_FALSE(r.ok());
+  for (auto v : mesh.vertices()) EXPECT_EQ(mesh.point(v), before.point(v));
+}

@@ -11,6 +11,8 @@
 #include <CGAL/Surface_mesh_flows/mesh_matrices.h>
 #include <CGAL/Surface_mesh_flows/vertex_normals.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <map>
 #include <optional>

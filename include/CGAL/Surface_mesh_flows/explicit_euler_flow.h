@@ -60,7 +60,7 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
       geometry.set_positions(trial);
       trial_energy = energy.value(geometry);
       accepted = std::isfinite(trial_energy) && trial_energy <= E - options.armijo * dt * slope &&
-                 trial_energy < E && driver.guard_accepts(trial);
+                 trial_energy < E && driver.guard_accepts(trial, geometry.faces());
       if (!accepted) {
         dt *= options.step_shrink;
         ++result.rejected_steps;

@@ -154,7 +154,7 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
       trial_energy = energy.value(geometry);
       accepted = std::isfinite(trial_energy) &&
                  (!options.require_energy_decrease || trial_energy <= E) &&
-                 driver.guard_accepts(trial);
+                 driver.guard_accepts(trial, geometry.faces());
       if (!accepted) {
         dt *= options.step_shrink;
         ++result.rejected_steps;

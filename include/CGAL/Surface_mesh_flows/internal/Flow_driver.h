@@ -7,6 +7,7 @@
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 #include <CGAL/Surface_mesh_flows/Flow_options.h>
 #include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
+#include <CGAL/Surface_mesh_flows/internal/face_cotangents.h>
 
 #include <CGAL/Named_function_parameters.h>
 
@@ -100,14 +101,18 @@ public:
     if (parameters::choose_parameter(
             parameters::get_parameter(np, internal_np::do_self_intersection_tests), false))
       guard_ = std::make_unique<Self_intersection_guard>(g.positions(), g.faces());
+    smallest_face_area_ = 1e-12 * double_face_areas(g.positions(), g.faces()).mean();
   }
 
   const Flow_options& options() const { return options_; }
   int max_iterations() const { return max_iterations_; }
   Flow_result& result() { return result_; }
 
-  /// Whether trial positions are acceptable to the guard (always, without a guard).
-  bool guard_accepts(const Vertex_matrix& X) {
+  /// Whether trial positions are acceptable: finite, no face collapsed (area below 1e-12 of
+  /// the initial mean: the operators of such a state are meaningless even when the energy
+  /// looks fine), and, with the guard, no new self-intersection.
+  bool guard_accepts(const Vertex_matrix& X, const Face_matrix& F) {
+    if (!X.allFinite() || double_face_areas(X, F).minCoeff() < smallest_face_area_) return false;
     return !guard_ || !guard_->creates_new_intersection(X);
   }
 
@@ -152,6 +157,7 @@ private:
   Visitor visitor_;
   int max_iterations_;
   std::unique_ptr<Self_intersection_guard> guard_;
+  double smallest_face_area_ = 0;
   Flow_result result_;
 };
 
