@@ -177,8 +177,7 @@ Rate_point xz_point(const ic::Scalar_grid& v, const ic::Sign_grid& g,
   return out;
 }
 
-Rate_point codec_point(const ic::Signed_field& field, const Dataset& d, double step,
-                       const Reference& r, bool hausdorff) {
+Rate_point codec_point(const Dataset& d, double step, const Reference& r, bool hausdorff) {
   Rate_point out;
   out.parameter = "normal_step";
   out.value = step;
@@ -193,7 +192,6 @@ Rate_point codec_point(const ic::Signed_field& field, const Dataset& d, double s
   command_line::Stopwatch dec_watch;
   const auto meshes = ic::decode_isosurfaces(s.bytes);
   out.decode_seconds = dec_watch.seconds();
-  (void)field;
   out.distortion = r.distortion(meshes[0], hausdorff);
   return out;
 }
@@ -282,7 +280,7 @@ int main(int argc, char** argv) {
       const bool hausdorff = ref.points.size() < 200000;
       std::vector<Rate_point> codec, draco, baseline;
       for (double step : {0.25, 1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128})
-        codec.push_back(codec_point(field, d, step, r, hausdorff));
+        codec.push_back(codec_point(d, step, r, hausdorff));
       for (int bits : {8, 9, 10, 11, 12, 13, 14})
         draco.push_back(draco_point(ref, bits, r, hausdorff));
       for (int bits : {2, 3, 4, 5, 6})
