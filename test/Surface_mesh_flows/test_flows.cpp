@@ -50,15 +50,6 @@ private:
   SMF::Energy_sum<SMF::Area_energy, SMF::Point_constraint_energy> sum_{area_, anchor_};
 };
 
-// Records every accepted energy, to check monotonicity.
-struct Energy_recorder {
-  std::vector<double>* energies;
-  bool operator()(const SMF::Flow_step& s) const {
-    energies->push_back(s.energy);
-    return true;
-  }
-};
-
 bool non_increasing(double initial, const std::vector<double>& e) {
   double previous = initial;
   for (double x : e) {
@@ -128,7 +119,7 @@ TEST(Flows, EnergyDecreasesMonotonicallyForEveryPriorAndIntegrator) {
     SMF::Flow_options options;
     options.time_step = implicit ? 1e-3 : 0;
     const Anchored_area_energy energy(g, 10.0);
-    auto np = CGAL::parameters::number_of_iterations(15).visitor(Energy_recorder{&energies});
+    auto np = CGAL::parameters::number_of_iterations(15).visitor(fixtures::Energy_recorder{&energies});
     const SMF::Flow_result r = implicit ? SMF::implicit_euler_flow(g, energy, prior, options, np)
                                         : SMF::explicit_euler_flow(g, energy, prior, options, np);
     EXPECT_TRUE(r.ok()) << name << ": " << SMF::to_string(r.status);

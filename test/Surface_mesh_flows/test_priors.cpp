@@ -24,14 +24,6 @@ Discrete_geometry irregular_geometry(int levels = 3) {
   return Discrete_geometry(m.V, m.F);
 }
 
-double m_inner(const Discrete_geometry& g, const Vertex_matrix& u, const Vertex_matrix& v) {
-  return (g.mass().asDiagonal() * u).cwiseProduct(v).sum();
-}
-
-double relative(const Vertex_matrix& a, const Vertex_matrix& b) {
-  return (a - b).norm() / std::max(b.norm(), 1e-300);
-}
-
 }  // namespace
 
 TEST(RigidProjections, AreIdempotentAndMutuallyMassOrthogonal) {
@@ -39,18 +31,18 @@ TEST(RigidProjections, AreIdempotentAndMutuallyMassOrthogonal) {
   SMF::Rigid_motion_projections P(g.positions(), g.mass());
   const Vertex_matrix v = fixtures::random_field(g.number_of_vertices(), 1.0, 5);
   const Vertex_matrix T = P.translation(v), R = P.rotation(v), S = P.scaling(v);
-  EXPECT_LT(relative(P.translation(T), T), 1e-12);
-  EXPECT_LT(relative(P.rotation(R), R), 1e-12);
-  EXPECT_LT(relative(P.scaling(S), S), 1e-12);
-  const double scale = m_inner(g, v, v);
-  EXPECT_LT(std::abs(m_inner(g, T, R)), 1e-12 * scale);
-  EXPECT_LT(std::abs(m_inner(g, T, S)), 1e-12 * scale);
-  EXPECT_LT(std::abs(m_inner(g, R, S)), 1e-12 * scale);
+  EXPECT_LT(fixtures::relative_error(P.translation(T), T), 1e-12);
+  EXPECT_LT(fixtures::relative_error(P.rotation(R), R), 1e-12);
+  EXPECT_LT(fixtures::relative_error(P.scaling(S), S), 1e-12);
+  const double scale = fixtures::mass_inner(g, v, v);
+  EXPECT_LT(std::abs(fixtures::mass_inner(g, T, R)), 1e-12 * scale);
+  EXPECT_LT(std::abs(fixtures::mass_inner(g, T, S)), 1e-12 * scale);
+  EXPECT_LT(std::abs(fixtures::mass_inner(g, R, S)), 1e-12 * scale);
   // Orthogonal projections: the residual is M-orthogonal to each range.
   const Vertex_matrix N = v - T - R - S;
-  EXPECT_LT(std::abs(m_inner(g, N, T)), 1e-12 * scale);
-  EXPECT_LT(std::abs(m_inner(g, N, R)), 1e-12 * scale);
-  EXPECT_LT(std::abs(m_inner(g, N, S)), 1e-12 * scale);
+  EXPECT_LT(std::abs(fixtures::mass_inner(g, N, T)), 1e-12 * scale);
+  EXPECT_LT(std::abs(fixtures::mass_inner(g, N, R)), 1e-12 * scale);
+  EXPECT_LT(std::abs(fixtures::mass_inner(g, N, S)), 1e-12 * scale);
   // Each projection annihilates the other two ranges.
   EXPECT_LT(P.rotation(T).norm(), 1e-10 * T.norm());
   EXPECT_LT(P.translation(R).norm(), 1e-10 * R.norm());
@@ -73,10 +65,10 @@ TEST(QuasiRigidPrior, ScalesEachRigidComponentByExactlyOneOverItsPenalty) {
     prior.apply_inverse(g, g.mass().asDiagonal() * field, out);
     return out;
   };
-  EXPECT_LT(relative(velocity_of(translation), translation / penalties.translation), 1e-12);
-  EXPECT_LT(relative(velocity_of(rotation), rotation / penalties.rotation), 1e-12);
-  EXPECT_LT(relative(velocity_of(scaling), scaling / penalties.scaling), 1e-12);
-  EXPECT_LT(relative(velocity_of(non_rigid), non_rigid), 1e-12);
+  EXPECT_LT(fixtures::relative_error(velocity_of(translation), translation / penalties.translation), 1e-12);
+  EXPECT_LT(fixtures::relative_error(velocity_of(rotation), rotation / penalties.rotation), 1e-12);
+  EXPECT_LT(fixtures::relative_error(velocity_of(scaling), scaling / penalties.scaling), 1e-12);
+  EXPECT_LT(fixtures::relative_error(velocity_of(non_rigid), non_rigid), 1e-12);
 }
 
 TEST(Priors, ApplyAndApplyInverseAreMutuallyInverseAndTheMetricIsSymmetricPositive) {
@@ -88,7 +80,7 @@ TEST(Priors, ApplyAndApplyInverseAreMutuallyInverseAndTheMetricIsSymmetricPositi
     Vertex_matrix v, back, w;
     prior.apply_inverse(g, d, v);
     prior.apply(g, v, back);
-    EXPECT_LT(relative(back, d), 1e-9) << name;
+    EXPECT_LT(fixtures::relative_error(back, d), 1e-9) << name;
     // <(ML)^-1 d, e> = <d, (ML)^-1 e>: the inverse of a symmetric operator is symmetric
     prior.apply_inverse(g, e, w);
     EXPECT_NEAR(v.cwiseProduct(e).sum(), d.cwiseProduct(w).sum(), 1e-9 * v.norm() * e.norm()) << name;
@@ -109,7 +101,7 @@ TEST(SobolevPrior, VelocitiesAreSmootherThanTheL2GradientOnANoisyField) {
   const Vertex_matrix noisy_differential =
       g.mass().asDiagonal() * fixtures::random_field(g.number_of_vertices(), 1.0, 3);
   auto normalized_dirichlet = [&](const Vertex_matrix& v) {  // -tr(v^T L v) / |v|_M^2
-    return -(v.transpose() * (g.cotangent_laplacian() * v)).trace() / m_inner(g, v, v);
+    return -(v.transpose() * (g.cotangent_laplacian() * v)).trace() / fixtures::mass_inner(g, v, v);
   };
   SMF::L2_prior l2;
   Vertex_matrix v_l2, v_h1, v_h2;
@@ -137,7 +129,7 @@ TEST(SobolevPrior, IsScaleInvariantWhenRelativeToArea) {
     prior.update(scaled);
     Vertex_matrix v;
     prior.apply_inverse(scaled, s * s * d, v);
-    EXPECT_LT(relative(v, reference), 1e-8) << s;
+    EXPECT_LT(fixtures::relative_error(v, reference), 1e-8) << s;
   }
 }
 
@@ -160,7 +152,7 @@ TEST(VolumeControlledPrior, RemovesLocalVolumeChangeAndKeepsTangentialMotion) {
   Vertex_matrix tangential(g.number_of_vertices(), 3);
   for (Eigen::Index i = 0; i < tangential.rows(); ++i)
     tangential.row(i) = N.row(i).cross(Eigen::RowVector3d(0.3, 1.0, -0.2));
-  EXPECT_LT(relative(prior.volume_preserving_part(g, tangential), tangential), 1e-12);
+  EXPECT_LT(fixtures::relative_error(prior.volume_preserving_part(g, tangential), tangential), 1e-12);
   // The local volume change of each one-ring is removed too, not just the global one.
   double worst_local = 0, typical_local = 0;
   const auto& rings = g.one_rings();
@@ -192,7 +184,7 @@ TEST(VolumeControlledPrior, InverseMatrixMatchesApplyInverseAndLambdaOneIsL2) {
       SMF::L2_prior l2;
       Vertex_matrix w;
       l2.apply_inverse(g, d, w);
-      EXPECT_LT(relative(v, w), 1e-14);
+      EXPECT_LT(fixtures::relative_error(v, w), 1e-14);
     }
   }
   EXPECT_THROW(SMF::Volume_controlled_prior(0.0), SMF::Invalid_input);

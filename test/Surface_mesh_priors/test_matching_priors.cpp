@@ -53,14 +53,6 @@ SMF::Part_segmentation_options band(double width) {
   return o;
 }
 
-double m_inner(const Discrete_geometry& g, const Vertex_matrix& u, const Vertex_matrix& v) {
-  return (g.mass().asDiagonal() * u).cwiseProduct(v).sum();
-}
-
-double relative(const Vertex_matrix& a, const Vertex_matrix& b) {
-  return (a - b).norm() / std::max(b.norm(), 1e-300);
-}
-
 template <class Prior>
 Vertex_matrix velocity_of(const Discrete_geometry& g, const Prior& prior, const Vertex_matrix& field) {
   Vertex_matrix out;  // L^-1 applied to an L2 gradient field
@@ -101,7 +93,7 @@ void expect_consistent_prior(const Discrete_geometry& g, Prior& prior, const cha
   Vertex_matrix v, back, w;
   prior.apply_inverse(g, d, v);
   prior.apply(g, v, back);
-  EXPECT_LT(relative(back, d), 1e-9) << name;
+  EXPECT_LT(fixtures::relative_error(back, d), 1e-9) << name;
   prior.apply_inverse(g, e, w);
   EXPECT_NEAR(v.cwiseProduct(e).sum(), d.cwiseProduct(w).sum(), 1e-9 * v.norm() * e.norm()) << name;
   EXPECT_GT(v.cwiseProduct(d).sum(), 0) << name;
@@ -110,14 +102,6 @@ void expect_consistent_prior(const Discrete_geometry& g, Prior& prior, const cha
               1e-10 * Md.norm() * e.norm())
       << name;
 }
-
-struct Energy_recorder {
-  std::vector<double>* energies;
-  bool operator()(const SMF::Flow_step& s) const {
-    energies->push_back(s.energy);
-    return true;
-  }
-};
 
 }  // namespace
 
@@ -278,8 +262,8 @@ TEST(QuasiArticulatedPrior, ArticulatedMotionsMoveByExactlyTheDocumentedFactors)
                           prior.projections().translation_field({0.1, -0.2, 0.05});
   const Vertex_matrix rigid = prior.projections().rigid(a);
   const Vertex_matrix expected = rigid / penalties.rigid + (a - rigid) / penalties.articulated;
-  EXPECT_LT(relative(velocity_of(g, prior, a), expected), 1e-10);
-  EXPECT_LT(relative(velocity_of(g, prior, bend), prior.projections().rigid(bend) / penalties.rigid +
+  EXPECT_LT(fixtures::relative_error(velocity_of(g, prior, a), expected), 1e-10);
+  EXPECT_LT(fixtures::relative_error(velocity_of(g, prior, bend), prior.projections().rigid(bend) / penalties.rigid +
                                                       (bend - prior.projections().rigid(bend)) /
                                                           penalties.articulated),
             1e-10);
@@ -287,7 +271,7 @@ TEST(QuasiArticulatedPrior, ArticulatedMotionsMoveByExactlyTheDocumentedFactors)
   // A non-articulated field moves at speed 1.
   const Vertex_matrix v = fixtures::random_field(g.number_of_vertices(), 1.0, 3);
   const Vertex_matrix non_articulated = v - prior.articulated_projection(g, v);
-  EXPECT_LT(relative(velocity_of(g, prior, non_articulated), non_articulated), 1e-10);
+  EXPECT_LT(fixtures::relative_error(velocity_of(g, prior, non_articulated), non_articulated), 1e-10);
 }
 
 TEST(QuasiArticulatedPrior, BlendedJointsMakeTheVelocityContinuous) {
@@ -322,14 +306,14 @@ TEST(QuasiArticulatedPrior, ProjectionIsIdempotentAndMassOrthogonal) {
   prior.update(g);
   const Vertex_matrix v = fixtures::random_field(g.number_of_vertices(), 1.0, 5);
   const Vertex_matrix A = prior.articulated_projection(g, v);
-  EXPECT_LT(relative(prior.articulated_projection(g, A), A), 1e-12);
+  EXPECT_LT(fixtures::relative_error(prior.articulated_projection(g, A), A), 1e-12);
   const Vertex_matrix residual = v - A;
-  const double scale = m_inner(g, v, v);
+  const double scale = fixtures::mass_inner(g, v, v);
   for (int k : {0, 2, 3})
     for (int axis = 0; axis < 3; ++axis) {
       const Vertex_matrix f = prior.joint_rotation_field(g, k, Eigen::RowVector3d::Unit(axis));
-      EXPECT_LT(std::abs(m_inner(g, residual, f)), 1e-12 * scale) << k;
-      EXPECT_LT(relative(prior.articulated_projection(g, f), f), 1e-12) << k;
+      EXPECT_LT(std::abs(fixtures::mass_inner(g, residual, f)), 1e-12 * scale) << k;
+      EXPECT_LT(fixtures::relative_error(prior.articulated_projection(g, f), f), 1e-12) << k;
     }
   EXPECT_LT(prior.projections().rigid(residual).norm(), 1e-12 * v.norm());
   EXPECT_GT(A.norm(), 0.01 * v.norm());
@@ -350,8 +334,8 @@ TEST(QuasiArticulatedPrior, WithOnePartItIsTheQuasiRigidPriorAndPenaltiesOneGive
   Vertex_matrix a, b;
   one_part.apply_inverse(g, d, a);
   rigid.apply_inverse(g, d, b);
-  EXPECT_LT(relative(a, b), 1e-12);
-  EXPECT_LT(relative(metric_times(g, one_part, v), metric_times(g, rigid, v)), 1e-12);
+  EXPECT_LT(fixtures::relative_error(a, b), 1e-12);
+  EXPECT_LT(fixtures::relative_error(metric_times(g, one_part, v), metric_times(g, rigid, v)), 1e-12);
   // All penalties 1: L = Id, for a tree of four parts.
   SMF::Quasi_articulated_prior identity(
       Part_segmentation(g, slab_labels(g, {-1.2, 1.2, 2.1}), band(0.05)), {1.0, 1.0, 1.0});
@@ -359,8 +343,8 @@ TEST(QuasiArticulatedPrior, WithOnePartItIsTheQuasiRigidPriorAndPenaltiesOneGive
   SMF::L2_prior l2;
   l2.apply_inverse(g, d, b);
   identity.apply_inverse(g, d, a);
-  EXPECT_LT(relative(a, b), 1e-12);
-  EXPECT_LT(relative(metric_times(g, identity, v), d), 1e-12);
+  EXPECT_LT(fixtures::relative_error(a, b), 1e-12);
+  EXPECT_LT(fixtures::relative_error(metric_times(g, identity, v), d), 1e-12);
 }
 
 TEST(QuasiArticulatedPrior, HierarchicalPenaltiesGrowWithDepth) {
@@ -370,7 +354,7 @@ TEST(QuasiArticulatedPrior, HierarchicalPenaltiesGrowWithDepth) {
   ASSERT_EQ(s.depth(3), 2);
   auto rayleigh = [&](const SMF::Quasi_articulated_prior& prior, const Vertex_matrix& f) {
     const Vertex_matrix n = f - prior.projections().rigid(f);  // <n, ML n> / <n, M n>
-    return metric_times(g, prior, n).cwiseProduct(n).sum() / m_inner(g, n, n);
+    return metric_times(g, prior, n).cwiseProduct(n).sum() / fixtures::mass_inner(g, n, n);
   };
   SMF::Quasi_articulated_prior flat(s, {1e-3, 1e-2, 1.0});
   SMF::Quasi_articulated_prior hierarchical(s, {1e-3, 1e-2, 10.0});
@@ -394,13 +378,13 @@ TEST(QuasiIsometricPrior, LengthPreservingFieldsCostNothingAndStretchingCosts) {
   SMF::Quasi_isometric_prior<> prior;
   prior.update(g);
   auto edge_energy = [&](const Discrete_geometry& geo, const auto& p, const Vertex_matrix& v) {
-    return metric_times(geo, p, v).cwiseProduct(v).sum() - m_inner(geo, v, v);  // lambda_iso sum w (dv.d)^2
+    return metric_times(geo, p, v).cwiseProduct(v).sum() - fixtures::mass_inner(geo, v, v);  // lambda_iso sum w (dv.d)^2
   };
   const SMF::Rigid_motion_projections P(g.positions(), g.mass());
   const Vertex_matrix rigid = P.rotation_field({0.3, -1, 0.4}) + P.translation_field({1, 2, 3});
-  EXPECT_LT(std::abs(edge_energy(g, prior, rigid)), 1e-12 * m_inner(g, rigid, rigid));
+  EXPECT_LT(std::abs(edge_energy(g, prior, rigid)), 1e-12 * fixtures::mass_inner(g, rigid, rigid));
   const Vertex_matrix stretch = P.scaling_field(1.0);
-  EXPECT_GT(edge_energy(g, prior, stretch), 1.0 * m_inner(g, stretch, stretch));
+  EXPECT_GT(edge_energy(g, prior, stretch), 1.0 * fixtures::mass_inner(g, stretch, stretch));
   // Random fields: the edge term is never negative (clamped weights keep ML SPD).
   for (unsigned seed : {1u, 2u, 3u})
     EXPECT_GT(edge_energy(g, prior, fixtures::random_field(g.number_of_vertices(), 1.0, seed)), 0.0);
@@ -437,7 +421,7 @@ TEST(QuasiIsometricPrior, LengthPreservingFieldsCostNothingAndStretchingCosts) {
   sheet_prior_extra.update(flat);
   Vertex_matrix bend = Vertex_matrix::Zero(n * n, 3);
   bend.col(2) = fixtures::random_field(n * n, 1.0, 9).col(0);
-  EXPECT_LT(std::abs(edge_energy(flat, sheet_prior, bend)), 1e-13 * m_inner(flat, bend, bend));
+  EXPECT_LT(std::abs(edge_energy(flat, sheet_prior, bend)), 1e-13 * fixtures::mass_inner(flat, bend, bend));
   // In-plane noise stretches edges; the extra edge adds exactly its own term.
   Vertex_matrix shear = fixtures::random_field(n * n, 1.0, 10);
   shear.col(2).setZero();
@@ -461,7 +445,7 @@ TEST(QuasiIsometricPrior, IsScaleInvariant) {
     prior.update(scaled);
     Vertex_matrix v;
     prior.apply_inverse(scaled, s * s * d, v);
-    EXPECT_LT(relative(v, reference), 1e-8) << s;
+    EXPECT_LT(fixtures::relative_error(v, reference), 1e-8) << s;
   }
   SMF::Quasi_isometric_options bad;
   bad.extra_edges = {{0, 0}};
@@ -479,7 +463,7 @@ TEST(RigidSobolevPrior, RigidFieldsMoveByOneOverThePenaltyAndTheRestIsSmoothed) 
   prior.update(g);
   const auto& P = prior.projections();
   const Vertex_matrix rigid = P.rotation_field({0.2, 0.3, -0.7}) + P.translation_field({1, 0, -1});
-  EXPECT_LT(relative(velocity_of(g, prior, rigid), rigid / 2e-3), 1e-10);
+  EXPECT_LT(fixtures::relative_error(velocity_of(g, prior, rigid), rigid / 2e-3), 1e-10);
   // The identity (Id - Pi_R)^T = M (Id - Pi_R) M^-1, in the Euclidean pairing.
   const Vertex_matrix u = fixtures::random_field(g.number_of_vertices(), 1.0, 1);
   const Vertex_matrix w = fixtures::random_field(g.number_of_vertices(), 1.0, 2);
@@ -489,9 +473,9 @@ TEST(RigidSobolevPrior, RigidFieldsMoveByOneOverThePenaltyAndTheRestIsSmoothed) 
   // The velocity's rigid part is the gradient's, scaled; its non-rigid part is smooth.
   const Vertex_matrix noise = fixtures::random_field(g.number_of_vertices(), 1.0, 3);
   const Vertex_matrix v = velocity_of(g, prior, noise);
-  EXPECT_LT(relative(P.rigid(v), P.rigid(noise) / 2e-3), 1e-10);
+  EXPECT_LT(fixtures::relative_error(P.rigid(v), P.rigid(noise) / 2e-3), 1e-10);
   auto normalized_dirichlet = [&](const Vertex_matrix& x) {  // -tr(x^T L x) / |x|_M^2
-    return -(x.transpose() * (g.cotangent_laplacian() * x)).trace() / m_inner(g, x, x);
+    return -(x.transpose() * (g.cotangent_laplacian() * x)).trace() / fixtures::mass_inner(g, x, x);
   };
   const Vertex_matrix noise_rest = noise - P.rigid(noise);
   EXPECT_LT(normalized_dirichlet(v - P.rigid(v)), 0.2 * normalized_dirichlet(noise_rest));
@@ -543,9 +527,9 @@ TEST(MatchingPriors, OnCgalsHandWithGrownParts) {
     if (k == s.root()) continue;
     const Vertex_matrix f = articulated.joint_rotation_field(g, k, {0.3, -0.1, 0.5});
     const Vertex_matrix rigid = articulated.projections().rigid(f);
-    EXPECT_LT(relative(articulated.articulated_projection(g, f), f), 1e-10) << k;
+    EXPECT_LT(fixtures::relative_error(articulated.articulated_projection(g, f), f), 1e-10) << k;
     if (s.depth(k) == 1)  // shallowest joints: exact factor 1/mu
-      EXPECT_LT(relative(velocity_of(g, articulated, f), rigid / 1e-3 + (f - rigid) / 1e-2), 1e-9) << k;
+      EXPECT_LT(fixtures::relative_error(velocity_of(g, articulated, f), rigid / 1e-3 + (f - rigid) / 1e-2), 1e-9) << k;
   }
   SMF::Quasi_isometric_prior<> isometric;
   SMF::Rigid_sobolev_prior<> rigid_h1;
@@ -572,7 +556,7 @@ TEST(MatchingPriors, FlowsTowardsAnArticulatedPoseDecreaseTheEnergyMonotonically
     std::vector<double> energies;
     SMF::Flow_options options;
     options.time_step = implicit ? 1.0 : 0;
-    auto np = CGAL::parameters::number_of_iterations(12).visitor(Energy_recorder{&energies});
+    auto np = CGAL::parameters::number_of_iterations(12).visitor(fixtures::Energy_recorder{&energies});
     const SMF::Flow_result r = implicit ? SMF::implicit_euler_flow(g, energy, prior, options, np)
                                         : SMF::explicit_euler_flow(g, energy, prior, options, np);
     EXPECT_TRUE(r.ok()) << name << ": " << SMF::to_string(r.status);

@@ -3,6 +3,7 @@
 #ifndef DEFORMABLE_SHAPES_TEST_FIXTURES_H
 #define DEFORMABLE_SHAPES_TEST_FIXTURES_H
 
+#include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 #include <CGAL/Surface_mesh_flows/Flow_types.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -20,6 +21,7 @@
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace fixtures {
 
@@ -109,6 +111,26 @@ inline Vertex_matrix rigidly_moved(const Vertex_matrix& X, const Eigen::Matrix3d
   Vertex_matrix Y = X * R.transpose();
   return Y.rowwise() + t;
 }
+
+/// <u, v>_M = sum_i M_ii u_i . v_i
+inline double mass_inner(const CGAL::Surface_mesh_flows::Discrete_geometry& g, const Vertex_matrix& u,
+                         const Vertex_matrix& v) {
+  return (g.mass().asDiagonal() * u).cwiseProduct(v).sum();
+}
+
+/// |a - b| / |b| (Frobenius norms).
+inline double relative_error(const Vertex_matrix& a, const Vertex_matrix& b) {
+  return (a - b).norm() / std::max(b.norm(), 1e-300);
+}
+
+/// A flow visitor that records the energy after every accepted step.
+struct Energy_recorder {
+  std::vector<double>* energies;
+  bool operator()(const CGAL::Surface_mesh_flows::Flow_step& s) const {
+    energies->push_back(s.energy);
+    return true;
+  }
+};
 
 /// Path of one of CGAL's sample meshes (Debian libcgal-demo), or "" when not installed.
 inline std::string cgal_sample_mesh(const std::string& name) {
