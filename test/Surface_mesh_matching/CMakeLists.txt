@@ -20,3 +20,6 @@ add_tool_test(match_meshes_missing_landmarks match_meshes 1 "cannot open" ${good
               --landmarks ${bad}/missing.txt)
 add_tool_test(match_meshes_malformed_labels match_meshes 1 "integer" ${good} ${good} -o ${out}
               --prior articulated --segmentation ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+add_tool_test(match_meshes_far_apart match_meshes 1 "far apart" ${good} ${bad}/far_triangle.off -o ${out})
+add_tool_test(match_meshes_far_apart_prealigned match_meshes 0 "hausdorff_final" ${good}
+              ${bad}/far_triangle.off -o ${out} --prealign --quiet)
