@@ -16,11 +16,7 @@ namespace {
 
 // An irregular closed mesh: a perturbed, anisotropically scaled icosphere off the origin.
 Discrete_geometry irregular_geometry(int levels = 3) {
-  fixtures::Matrices m = fixtures::icosphere(levels);
-  m.V.col(0) *= 2.0;
-  m.V.col(2) *= 0.7;
-  m.V += fixtures::random_field(m.V.rows(), 0.02, 11);
-  m.V.rowwise() += Eigen::RowVector3d(3, -1, 2);
+  const fixtures::Matrices m = fixtures::deformed_icosphere(levels, {2.0, 1.0, 0.7}, 0.02, 11, {3, -1, 2});
   return Discrete_geometry(m.V, m.F);
 }
 

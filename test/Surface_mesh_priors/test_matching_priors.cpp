@@ -26,11 +26,7 @@ namespace {
 
 // An ellipsoid elongated along x (semi-axes 3, 1, 0.8), off the origin, slightly perturbed.
 Discrete_geometry limb_geometry(int levels = 4) {
-  fixtures::Matrices m = fixtures::icosphere(levels);
-  m.V.col(0) *= 3.0;
-  m.V.col(2) *= 0.8;
-  m.V += fixtures::random_field(m.V.rows(), 0.005, 31);
-  m.V.rowwise() += Eigen::RowVector3d(1, 2, -1);
+  const fixtures::Matrices m = fixtures::deformed_icosphere(levels, {3.0, 1.0, 0.8}, 0.005, 31, {1, 2, -1});
   return Discrete_geometry(m.V, m.F);
 }
 

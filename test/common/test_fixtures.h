@@ -77,6 +77,11 @@ inline Matrices icosphere(int levels, double radius = 1.0,
   return m;
 }
 
+/// An irregular closed mesh: icosphere(levels) scaled per axis, perturbed by N(0, noise^2) per
+/// coordinate (reproducible from the seed) and moved by `shift`.
+inline Matrices deformed_icosphere(int levels, const Eigen::RowVector3d& axis_scale, double noise,
+                                   unsigned seed, const Eigen::RowVector3d& shift);
+
 /// A Surface_mesh (or any MutableFaceGraph) with the given vertices and faces.
 template <class PolygonMesh = Mesh>
 PolygonMesh to_mesh(const Matrices& m) {
@@ -98,6 +103,15 @@ inline Vertex_matrix random_field(Eigen::Index rows, double sigma, unsigned seed
   for (Eigen::Index i = 0; i < rows; ++i)
     for (int c = 0; c < 3; ++c) v(i, c) = n(rng);
   return v;
+}
+
+inline Matrices deformed_icosphere(int levels, const Eigen::RowVector3d& axis_scale, double noise,
+                                   unsigned seed, const Eigen::RowVector3d& shift) {
+  Matrices m = icosphere(levels);
+  m.V = m.V * axis_scale.asDiagonal();
+  m.V += random_field(m.V.rows(), noise, seed);
+  m.V.rowwise() += shift;
+  return m;
 }
 
 /// A rotation by `degrees` about a normalized axis.
