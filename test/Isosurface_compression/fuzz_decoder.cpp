@@ -4,13 +4,46 @@
 // checksum test. Grids above 65^3 are skipped: their decoding is legitimately slow on
 // hostile data (bounded by the grid and the declared vertex count), which the fuzzer would
 // report as timeouts; the unit tests cover large grids.
+//
+// Any input must either be refused (Corrupt_stream, Invalid_input) or decode to something
+// that satisfies the format's invariants; a violation aborts with a message, which libFuzzer
+// reports as a failure:
+// - the container is canonical: re-serializing what was read gives the input bytes back;
+// - a full decode has exactly the declared vertex count, and is deterministic;
+// - every decoded mesh (full or progressive) has finite points inside the grid box (a vertex
+//   lies in its cell up to half a quantization step per axis, at most 0.87 voxel) and
+//   triangles of three distinct, valid vertex indices.
 #include <CGAL/Isosurface_compression/Codec.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
+namespace {
+
+namespace ic = CGAL::Isosurface_compression;
+
+void expect(bool condition, const char* what) {
+  if (condition) return;
+  std::fprintf(stderr, "decoder invariant violated: %s\n", what);
+  std::abort();
+}
+
+void expect_valid_mesh(const ic::Triangle_soup& mesh, int exponent) {
+  const double extent = double(1u << exponent) + 1;  // grid box [0, 2^n] plus a margin
+  for (const auto& p : mesh.points)
+    for (double x : p) expect(std::isfinite(x) && x >= -1 && x <= extent, "a point outside the grid box");
+  for (const auto& t : mesh.triangles) {
+    for (std::uint32_t v : t) expect(v < mesh.points.size(), "a dangling vertex index");
+    expect(t[0] != t[1] && t[1] != t[2] && t[2] != t[0], "a triangle repeating a vertex");
+  }
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  namespace ic = CGAL::Isosurface_compression;
   std::vector<std::uint8_t> bytes(data, data + size);
   if (bytes.size() >= 8) {
     const std::uint32_t crc = ic::internal::crc32_of(bytes.data(), bytes.size() - 4);
@@ -18,14 +51,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     const ic::Stream_contents s = ic::read_stream(bytes.data(), bytes.size());
+    expect(ic::write_stream(s) == bytes, "re-serializing the stream changes its bytes");
     if (s.header.exponent > 6) return 0;
-    for (const ic::Frame_record& f : s.frames)
-      for (int level : {2, -1}) {
-        const ic::Decoded_frame d = ic::decode_frame(s.header, f, level);
-        for (const auto& t : d.mesh.triangles)
-          for (std::uint32_t v : t)
-            if (v >= d.mesh.points.size()) __builtin_trap();  // a dangling index is a bug
-      }
+    for (const ic::Frame_record& f : s.frames) {
+      const ic::Decoded_frame progressive = ic::decode_frame(s.header, f, 2);
+      expect_valid_mesh(progressive.mesh, s.header.exponent);
+      const ic::Decoded_frame full = ic::decode_frame(s.header, f);
+      expect_valid_mesh(full.mesh, s.header.exponent);
+      expect(full.mesh.points.size() == f.vertex_count, "the vertex count differs from the declared one");
+      const ic::Decoded_frame again = ic::decode_frame(s.header, f);
+      expect(again.mesh.points == full.mesh.points && again.mesh.triangles == full.mesh.triangles,
+             "decoding the same frame twice differs");
+    }
   } catch (const ic::Corrupt_stream&) {
   } catch (const ic::Invalid_input&) {
   }

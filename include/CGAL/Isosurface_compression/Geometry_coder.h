@@ -148,6 +148,14 @@ inline std::vector<std::array<double, 3>> decode_geometry(const std::vector<std:
                                                {{0, 0, 0}});
   Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
   internal::code_geometry(coder, g, cells, q, positions);
+  // An encoder's vertex lies in its cell up to half a step per frame axis: anything farther
+  // outside the grid box comes from corrupted residuals.
+  const double slack = 0.5 * std::sqrt(q.normal_step * q.normal_step + 2 * q.tangential_step * q.tangential_step);
+  const double high = double(g.size() - 1) + slack;
+  for (const auto& p : positions)
+    for (double x : p)
+      if (!(x >= -slack && x <= high))
+        throw Corrupt_stream("a decoded vertex lies outside the grid (corrupted geometry)");
   return positions;
 }
 
