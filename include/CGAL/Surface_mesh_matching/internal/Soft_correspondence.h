@@ -92,7 +92,10 @@ class Soft_correspondence {
   struct Neighbour_lists {
     std::vector<std::size_t> offsets;
     std::vector<int> index;
-    std::vector<double> weight, log_weight;
+    std::vector<double> weight;
+    template <class Fn> void for_each(std::size_t q, const Fn& fn) const {
+      for (std::size_t k = offsets[q]; k < offsets[q + 1]; ++k) fn(index[k], weight[k]);
+    }
   };
 
 public:
@@ -113,7 +116,6 @@ public:
     if (!(scale_ > 0)) throw Surface_mesh_flows::Invalid_input("distance: the target is a single point");
     Y_ = target.positions() / scale_;
     my_ = target.mass() / target.area();
-    log_my_ = my_.array().log();
     if (uses_curvature()) KY_ = dimensionless_curvature(target, options.curvature_smoothing, scale_);
     target_points_.reset(Y_, options.neighbourhood == Neighbourhood::nearest);
     set_template_reference(template_reference);
@@ -123,7 +125,6 @@ public:
   /// then an exact function of the positions, consistent with its differential.
   void set_template_reference(const Discrete_geometry& reference) {
     mx_ = reference.mass() / reference.area();
-    log_mx_ = mx_.array().log();
     if (uses_curvature()) KX_ = dimensionless_curvature(reference, options_.curvature_smoothing, scale_);
     evaluated_ = false;
   }
@@ -152,13 +153,13 @@ public:
     log_f_.resize(X_.rows());
     parallel_for(std::size_t(X_.rows()), [&](std::size_t i) {
       log_f_(i) = soft_sum([&](auto&& add) {
-        for_forward(int(i), [&](int j, double w, double log_w) { add(int(i), j, w, log_w, alpha); });
+        for_forward(int(i), [&](int j, double w) { add(int(i), j, w, alpha); });
       });
     });
     log_g_.resize(Y_.rows());
     parallel_for(std::size_t(Y_.rows()), [&](std::size_t j) {
       log_g_(j) = soft_sum([&](auto&& add) {
-        for_backward(int(j), [&](int i, double w, double log_w) { add(i, int(j), w, log_w, alpha); });
+        for_backward(int(j), [&](int i, double w) { add(i, int(j), w, alpha); });
       });
     });
   }
@@ -182,17 +183,17 @@ public:
       Eigen::RowVector3d grad = Eigen::RowVector3d::Zero(), wy = Eigen::RowVector3d::Zero();
       double wsum = 0;
       // coefficient * pair weight * d^-(alpha+1) * kappa, in the linear or the log domain
-      auto add = [&](int j, double coefficient, double log_coefficient, double w, double log_w) {
+      auto add = [&](int j, double coefficient, double log_coefficient, double w) {
         const double weight = (linear_ ? coefficient * w * power(d(i, j), -(alpha + 1))
-                                       : std::exp(log_coefficient + log_w - (alpha + 1) * std::log(d(i, j)))) *
+                                       : std::exp(log_coefficient + std::log(w) - (alpha + 1) * std::log(d(i, j)))) *
                               kappa(i, j);
         grad += weight * (X_.row(i) - Y_.row(j));
         wsum += weight;
         wy += weight * Y_.row(j);
       };
-      for_forward(i, [&](int j, double w, double log_w) { add(j, a, log_a(i), w, log_w); });
+      for_forward(i, [&](int j, double w) { add(j, a, log_a(i), w); });
       if (with_backward)
-        for_affecting(i, [&](int j, double w, double log_w) { add(j, b(j), log_b(j), w, log_w); });
+        for_affecting(i, [&](int j, double w) { add(j, b(j), log_b(j), w); });
       gradient.row(i) = grad;
       if (weight_sums) (*weight_sums)(i) = wsum;
       if (weighted_targets) weighted_targets->row(i) = wy;
@@ -224,38 +225,35 @@ private:
   double soft_sum(const Visit& visit) const {
     if (linear_) {
       double sum = 0;
-      visit([&](int i, int j, double w, double, double alpha) { sum += w * power(d(i, j), -alpha); });
+      visit([&](int i, int j, double w, double alpha) { sum += w * power(d(i, j), -alpha); });
       return std::log(sum);
     }
     Log_sum sum;
-    visit([&](int i, int j, double, double log_w, double alpha) { sum.add(log_w - alpha * std::log(d(i, j))); });
+    visit([&](int i, int j, double w, double alpha) { sum.add(std::log(w) - alpha * std::log(d(i, j))); });
     return sum.value();
   }
 
   template <class Fn> void for_forward(int i, const Fn& fn) const {
     if (options_.neighbourhood == Neighbourhood::all_pairs) {
-      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, my_(j), log_my_(j));
+      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, my_(j));
       return;
     }
-    for (std::size_t k = forward_.offsets[i]; k < forward_.offsets[i + 1]; ++k)
-      fn(forward_.index[k], forward_.weight[k], forward_.log_weight[k]);
+    forward_.for_each(std::size_t(i), fn);
   }
   template <class Fn> void for_backward(int j, const Fn& fn) const {
     if (options_.neighbourhood == Neighbourhood::all_pairs) {
-      for (int i = 0; i < int(X_.rows()); ++i) fn(i, mx_(i), log_mx_(i));
+      for (int i = 0; i < int(X_.rows()); ++i) fn(i, mx_(i));
       return;
     }
-    for (std::size_t k = backward_.offsets[j]; k < backward_.offsets[j + 1]; ++k)
-      fn(backward_.index[k], backward_.weight[k], backward_.log_weight[k]);
+    backward_.for_each(std::size_t(j), fn);
   }
   // The j whose neighbourhood N(j) contains i, with log mu_ji.
   template <class Fn> void for_affecting(int i, const Fn& fn) const {
     if (options_.neighbourhood == Neighbourhood::all_pairs) {
-      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, mx_(i), log_mx_(i));
+      for (int j = 0; j < int(Y_.rows()); ++j) fn(j, mx_(i));
       return;
     }
-    for (std::size_t k = affecting_.offsets[i]; k < affecting_.offsets[i + 1]; ++k)
-      fn(affecting_.index[k], affecting_.weight[k], affecting_.log_weight[k]);
+    affecting_.for_each(std::size_t(i), fn);
   }
 
   // N(q) = { p : |q - p| <= (1 + delta) min |q - p'| } in `points`, with weights mass / mass sum.
@@ -277,15 +275,13 @@ private:
     for (std::size_t q = 0; q < n; ++q) lists.offsets[q + 1] = lists.offsets[q] + found[q].size();
     lists.index.resize(lists.offsets[n]);
     lists.weight.resize(lists.offsets[n]);
-    lists.log_weight.resize(lists.offsets[n]);
     parallel_for(n, [&](std::size_t q) {
       double area = 0;
       for (int p : found[q]) area += masses(p);
       std::size_t k = lists.offsets[q];
       for (int p : found[q]) {
         lists.index[k] = p;
-        lists.weight[k] = masses(p) / area;
-        lists.log_weight[k++] = std::log(masses(p) / area);
+        lists.weight[k++] = masses(p) / area;
       }
     });
   }
@@ -302,14 +298,12 @@ private:
     for (std::size_t i = 0; i < P; ++i) affecting_.offsets[i + 1] += affecting_.offsets[i];
     affecting_.index.resize(backward_.index.size());
     affecting_.weight.resize(backward_.index.size());
-    affecting_.log_weight.resize(backward_.index.size());
     std::vector<std::size_t> cursor(affecting_.offsets.begin(), affecting_.offsets.end() - 1);
     for (std::size_t j = 0; j < Q; ++j)
       for (std::size_t k = backward_.offsets[j]; k < backward_.offsets[j + 1]; ++k) {
         const std::size_t slot = cursor[std::size_t(backward_.index[k])]++;
         affecting_.index[slot] = int(j);
         affecting_.weight[slot] = backward_.weight[k];
-        affecting_.log_weight[slot] = backward_.log_weight[k];
       }
   }
 
@@ -318,7 +312,7 @@ private:
   bool linear_ = true;
   double scale_ = 1;
   Vertex_matrix Y_, X_;
-  Vector my_, log_my_, mx_, log_mx_, KY_, KX_;
+  Vector my_, mx_, KY_, KX_;
   Vector log_f_, log_g_;
   Indexed_points target_points_;
   Neighbour_lists forward_, backward_, affecting_;
