@@ -98,6 +98,7 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& target,
     constraints.push_back({l.vertex, l.target, options.landmark_weight / (double(options.landmarks.size()) * s)});
   const SMF::Point_constraint_energy landmarks(constraints);
 
+  result.initial_distance = make_distance(options.stages.back()).value(g);
   double last_explicit_step = 0;
   SMF::Flow_options flow;
   flow.relative_energy_tolerance = options.relative_energy_tolerance;
@@ -180,14 +181,6 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     return d;
   };
   Matching_result result;
-  {
-    const Distance_options last = stage_options(options.stages.back());
-    result.initial_distance = options.distance == Matching_distance::pseudo_hausdorff
-                                  ? Pseudo_hausdorff_energy(target_geometry, reference, last).value(reference)
-                                  : Pseudo_L2_energy(target_geometry, reference, last,
-                                                     options.distance == Matching_distance::pseudo_l2
-                                                         ? L2_sides::symmetric : L2_sides::one_sided).value(reference);
-  }
   if (options.distance == Matching_distance::pseudo_hausdorff) {
     internal::run_stages(g, target_geometry, prior, options, [&](const Matching_stage& stage) {
       return Pseudo_hausdorff_energy(target_geometry, reference, stage_options(stage));
