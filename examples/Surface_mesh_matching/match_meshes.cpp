@@ -1,11 +1,5 @@
 // match_meshes: deforms a template mesh onto a target by the flow of a soft distance under a
 // chosen prior; with no arguments, a built-in demo on a pose pair made from CGAL's hand.
-#include <CGAL/Surface_mesh_flows/L2_prior.h>
-#include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
-#include <CGAL/Surface_mesh_flows/Quasi_isometric_prior.h>
-#include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
-#include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
-#include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
 #include <CGAL/Surface_mesh_matching/pose_pair.h>
 
@@ -14,6 +8,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include "Command_line.h"
+#include "Matching_priors.h"
 #include "Mesh_io.h"
 
 #include <filesystem>
@@ -32,11 +27,8 @@ namespace {
 struct Job {
   Surface_mesh template_mesh, target;
   std::string template_name, target_name;
-  std::string prior = "rigid";
+  matching_priors::Prior_choice prior;
   std::string distance = "hausdorff";
-  std::vector<int> labels;
-  SMF::Part_segmentation::Tree part_tree;
-  bool has_part_tree = false;
   SMM::Matching_options options;
   std::string frames_dir;
   bool quiet = false;
@@ -162,32 +154,14 @@ SMM::Matching_result run_with(Prior& prior, Job& job, Progress_bar& bar) {
                            CGAL::parameters::visitor(visitor));
 }
 
-SMM::Matching_result run_prior(Job& job, const SMF::Discrete_geometry& rest, Progress_bar& bar) {
-  if (job.prior == "l2") { SMF::L2_prior p; return run_with(p, job, bar); }
-  if (job.prior == "rigid") { SMF::Quasi_rigid_prior p; return run_with(p, job, bar); }
-  if (job.prior == "h1") { SMF::Sobolev_prior<> p(1e-2); return run_with(p, job, bar); }
-  if (job.prior == "rigid-h1") { SMF::Rigid_sobolev_prior<> p; return run_with(p, job, bar); }
-  if (job.prior == "isometric") { SMF::Quasi_isometric_prior<> p; return run_with(p, job, bar); }
-  if (job.prior == "articulated") {
-    if (job.labels.empty()) throw Bad_input("--prior articulated needs --segmentation LABELS");
-    SMF::Part_segmentation segmentation = job.has_part_tree
-                                              ? SMF::Part_segmentation(rest, job.labels, job.part_tree)
-                                              : SMF::Part_segmentation(rest, job.labels);
-    SMF::Quasi_articulated_prior p(std::move(segmentation));
-    return run_with(p, job, bar);
-  }
-  if (job.prior == "volumetric")
-    throw Bad_input("--prior volumetric is not available in this version");
-  throw Bad_input("unknown --prior '" + job.prior + "' (l2, rigid, articulated, isometric, h1, rigid-h1)");
-}
-
 // Matches, writes the outputs, returns the report.
 std::string run(Job& job, const std::string& output, const std::string& correspondence_path,
                 const std::vector<std::pair<std::string, double>>& extra_fields = {}) {
   if (job.distance == "hausdorff") job.options.distance = SMM::Matching_distance::pseudo_hausdorff;
   else if (job.distance == "l2") job.options.distance = SMM::Matching_distance::pseudo_l2;
   else if (job.distance == "l2-one-sided") job.options.distance = SMM::Matching_distance::pseudo_l2_one_sided;
-  else throw Bad_input("unknown --distance '" + job.distance + "' (hausdorff, l2, l2-one-sided)");
+  else if (job.distance == "l2-partial-target") job.options.distance = SMM::Matching_distance::pseudo_l2_partial_target;
+  else throw Bad_input("unknown --distance '" + job.distance + "' (hausdorff, l2, l2-one-sided, l2-partial-target)");
 
   const SMF::Discrete_geometry rest = checked_geometry(job.template_mesh, job.template_name);
   const SMF::Discrete_geometry target = checked_geometry(job.target, job.target_name);
@@ -205,7 +179,7 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   Stopwatch clock;
   SMM::Matching_result result;
   try {
-    result = run_prior(job, rest, bar);
+    result = matching_priors::with_prior(job.prior, rest, [&](auto& prior) { return run_with(prior, job, bar); });
   } catch (const SMF::Invalid_input& e) {
     throw Bad_input(std::string("match_meshes: ") + e.what());
   }
@@ -237,7 +211,7 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   report.field("target", job.target_name);
   report.field("template_vertices", double(rest.number_of_vertices()));
   report.field("target_vertices", double(target.number_of_vertices()));
-  report.field("prior", job.prior);
+  report.field("prior", job.prior.name);
   report.field("distance", job.distance);
   report.field("status", SMF::to_string(result.status));
   report.field("iterations", double(result.iterations));
@@ -269,8 +243,8 @@ int run_demo(bool quiet) {
                "remeshed; matched back with the quasi-articulated prior and the bends' part labels.\n\n";
   SMM::Pose_pair<Surface_mesh> pair = SMM::make_pose_pair(job.template_mesh, bends, pose);
   job.target = pair.target;
-  job.labels = pair.labels;
-  job.prior = "articulated";
+  job.prior.labels = pair.labels;
+  job.prior.name = "articulated";
   job.quiet = quiet;
   // correspondence error against the ground truth, filled in after the match
   const std::string tmp = (std::filesystem::temp_directory_path() / "match_meshes_demo.off").string();
@@ -299,10 +273,10 @@ int main(int argc, char** argv) {
         "match_meshes", "TEMPLATE TARGET -o OUT [options]   (no arguments: run the built-in demo)",
         "Deforms TEMPLATE onto TARGET (any sampling) by the gradient flow of a soft distance\n"
         "under a prior; OUT has TEMPLATE's connectivity.",
-        {{"prior", "NAME", "l2, rigid (default), articulated, isometric, h1, rigid-h1"},
+        {{"prior", "NAME", std::string(matching_priors::prior_names()) + " (default rigid)"},
          {"segmentation", "LABELS", "one integer part label per template vertex (articulated)"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
-         {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template)"},
+         {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
          {"iterations", "N", "explicit steps per continuation stage (default 300)"},
@@ -326,7 +300,7 @@ int main(int argc, char** argv) {
     job.target_name = args.positional()[1];
     job.template_mesh = read_mesh(job.template_name);
     job.target = read_mesh(job.target_name);
-    job.prior = args.get("prior", job.prior);
+    job.prior.name = args.get("prior", job.prior.name);
     job.distance = args.get("distance", job.distance);
     job.quiet = args.has("quiet");
     job.frames_dir = args.get("frames");
@@ -335,11 +309,9 @@ int main(int argc, char** argv) {
     const long iterations = args.get_int("iterations", job.options.iterations_per_stage);
     if (iterations < 1) throw Bad_input("match_meshes: --iterations must be positive");
     job.options.iterations_per_stage = int(iterations);
-    if (args.has("segmentation")) job.labels = read_labels(args.get("segmentation"), num_vertices(job.template_mesh));
-    if (args.has("part-tree")) {
-      job.part_tree = read_part_tree(args.get("part-tree"));
-      job.has_part_tree = true;
-    }
+    if (args.has("segmentation"))
+      job.prior.labels = read_labels(args.get("segmentation"), num_vertices(job.template_mesh));
+    if (args.has("part-tree")) job.prior.part_tree = read_part_tree(args.get("part-tree"));
     if (args.has("landmarks"))
       job.options.landmarks = read_landmarks(args.get("landmarks"), job.template_mesh, job.target);
     const std::string report = run(job, args.get("o"), args.get("correspondence"));

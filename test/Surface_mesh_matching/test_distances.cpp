@@ -80,7 +80,9 @@ TEST(PseudoL2, DifferentialMatchesFiniteDifferencesBothSides) {
   options.epsilon = 1e-2;
   expect_gradient_matches_central_differences(SMM::Pseudo_L2_energy(Y, X, options), X, "symmetric");
   expect_gradient_matches_central_differences(
-      SMM::Pseudo_L2_energy(Y, X, options, SMM::L2_sides::one_sided), X, "one-sided");
+      SMM::Pseudo_L2_energy(Y, X, options, SMM::L2_sides::template_to_target), X, "template to target");
+  expect_gradient_matches_central_differences(
+      SMM::Pseudo_L2_energy(Y, X, options, SMM::L2_sides::target_to_template), X, "target to template");
 }
 
 TEST(PseudoHausdorff, NearestNeighbourhoodDifferentialMatchesFiniteDifferences) {
@@ -169,8 +171,9 @@ TEST(Distances, AreSymmetricAndNearZeroForIdenticalMeshes) {
   EXPECT_GT(SMM::Pseudo_hausdorff_energy(Y, X, options).value(X), 10 * self_h);
 }
 
-TEST(PseudoL2, OneSidedIgnoresMissingPartsOfTheTarget) {
-  // The template is the upper cap of the target: one-sided ~ 0, symmetric clearly not.
+TEST(PseudoL2, OneSidedIgnoresWhatTheOtherSideLacks) {
+  // The cap is the upper part of the sphere: the side from the cap ~ 0 whichever mesh is the
+  // template, the symmetric distance clearly not.
   fixtures::Matrices full = fixtures::icosphere(3);
   std::vector<int> keep(full.V.rows(), -1);
   std::vector<Eigen::RowVector3i> faces;
@@ -191,10 +194,20 @@ TEST(PseudoL2, OneSidedIgnoresMissingPartsOfTheTarget) {
     }
   const Discrete_geometry cap(V, F), sphere(full.V, full.F);
   SMM::Distance_options options;
-  const double one = SMM::Pseudo_L2_energy(sphere, cap, options, SMM::L2_sides::one_sided).value(cap);
+  const double partial_template =
+      SMM::Pseudo_L2_energy(sphere, cap, options, SMM::L2_sides::template_to_target).value(cap);
+  const double partial_target =
+      SMM::Pseudo_L2_energy(cap, sphere, options, SMM::L2_sides::target_to_template).value(sphere);
   const double both = SMM::Pseudo_L2_energy(sphere, cap, options).value(cap);
-  EXPECT_LT(std::abs(one), 2 * options.epsilon * sphere.bounding_box_diagonal());
-  EXPECT_GT(both, 20 * std::abs(one));
+  for (double one : {partial_template, partial_target}) {
+    EXPECT_LT(std::abs(one), 2 * options.epsilon * sphere.bounding_box_diagonal());
+    EXPECT_GT(both, 20 * std::abs(one));
+  }
+  // and the missing side is what the symmetric distance adds
+  const double from_sphere =
+      SMM::Pseudo_L2_energy(cap, sphere, options, SMM::L2_sides::template_to_target).value(sphere);
+  EXPECT_NEAR(SMM::Pseudo_L2_energy(cap, sphere, options).value(sphere), partial_target + from_sphere,
+              1e-9 * both);
 }
 
 TEST(BadInput, DistanceOptionsAreChecked) {

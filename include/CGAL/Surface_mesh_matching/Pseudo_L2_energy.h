@@ -11,8 +11,9 @@ namespace Surface_mesh_matching {
 
 /// Which terms of the pseudo-L2 distance are summed.
 enum class L2_sides {
-  symmetric,  ///< template to target and target to template
-  one_sided   ///< template to target only: for a partial template (a scan) onto a complete target
+  symmetric,           ///< template to target and target to template
+  template_to_target,  ///< the first sum only: a partial template (a scan) onto a complete target
+  target_to_template   ///< the second sum only: a complete template onto a partial target
 };
 
 /// The pseudo-L2 distance (SPEC 3.3, text 3.6.2), with f, g as for the pseudo-Hausdorff
@@ -33,19 +34,25 @@ public:
 
   double normalized_value(const internal::Soft_correspondence& c) const {
     const double k = -1 / (2 * c.alpha());
-    double v = c.template_weights().dot((k * c.log_f()).array().exp().matrix()) - c.epsilon();
-    if (sides_ == L2_sides::symmetric)
+    double v = 0;
+    if (sides_ != L2_sides::target_to_template)
+      v += c.template_weights().dot((k * c.log_f()).array().exp().matrix()) - c.epsilon();
+    if (sides_ != L2_sides::template_to_target)
       v += c.target_weights().dot((k * c.log_g()).array().exp().matrix()) - c.epsilon();
     return v;
   }
   void coefficients(const internal::Soft_correspondence& c, internal::Vector& log_a,
                     internal::Vector& log_b) const {
     const double k = -1 / (2 * c.alpha()) - 1;
-    log_a = (c.template_weights().array().log() + k * c.log_f().array()).matrix();
-    if (sides_ == L2_sides::symmetric)
+    const double none = -std::numeric_limits<double>::infinity();  // a term left out: weight 0
+    if (sides_ != L2_sides::target_to_template)
+      log_a = (c.template_weights().array().log() + k * c.log_f().array()).matrix();
+    else
+      log_a = internal::Vector::Constant(c.template_size(), none);
+    if (sides_ != L2_sides::template_to_target)
       log_b = (c.target_weights().array().log() + k * c.log_g().array()).matrix();
     else
-      log_b = internal::Vector::Constant(c.target_size(), -std::numeric_limits<double>::infinity());
+      log_b = internal::Vector::Constant(c.target_size(), none);
   }
 
 private:

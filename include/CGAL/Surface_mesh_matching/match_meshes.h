@@ -25,7 +25,8 @@ namespace SMF = Surface_mesh_flows;
 enum class Matching_distance {
   pseudo_hausdorff,    ///< symmetric soft Hausdorff distance (SPEC 3.1)
   pseudo_l2,           ///< symmetric soft mean distance (SPEC 3.3)
-  pseudo_l2_one_sided  ///< template to target only: a partial template onto a complete target
+  pseudo_l2_one_sided,       ///< template to target only: a partial template onto a complete target
+  pseudo_l2_partial_target   ///< target to template only: a complete template onto a partial target
 };
 
 /// One stage of the continuation: the flow runs with these distance parameters, then the next
@@ -186,7 +187,9 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
       return Pseudo_hausdorff_energy(target_geometry, reference, stage_options(stage));
     }, np1, result);
   } else {
-    const L2_sides sides = options.distance == Matching_distance::pseudo_l2 ? L2_sides::symmetric : L2_sides::one_sided;
+    const L2_sides sides = options.distance == Matching_distance::pseudo_l2           ? L2_sides::symmetric
+                           : options.distance == Matching_distance::pseudo_l2_one_sided ? L2_sides::template_to_target
+                                                                                        : L2_sides::target_to_template;
     internal::run_stages(g, target_geometry, prior, options, [&](const Matching_stage& stage) {
       return Pseudo_L2_energy(target_geometry, reference, stage_options(stage), sides);
     }, np1, result);

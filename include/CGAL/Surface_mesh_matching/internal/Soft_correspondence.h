@@ -175,6 +175,8 @@ public:
     gradient.setZero(X_.rows(), 3);
     if (weight_sums) weight_sums->setZero(X_.rows());
     if (weighted_targets) weighted_targets->setZero(X_.rows(), 3);
+    // a one-sided distance leaves one of the sums out (all its coefficients are exp(-inf) = 0)
+    const bool with_forward = std::isfinite(log_a.maxCoeff());
     const bool with_backward = std::isfinite(log_b.maxCoeff());
     const Vector b = log_b.array().exp();
     parallel_for(std::size_t(X_.rows()), [&](std::size_t ii) {
@@ -191,7 +193,7 @@ public:
         wsum += weight;
         wy += weight * Y_.row(j);
       };
-      for_forward(i, [&](int j, double w) { add(j, a, log_a(i), w); });
+      if (with_forward) for_forward(i, [&](int j, double w) { add(j, a, log_a(i), w); });
       if (with_backward)
         for_affecting(i, [&](int j, double w) { add(j, b(j), log_b(j), w); });
       gradient.row(i) = grad;

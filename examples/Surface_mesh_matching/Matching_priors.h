@@ -1,0 +1,54 @@
+// The priors of match_meshes by their command-line names, shared by the tool and the benchmark.
+#ifndef EXAMPLES_MATCHING_PRIORS_H
+#define EXAMPLES_MATCHING_PRIORS_H
+
+#include <CGAL/Surface_mesh_flows/L2_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_isometric_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
+#include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
+#include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+
+#include "Command_line.h"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace matching_priors {
+
+namespace SMF = CGAL::Surface_mesh_flows;
+
+/// A prior by name, with the part labels (and optionally the part tree) the articulated one needs.
+struct Prior_choice {
+  std::string name = "rigid";
+  std::vector<int> labels;
+  std::optional<SMF::Part_segmentation::Tree> part_tree;
+};
+
+inline const char* prior_names() { return "l2, rigid, articulated, isometric, h1, rigid-h1"; }
+
+/// Builds the chosen prior for the template at rest and returns `run(prior)`.
+template <class Run>
+auto with_prior(const Prior_choice& choice, const SMF::Discrete_geometry& rest, Run&& run) {
+  using command_line::Bad_input;
+  const std::string& name = choice.name;
+  if (name == "l2") { SMF::L2_prior p; return run(p); }
+  if (name == "rigid") { SMF::Quasi_rigid_prior p; return run(p); }
+  if (name == "h1") { SMF::Sobolev_prior<> p(1e-2); return run(p); }
+  if (name == "rigid-h1") { SMF::Rigid_sobolev_prior<> p; return run(p); }
+  if (name == "isometric") { SMF::Quasi_isometric_prior<> p; return run(p); }
+  if (name == "articulated") {
+    if (choice.labels.empty()) throw Bad_input("--prior articulated needs --segmentation LABELS");
+    SMF::Quasi_articulated_prior p(choice.part_tree ? SMF::Part_segmentation(rest, choice.labels, *choice.part_tree)
+                                                    : SMF::Part_segmentation(rest, choice.labels));
+    return run(p);
+  }
+  if (name == "volumetric") throw Bad_input("--prior volumetric is not available in this version");
+  throw Bad_input("unknown --prior '" + name + "' (" + prior_names() + ")");
+}
+
+}  // namespace matching_priors
+
+#endif
