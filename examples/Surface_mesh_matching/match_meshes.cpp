@@ -8,7 +8,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include "Command_line.h"
-#include "Matching_priors.h"
+#include "Matching_choices.h"
 #include "Mesh_io.h"
 
 #include <filesystem>
@@ -27,7 +27,7 @@ namespace {
 struct Job {
   Surface_mesh template_mesh, target;
   std::string template_name, target_name;
-  matching_priors::Prior_choice prior;
+  matching_choices::Prior_choice prior;
   std::string distance = "hausdorff";
   SMM::Matching_options options;
   std::string frames_dir;
@@ -157,11 +157,7 @@ SMM::Matching_result run_with(Prior& prior, Job& job, Progress_bar& bar) {
 // Matches, writes the outputs, returns the report.
 std::string run(Job& job, const std::string& output, const std::string& correspondence_path,
                 const std::vector<std::pair<std::string, double>>& extra_fields = {}) {
-  if (job.distance == "hausdorff") job.options.distance = SMM::Matching_distance::pseudo_hausdorff;
-  else if (job.distance == "l2") job.options.distance = SMM::Matching_distance::pseudo_l2;
-  else if (job.distance == "l2-one-sided") job.options.distance = SMM::Matching_distance::pseudo_l2_one_sided;
-  else if (job.distance == "l2-partial-target") job.options.distance = SMM::Matching_distance::pseudo_l2_partial_target;
-  else throw Bad_input("unknown --distance '" + job.distance + "' (hausdorff, l2, l2-one-sided, l2-partial-target)");
+  job.options.distance = matching_choices::distance_named(job.distance);
 
   const SMF::Discrete_geometry rest = checked_geometry(job.template_mesh, job.template_name);
   const SMF::Discrete_geometry target = checked_geometry(job.target, job.target_name);
@@ -179,7 +175,7 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   Stopwatch clock;
   SMM::Matching_result result;
   try {
-    result = matching_priors::with_prior(job.prior, rest, [&](auto& prior) { return run_with(prior, job, bar); });
+    result = matching_choices::with_prior(job.prior, rest, [&](auto& prior) { return run_with(prior, job, bar); });
   } catch (const SMF::Invalid_input& e) {
     throw Bad_input(std::string("match_meshes: ") + e.what());
   }
@@ -273,7 +269,7 @@ int main(int argc, char** argv) {
         "match_meshes", "TEMPLATE TARGET -o OUT [options]   (no arguments: run the built-in demo)",
         "Deforms TEMPLATE onto TARGET (any sampling) by the gradient flow of a soft distance\n"
         "under a prior; OUT has TEMPLATE's connectivity.",
-        {{"prior", "NAME", std::string(matching_priors::prior_names()) + " (default rigid)"},
+        {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default rigid)"},
          {"segmentation", "LABELS", "one integer part label per template vertex (articulated)"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
          {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},

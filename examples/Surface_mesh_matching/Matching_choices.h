@@ -1,6 +1,7 @@
-// The priors of match_meshes by their command-line names, shared by the tool and the benchmark.
-#ifndef EXAMPLES_MATCHING_PRIORS_H
-#define EXAMPLES_MATCHING_PRIORS_H
+// The priors and distances of match_meshes by their command-line names, shared by the tool and
+// the benchmark.
+#ifndef EXAMPLES_MATCHING_CHOICES_H
+#define EXAMPLES_MATCHING_CHOICES_H
 
 #include <CGAL/Surface_mesh_flows/L2_prior.h>
 #include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
@@ -8,6 +9,7 @@
 #include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
 #include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
 #include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_matching/match_meshes.h>
 
 #include "Command_line.h"
 
@@ -16,9 +18,19 @@
 #include <utility>
 #include <vector>
 
-namespace matching_priors {
+namespace matching_choices {
 
 namespace SMF = CGAL::Surface_mesh_flows;
+
+namespace SMM = CGAL::Surface_mesh_matching;
+
+inline SMM::Matching_distance distance_named(const std::string& name) {
+  if (name == "hausdorff") return SMM::Matching_distance::pseudo_hausdorff;
+  if (name == "l2") return SMM::Matching_distance::pseudo_l2;
+  if (name == "l2-one-sided") return SMM::Matching_distance::pseudo_l2_one_sided;
+  if (name == "l2-partial-target") return SMM::Matching_distance::pseudo_l2_partial_target;
+  throw command_line::Bad_input("unknown --distance '" + name + "' (hausdorff, l2, l2-one-sided, l2-partial-target)");
+}
 
 /// A prior by name, with the part labels (and optionally the part tree) the articulated one needs.
 struct Prior_choice {
@@ -49,6 +61,6 @@ auto with_prior(const Prior_choice& choice, const SMF::Discrete_geometry& rest, 
   throw Bad_input("unknown --prior '" + name + "' (" + prior_names() + ")");
 }
 
-}  // namespace matching_priors
+}  // namespace matching_choices
 
 #endif

@@ -1,0 +1,343 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Matching benchmark (doc/Surface_mesh_matching/benchmark.md). Cases: pose pairs with known
+// correspondence made from CGAL's meshes (joint bends, the target remeshed, one cropped) and the
+// bear pair of the shared data (two meshings of two poses, with and without its 6 landmarks).
+// For each case, prior and distance: match_meshes' correspondence error against the ground
+// truth, exact symmetric Hausdorff distance, landmark error, iterations and seconds; the same
+// cases by the peer (non-rigid ICP with an ARAP term) in the same run; and a scaling run
+// (seconds per flow iteration against P + Q). Writes JSON.
+
+#include "Arap_icp_peer.h"
+#include "Command_line.h"
+#include "Matching_choices.h"
+#include "Mesh_io.h"
+
+#include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Surface_mesh_matching/match_meshes.h>
+#include <CGAL/Surface_mesh_matching/pose_pair.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+namespace SMF = CGAL::Surface_mesh_flows;
+namespace SMM = CGAL::Surface_mesh_matching;
+using command_line::Surface_mesh;
+
+struct Case {
+  std::string name;
+  Surface_mesh template_mesh, target;
+  std::optional<SMF::Vertex_matrix> ground_truth;  // template vertex i belongs at row i
+  std::vector<int> labels;                         // parts the bends imply (pose pairs only)
+  std::vector<std::pair<int, int>> landmarks;      // (template vertex, target vertex)
+  bool use_landmarks = false;
+  std::vector<std::string> distances;
+};
+
+SMM::Joint_bend bend(Eigen::Vector3d point, Eigen::Vector3d normal, double degrees,
+                     std::optional<Eigen::Vector3d> axis = std::nullopt) {
+  SMM::Joint_bend b;
+  b.point = point;
+  b.normal = normal;
+  b.degrees = degrees;
+  b.axis = axis;
+  return b;
+}
+
+// A pose pair of one of CGAL's sample meshes: 2-3 bends of 30-60 degrees on limbs, the target
+// remeshed (edge length relative to the diagonal) so that its vertices are not the template's.
+Case pose_case(const std::string& name, const std::string& file, const std::vector<SMM::Joint_bend>& bends,
+               double remesh, std::vector<std::string> distances,
+               const SMM::Crop_region& crop = SMM::Crop_region()) {
+  Case c;
+  c.name = name;
+  c.template_mesh = command_line::read_mesh(std::string(CGAL_SAMPLE_MESH_DIR) + "/" + file);
+  SMM::Pose_pair_options options;
+  options.remesh_edge_length = remesh;
+  options.crop = crop;
+  SMM::Pose_pair<Surface_mesh> pair = SMM::make_pose_pair(c.template_mesh, bends, options);
+  c.target = std::move(pair.target);
+  c.ground_truth = SMF::Discrete_geometry::from_mesh(pair.ground_truth).positions();
+  c.labels = std::move(pair.labels);
+  c.distances = std::move(distances);
+  return c;
+}
+
+std::vector<Case> pose_cases(const std::set<std::string>& wanted) {
+  using V = Eigen::Vector3d;
+  const V down_z(0, 0, -1), down_y(0, -1, 0), x(1, 0, 0);
+  const std::vector<std::string> both{"hausdorff", "l2"};
+  std::vector<Case> cases;
+  auto want = [&](const std::string& n) { return wanted.empty() || wanted.count(n) > 0; };
+  if (want("hand"))  // two thumb joints and the wrist (the demo's pair)
+    cases.push_back(pose_case("hand", "hand.off",
+                              {bend(V(0.2, -0.21, 0.25), down_y, 30), bend(V(0.2, -0.32, 0.2), down_y, 45),
+                               bend(V(0, 0, -0.35), V(0, 0, 1), 30)},
+                              0.03, both));
+  if (want("hand-cropped"))  // the same pair, the target's forearm stub cut off (a partial scan)
+    cases.push_back(pose_case("hand-cropped", "hand.off",
+                              {bend(V(0.2, -0.21, 0.25), down_y, 30), bend(V(0.2, -0.32, 0.2), down_y, 45),
+                               bend(V(0, 0, -0.35), V(0, 0, 1), 30)},
+                              0.03, {"l2-partial-target", "hausdorff"},
+                              SMM::Crop_region::half_space(V(0, 0, -0.38), down_z)));
+  if (want("armadillo"))  // both elbows and a knee
+    cases.push_back(pose_case("armadillo", "armadillo.off",
+                              {bend(V(-52, 65, -20), down_z, 45), bend(V(52, 65, -15), down_z, -45),
+                               bend(V(-32, -25, 11), down_y, 40, x)},
+                              0.008, both));
+  if (want("man"))  // both elbows and a knee
+    cases.push_back(pose_case("man", "man.off",
+                              {bend(V(-0.185, 0.04, 0.1), down_z, 50, x), bend(V(0.128, -0.09, 0.1), down_z, -40, x),
+                               bend(V(-0.123, 0.076, -0.25), down_z, 35, x)},
+                              0.008, both));
+  if (want("camel"))  // a front and a hind knee, and the neck
+    cases.push_back(pose_case("camel", "camel.off",
+                              {bend(V(0.035, -0.3, 0.02), down_y, 40, x), bend(V(-0.041, -0.3, -0.45), down_y, -35, x),
+                               bend(V(0, 0.42, 0.33), V(0, 0, 1), 30, x)},
+                              0.01, both));
+  return cases;
+}
+
+// The bear pair (shared data): no ground truth; scored by Hausdorff and landmark error.
+std::vector<Case> bear_cases(const std::set<std::string>& wanted) {
+  const std::string dir = std::string(SHARED_DATA_DIR) + "/meshes/bear_pair";
+  std::vector<Case> cases;
+  if (!std::filesystem::exists(dir + "/bear.off")) {
+    std::cerr << "bear pair: " << dir << " not found, skipped\n";
+    return cases;
+  }
+  for (bool landmarks : {false, true}) {
+    Case c;
+    c.name = landmarks ? "bear+landmarks" : "bear";
+    if (!wanted.empty() && !wanted.count(c.name)) continue;
+    c.template_mesh = command_line::read_mesh(dir + "/bear.off");
+    c.target = command_line::read_mesh(dir + "/bear_bis.off");
+    std::ifstream in(dir + "/bear_bear_bis.corr");
+    for (int a, b; in >> a >> b;) c.landmarks.emplace_back(a, b);
+    c.use_landmarks = landmarks;
+    c.distances = {"hausdorff"};
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+Eigen::RowVector3d row(const Surface_mesh::Point& p) { return {p.x(), p.y(), p.z()}; }
+
+struct Scores {
+  double correspondence_rms = -1, correspondence_within_2_percent = -1, correspondence_max = -1;
+  double hausdorff = 0, landmark_error = -1;  // all relative to the target's diagonal
+};
+
+Scores score(const Case& c, const Surface_mesh& deformed, double diagonal) {
+  Scores s;
+  s.hausdorff = PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+                    deformed, c.target, 1e-4 * diagonal) / diagonal;
+  const SMF::Vertex_matrix X = SMF::Discrete_geometry::from_mesh(deformed).positions();
+  if (c.ground_truth) {
+    const Eigen::VectorXd error = (X - *c.ground_truth).rowwise().norm() / diagonal;
+    s.correspondence_rms = std::sqrt(error.squaredNorm() / double(error.size()));
+    s.correspondence_within_2_percent = (error.array() <= 0.02).cast<double>().mean();
+    s.correspondence_max = error.maxCoeff();
+  }
+  if (!c.landmarks.empty()) {
+    double sum = 0;
+    for (const auto& [a, b] : c.landmarks)
+      sum += (X.row(a) - row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))).norm();
+    s.landmark_error = sum / double(c.landmarks.size()) / diagonal;
+  }
+  return s;
+}
+
+class Json_writer {
+public:
+  void begin_record() { os_ << (records_++ ? ",\n    {" : "\n    {"); first_ = true; }
+  void end_record() { os_ << "}"; }
+  void field(const std::string& key, const std::string& value) { key_(key); os_ << '"' << value << '"'; }
+  void field(const std::string& key, double value) { key_(key); os_ << std::setprecision(6) << value; }
+  void begin_array(const std::string& name) { os_ << (arrays_++ ? "\n  ],\n  \"" : "{\n  \"") << name << "\": ["; records_ = 0; }
+  std::string finish() const { return os_.str() + "\n  ]\n}\n"; }
+
+private:
+  void key_(const std::string& key) { os_ << (first_ ? "" : ", ") << '"' << key << "\": "; first_ = false; }
+  std::ostringstream os_;
+  int records_ = 0, arrays_ = 0;
+  bool first_ = true;
+};
+
+void write_scores(Json_writer& json, const Scores& s) {
+  json.field("hausdorff_percent", 100 * s.hausdorff);
+  if (s.correspondence_rms >= 0) {
+    json.field("correspondence_rms_percent", 100 * s.correspondence_rms);
+    json.field("share_within_2_percent", s.correspondence_within_2_percent);
+    json.field("correspondence_max_percent", 100 * s.correspondence_max);
+  }
+  if (s.landmark_error >= 0) json.field("landmark_error_percent", 100 * s.landmark_error);
+}
+
+struct Settings {
+  std::vector<std::string> priors{"l2", "rigid", "articulated", "isometric", "rigid-h1"};
+  std::set<std::string> distances;  // empty: each case's own list
+  int iterations_per_stage = SMM::Matching_options().iterations_per_stage;
+  bool peer = true;
+};
+
+void run_case(const Case& c, const Settings& settings, Json_writer& json) {
+  const SMF::Discrete_geometry rest = SMF::Discrete_geometry::from_mesh(c.template_mesh);
+  const double diagonal = SMF::Discrete_geometry::from_mesh(c.target).bounding_box_diagonal();
+  auto begin = [&](const std::string& method, const std::string& prior, const std::string& distance) {
+    json.begin_record();
+    json.field("case", c.name);
+    json.field("method", method);
+    json.field("prior", prior);
+    json.field("distance", distance);
+    json.field("template_vertices", double(num_vertices(c.template_mesh)));
+    json.field("target_vertices", double(num_vertices(c.target)));
+  };
+  begin("initial", "", "");
+  write_scores(json, score(c, c.template_mesh, diagonal));
+  json.end_record();
+  if (c.ground_truth) {  // the remeshing alone: Hausdorff distance of the true pose to the target
+    Surface_mesh truth = c.template_mesh;
+    SMF::write_positions(*c.ground_truth, truth);
+    begin("ground truth", "", "");
+    write_scores(json, score(c, truth, diagonal));
+    json.end_record();
+  }
+
+  for (const std::string& distance : c.distances) {
+    if (!settings.distances.empty() && !settings.distances.count(distance)) continue;
+    for (const std::string& prior : settings.priors) {
+      if (prior == "articulated" && c.labels.empty()) continue;
+      Surface_mesh deformed = c.template_mesh;
+      SMM::Matching_options options;
+      options.distance = matching_choices::distance_named(distance);
+      options.iterations_per_stage = settings.iterations_per_stage;
+      if (c.use_landmarks)
+        for (const auto& [a, b] : c.landmarks)
+          options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
+      command_line::Stopwatch clock;
+      const SMM::Matching_result result = matching_choices::with_prior(
+          {prior, c.labels, std::nullopt}, rest,
+          [&](auto& p) { return SMM::match_meshes(deformed, c.target, p, options); });
+      const double seconds = clock.seconds();
+      begin("match_meshes", prior, distance);
+      json.field("status", SMF::to_string(result.status));
+      json.field("iterations", double(result.iterations));
+      json.field("seconds", seconds);
+      write_scores(json, score(c, deformed, diagonal));
+      json.end_record();
+      std::cerr << c.name << " " << prior << " " << distance << ": " << SMF::to_string(result.status) << ", "
+                << result.iterations << " iterations, " << seconds << " s\n";
+    }
+  }
+  if (settings.peer) {
+    Surface_mesh deformed = c.template_mesh;
+    std::vector<std::pair<Surface_mesh::Vertex_index, Surface_mesh::Point>> landmarks;
+    if (c.use_landmarks)
+      for (const auto& [a, b] : c.landmarks)
+        landmarks.emplace_back(Surface_mesh::Vertex_index(std::uint32_t(a)),
+                               c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))));
+    command_line::Stopwatch clock;
+    const int updates = arap_icp(deformed, c.target, landmarks);
+    const double seconds = clock.seconds();
+    begin("arap_icp", "arap", "closest point");
+    json.field("iterations", updates);
+    json.field("seconds", seconds);
+    write_scores(json, score(c, deformed, diagonal));
+    json.end_record();
+    std::cerr << c.name << " arap_icp: " << updates << " updates, " << seconds << " s\n";
+  }
+}
+
+// Seconds per explicit flow iteration (nearest neighbourhoods, quasi-rigid prior) on remeshed
+// armadillo pose pairs of growing size.
+void run_scaling(Json_writer& json) {
+  const Surface_mesh armadillo = command_line::read_mesh(std::string(CGAL_SAMPLE_MESH_DIR) + "/armadillo.off");
+  for (double edge : {0.03, 0.015, 0.008, 0.0055, 0.004}) {
+    Surface_mesh tmpl = armadillo;
+    SMM::resample(tmpl, edge * SMF::Discrete_geometry::from_mesh(tmpl).bounding_box_diagonal());
+    SMM::Pose_pair_options pose;
+    pose.remesh_edge_length = 1.1 * edge;
+    const Surface_mesh target = SMM::make_pose_pair(
+        tmpl, {bend({-52, 65, -20}, {0, 0, -1}, 45), bend({52, 65, -15}, {0, 0, -1}, -45)}, pose).target;
+    SMM::Matching_options options;
+    options.stages = {{4, 0.01}};
+    options.iterations_per_stage = 10;
+    options.implicit_iterations = 0;
+    options.all_pairs_limit = 0;
+    options.relative_energy_tolerance = 0;
+    SMF::Quasi_rigid_prior prior;
+    command_line::Stopwatch clock;
+    const SMM::Matching_result result = SMM::match_meshes(tmpl, target, prior, options);
+    const double seconds = clock.seconds();
+    json.begin_record();
+    json.field("template_vertices", double(num_vertices(tmpl)));
+    json.field("target_vertices", double(num_vertices(target)));
+    json.field("iterations", double(result.iterations));
+    json.field("seconds_per_iteration", seconds / std::max(1, result.iterations));
+    json.end_record();
+    std::cerr << "scaling: P + Q = " << num_vertices(tmpl) + num_vertices(target) << ", "
+              << seconds / std::max(1, result.iterations) << " s per iteration\n";
+  }
+}
+
+std::set<std::string> split(const std::string& list) {
+  std::set<std::string> out;
+  std::istringstream is(list);
+  for (std::string item; std::getline(is, item, ',');)
+    if (!item.empty()) out.insert(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return command_line::run_tool("bench_matching", [&] {
+    command_line::Arguments args(
+        "bench_matching", "-o RESULTS.json [options]",
+        "Matches pose pairs with known correspondence and the bear pair with every prior and\n"
+        "distance, and the peer (non-rigid ICP with an ARAP term); writes JSON.",
+        {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all)"},
+         {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1"},
+         {"distances", "LIST", "only these distances (default: each case's own)"},
+         {"iterations", "N", "explicit steps per continuation stage"},
+         {"no-peer", "", "skip the peer"},
+         {"no-scaling", "", "skip the scaling run"}});
+    args.parse(argc, argv);
+    if (args.help_requested()) {
+      args.print_help(std::cout);
+      return int(command_line::exit_ok);
+    }
+    if (!args.has("o")) throw command_line::Bad_input("bench_matching: missing -o RESULTS.json");
+    Settings settings;
+    if (args.has("priors")) {
+      const std::set<std::string> p = split(args.get("priors"));
+      settings.priors.assign(p.begin(), p.end());
+    }
+    settings.distances = split(args.get("distances"));
+    settings.iterations_per_stage = int(args.get_int("iterations", settings.iterations_per_stage));
+    settings.peer = !args.has("no-peer");
+    const std::set<std::string> wanted = split(args.get("cases"));
+
+    Json_writer json;
+    json.begin_array("runs");
+    std::vector<Case> cases = pose_cases(wanted);
+    for (Case& c : bear_cases(wanted)) cases.push_back(std::move(c));
+    for (const Case& c : cases) run_case(c, settings, json);
+    if (!args.has("no-scaling")) {
+      json.begin_array("scaling");
+      run_scaling(json);
+    }
+    std::ofstream out(args.get("o"));
+    if (!out) throw command_line::Failure("cannot write " + args.get("o"));
+    out << json.finish();
+    return int(command_line::exit_ok);
+  });
+}
