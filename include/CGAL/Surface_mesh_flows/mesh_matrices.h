@@ -12,8 +12,11 @@
 #include <CGAL/boost/graph/named_params_helper.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
+#include <vector>
 
 namespace CGAL {
 namespace Surface_mesh_flows {
@@ -77,9 +80,14 @@ void extract_mesh_matrices(const TriangleMesh& mesh, Vertex_matrix& V, Face_matr
     ++row;
   }
 
-  for (auto v : vertices(mesh))
-    if (Polygon_mesh_processing::is_non_manifold_vertex(v, mesh))
-      throw Invalid_input("vertex " + std::to_string(get(vim, v)) + " is non-manifold");
+  // One linear pass: is_non_manifold_vertex() visits every halfedge of the mesh per call.
+  std::vector<typename boost::graph_traits<TriangleMesh>::halfedge_descriptor> pinched;
+  Polygon_mesh_processing::non_manifold_vertices(mesh, std::back_inserter(pinched));
+  if (!pinched.empty()) {
+    std::size_t first = get(vim, target(pinched.front(), mesh));
+    for (auto h : pinched) first = std::min<std::size_t>(first, get(vim, target(h, mesh)));
+    throw Invalid_input("vertex " + std::to_string(first) + " is non-manifold");
+  }
   for (auto h : halfedges(mesh))
     if (is_border(h, mesh)) {
       if (requirements.closed)
