@@ -1,0 +1,1 @@
+add_package_test(test_surface_mesh_multiresolution test_multiresolution.cpp)
