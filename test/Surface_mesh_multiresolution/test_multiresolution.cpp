@@ -352,6 +352,43 @@ TEST(MeshHierarchy, UniformScalingOfTheCoarseMeshScalesTheFineMesh) {
   }
 }
 
+TEST(MeshHierarchy, OpenMeshKeepsItsBorderAndIsReconstructed) {
+  // An icosphere with a hole: the faces with a vertex above z = 0.7 removed.
+  const Matrices sphere = fixtures::icosphere(4);
+  std::vector<int> new_index(std::size_t(sphere.V.rows()), -1);
+  Matrices m;
+  std::vector<Eigen::RowVector3i> faces;
+  for (Eigen::Index f = 0; f < sphere.F.rows(); ++f)
+    if (sphere.V(sphere.F(f, 0), 2) <= 0.7 && sphere.V(sphere.F(f, 1), 2) <= 0.7 && sphere.V(sphere.F(f, 2), 2) <= 0.7)
+      faces.push_back(sphere.F.row(f));
+  for (auto& f : faces)
+    for (int c = 0; c < 3; ++c) {
+      int& i = new_index[std::size_t(f(c))];
+      if (i < 0) i = int(std::count_if(new_index.begin(), new_index.end(), [](int j) { return j >= 0; }));
+      f(c) = i;
+    }
+  const int n = int(std::count_if(new_index.begin(), new_index.end(), [](int j) { return j >= 0; }));
+  m.V.resize(n, 3);
+  for (std::size_t i = 0; i < new_index.size(); ++i)
+    if (new_index[i] >= 0) m.V.row(new_index[i]) = sphere.V.row(Eigen::Index(i));
+  m.F.resize(Eigen::Index(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f) m.F.row(Eigen::Index(f)) = faces[f];
+  const fixtures::Mesh mesh = fixtures::to_mesh(m);
+  std::vector<int> border;
+  for (auto v : mesh.vertices())
+    if (mesh.is_border(v)) border.push_back(int(std::size_t(v)));
+  ASSERT_GT(border.size(), 10u);
+
+  SMM::Hierarchy_options options;
+  options.level_sizes = {400, 100};
+  const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, options);
+  for (std::size_t k = 1; k < h.number_of_levels(); ++k) {
+    for (int v : border) EXPECT_GE(h.index_in_level(k, v), 0) << "border vertex " << v << " removed";
+    EXPECT_TRUE(is_manifold_mesh(h.faces(k), Eigen::Index(h.number_of_vertices(k)), false, euler_characteristic(m)));
+  }
+  EXPECT_LT(fixtures::relative_error(h.refine_to_finest(2, h.positions(2)), m.V), 1e-9);
+}
+
 TEST(MeshHierarchy, SmoothCoarseDeformationIsInterpolatedAndTheErrorShrinksWithRefinement) {
   // The coarse mesh is moved by a smooth field phi; the reconstructed fine mesh should follow
   // phi at the fine vertices, the closer the denser the coarse mesh.

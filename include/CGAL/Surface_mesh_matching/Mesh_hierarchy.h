@@ -143,6 +143,8 @@ private:
   friend Mesh_hierarchy build_mesh_hierarchy(const Vertex_matrix&, const Face_matrix&,
                                              const Hierarchy_options&, const std::vector<int>&);
 
+  Mesh_hierarchy() = default;
+
   struct Level {
     Face_matrix faces;
     std::vector<int> vertices;          // input index of each vertex
