@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <numeric>
 #include <set>
 #include <string>
@@ -51,7 +52,8 @@ std::vector<Row> planar_ring(const std::vector<double>& radii, const std::vector
   return ring;
 }
 
-std::vector<Row> moved(const std::vector<Row>& ring, const Eigen::Matrix3d& R, const Row& t, double s) {
+std::vector<Row> moved(const std::vector<Row>& ring, const Eigen::Matrix3d& R, const Row& t,
+                       double s) {
   std::vector<Row> out;
   for (const Row& p : ring) out.push_back(s * p * R.transpose() + t);
   return out;
@@ -66,7 +68,8 @@ double bounding_box_diagonal(const Vertex_matrix& V) {
 }
 
 // A smooth deformation of space with displacement amplitude `amplitude` * diagonal.
-Vertex_matrix smoothly_deformed(const Vertex_matrix& X, const Row& centre, double diagonal, double amplitude) {
+Vertex_matrix smoothly_deformed(const Vertex_matrix& X, const Row& centre, double diagonal,
+                                double amplitude) {
   Vertex_matrix Y = X;
   const double w = 2 * M_PI / diagonal;
   for (Eigen::Index i = 0; i < X.rows(); ++i) {
@@ -80,7 +83,8 @@ Vertex_matrix smoothly_deformed(const Vertex_matrix& X, const Row& centre, doubl
 // Whether faces F over n vertices form a manifold mesh (every edge in at most two faces, with
 // opposite orientations, every vertex a single fan), closed when `closed`, with Euler
 // characteristic chi.
-::testing::AssertionResult is_manifold_mesh(const Face_matrix& F, Eigen::Index n, bool closed, int chi) {
+::testing::AssertionResult is_manifold_mesh(const Face_matrix& F, Eigen::Index n, bool closed,
+                                            int chi) {
   Matrices m;
   m.V = Vertex_matrix::Zero(n, 3);
   m.F = F;
@@ -92,10 +96,14 @@ Vertex_matrix smoothly_deformed(const Vertex_matrix& X, const Row& centre, doubl
   const fixtures::Mesh mesh = fixtures::to_mesh(m);
   std::vector<fixtures::Mesh::Halfedge_index> pinched;
   CGAL::Polygon_mesh_processing::non_manifold_vertices(mesh, std::back_inserter(pinched));
-  if (!pinched.empty()) return ::testing::AssertionFailure() << pinched.size() << " non-manifold vertices";
+  if (!pinched.empty())
+    return ::testing::AssertionFailure() << pinched.size() << " non-manifold vertices";
   if (closed && !CGAL::is_closed(mesh)) return ::testing::AssertionFailure() << "the mesh is open";
-  const int euler = int(mesh.number_of_vertices()) - int(mesh.number_of_edges()) + int(mesh.number_of_faces());
-  if (euler != chi) return ::testing::AssertionFailure() << "Euler characteristic " << euler << " instead of " << chi;
+  const int euler =
+      int(mesh.number_of_vertices()) - int(mesh.number_of_edges()) + int(mesh.number_of_faces());
+  if (euler != chi)
+    return ::testing::AssertionFailure()
+           << "Euler characteristic " << euler << " instead of " << chi;
   return ::testing::AssertionSuccess();
 }
 
@@ -110,8 +118,8 @@ int euler_characteristic(const Matrices& m) {
 // Pyramid coordinates of one ring
 
 TEST(PyramidCoordinates, ReconstructTheVertexFromItsRing) {
-  const std::vector<Row> ring = planar_ring({1, 1.2, 0.9, 1.1, 1.0, 0.8, 1.05},
-                                            {0.1, -0.2, 0.05, 0.3, -0.1, 0.0, 0.2});
+  const std::vector<Row> ring =
+      planar_ring({1, 1.2, 0.9, 1.1, 1.0, 0.8, 1.05}, {0.1, -0.2, 0.05, 0.3, -0.1, 0.0, 0.2});
   const Row v(0.12, -0.07, 0.4);
   const auto c = SMM::compute_pyramid_coordinates(v, ring);
   ASSERT_TRUE(c);
@@ -148,7 +156,8 @@ TEST(PyramidCoordinates, RefuseRingsThatAreNotStarShaped) {
 }
 
 TEST(PyramidCoordinates, FollowRigidMotionsAndScalingsOfTheRing) {
-  const std::vector<Row> ring = planar_ring({1, 1.2, 0.4, 1.1, 1.0, 0.8}, {0.1, -0.2, 0.05, 0.3, -0.1, 0.0});
+  const std::vector<Row> ring =
+      planar_ring({1, 1.2, 0.4, 1.1, 1.0, 0.8}, {0.1, -0.2, 0.05, 0.3, -0.1, 0.0});
   const Row v(0.1, 0.05, -0.3);
   const auto c = SMM::compute_pyramid_coordinates(v, ring);
   ASSERT_TRUE(c);
@@ -156,8 +165,9 @@ TEST(PyramidCoordinates, FollowRigidMotionsAndScalingsOfTheRing) {
   const Row t(3, -1, 7);
   for (double s : {1.0, 1e-3, 2.5, 1e3}) {
     const Row expected = s * v * R.transpose() + t;
-    EXPECT_LT((SMM::reconstruct_from_pyramid_coordinates(moved(ring, R, t, s), *c) - expected).norm(),
-              1e-12 * std::max(1.0, s))
+    EXPECT_LT(
+        (SMM::reconstruct_from_pyramid_coordinates(moved(ring, R, t, s), *c) - expected).norm(),
+        1e-12 * std::max(1.0, s))
         << "scale " << s;
   }
 }
@@ -183,7 +193,8 @@ TEST(MeshHierarchy, LevelsAreNestedSubsetsOfTheRequestedSizes) {
   ASSERT_EQ(h.number_of_levels(), 3u);
   EXPECT_EQ(h.number_of_vertices(0), std::size_t(m.V.rows()));
   EXPECT_EQ(h.number_of_vertices(1), std::size_t(std::lround(0.1 * double(m.V.rows()))));
-  EXPECT_EQ(h.number_of_vertices(2), std::size_t(std::lround(0.1 * double(h.number_of_vertices(1)))));
+  EXPECT_EQ(h.number_of_vertices(2),
+            std::size_t(std::lround(0.1 * double(h.number_of_vertices(1)))));
   for (std::size_t k = 1; k < h.number_of_levels(); ++k) {
     const std::vector<int>& coarse = h.vertex_indices(k);
     const std::vector<int>& fine = h.vertex_indices(k - 1);
@@ -198,7 +209,8 @@ TEST(MeshHierarchy, LevelsAreNestedSubsetsOfTheRequestedSizes) {
     for (const SMM::Removed_vertex& r : h.removed_vertices(k)) {
       removed.push_back(r.vertex);
       EXPECT_EQ(h.index_in_level(k, r.vertex), -1);
-      for (int u : r.ring) EXPECT_GE(h.index_in_level(k - 1, u), 0) << "ring vertex not in level " << k - 1;
+      for (int u : r.ring)
+        EXPECT_GE(h.index_in_level(k - 1, u), 0) << "ring vertex not in level " << k - 1;
     }
     EXPECT_EQ(removed.size() + coarse.size(), fine.size());
     std::vector<int> all = coarse;
@@ -207,7 +219,8 @@ TEST(MeshHierarchy, LevelsAreNestedSubsetsOfTheRequestedSizes) {
     EXPECT_EQ(all, fine);
     // Positions of a level are the input positions of its vertices.
     const Vertex_matrix X = h.positions(k);
-    for (std::size_t j = 0; j < coarse.size(); ++j) EXPECT_EQ(Row(X.row(Eigen::Index(j))), Row(m.V.row(coarse[j])));
+    for (std::size_t j = 0; j < coarse.size(); ++j)
+      EXPECT_EQ(Row(X.row(Eigen::Index(j))), Row(m.V.row(coarse[j])));
     EXPECT_TRUE(is_manifold_mesh(h.faces(k), Eigen::Index(coarse.size()), true, 2));
   }
 }
@@ -245,7 +258,8 @@ TEST(MeshHierarchy, RingsAreCounterClockwiseSeenFromOutside) {
   options.level_sizes = {100};
   const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, options);
   ASSERT_FALSE(h.removed_vertices(1).empty());
-  for (const SMM::Removed_vertex& r : h.removed_vertices(1)) EXPECT_GT(r.coordinates.normal_offset, 0) << r.vertex;
+  for (const SMM::Removed_vertex& r : h.removed_vertices(1))
+    EXPECT_GT(r.coordinates.normal_offset, 0) << r.vertex;
 }
 
 TEST(MeshHierarchy, ProtectedVerticesAreInEveryLevel) {
@@ -280,7 +294,8 @@ TEST(MeshHierarchy, SurfaceMeshAndPolyhedronGiveTheSameHierarchyAsMatrices) {
   SMM::Hierarchy_options options;
   options.level_sizes = {120, 30};
   const SMM::Mesh_hierarchy from_matrices = SMM::build_mesh_hierarchy(m.V, m.F, options);
-  const SMM::Mesh_hierarchy from_surface_mesh = SMM::build_mesh_hierarchy(fixtures::to_mesh(m), options);
+  const SMM::Mesh_hierarchy from_surface_mesh =
+      SMM::build_mesh_hierarchy(fixtures::to_mesh(m), options);
   const SMM::Mesh_hierarchy from_polyhedron =
       SMM::build_mesh_hierarchy(fixtures::to_mesh<fixtures::Polyhedron>(m), options);
   for (const SMM::Mesh_hierarchy* h : {&from_surface_mesh, &from_polyhedron}) {
@@ -333,7 +348,8 @@ TEST(MeshHierarchy, RigidMotionOfTheCoarseMeshMovesTheFineMeshTheSameWay) {
     const std::size_t top = h.coarsest_level();
     const Eigen::Matrix3d R = fixtures::rotation(131, Eigen::Vector3d(0.3, 1, -0.7));
     const Row t(10, -4, 2.5);
-    const Vertex_matrix fine = h.refine_to_finest(top, fixtures::rigidly_moved(h.positions(top), R, t));
+    const Vertex_matrix fine =
+        h.refine_to_finest(top, fixtures::rigidly_moved(h.positions(top), R, t));
     EXPECT_LT(fixtures::relative_error(fine, fixtures::rigidly_moved(m.V, R, t)), 1e-9) << name;
   }
 }
@@ -344,7 +360,8 @@ TEST(MeshHierarchy, UniformScalingOfTheCoarseMeshScalesTheFineMesh) {
     const std::size_t top = h.coarsest_level();
     const Row centre(0.3, -2, 1);
     for (double s : {1e-3, 3.0, 1e4}) {
-      const Vertex_matrix scaled_coarse = (s * (h.positions(top).rowwise() - centre)).rowwise() + centre;
+      const Vertex_matrix scaled_coarse =
+          (s * (h.positions(top).rowwise() - centre)).rowwise() + centre;
       const Vertex_matrix expected = (s * (m.V.rowwise() - centre)).rowwise() + centre;
       EXPECT_LT(fixtures::relative_error(h.refine_to_finest(top, scaled_coarse), expected), 1e-9)
           << name << " scale " << s;
@@ -359,15 +376,18 @@ TEST(MeshHierarchy, OpenMeshKeepsItsBorderAndIsReconstructed) {
   Matrices m;
   std::vector<Eigen::RowVector3i> faces;
   for (Eigen::Index f = 0; f < sphere.F.rows(); ++f)
-    if (sphere.V(sphere.F(f, 0), 2) <= 0.7 && sphere.V(sphere.F(f, 1), 2) <= 0.7 && sphere.V(sphere.F(f, 2), 2) <= 0.7)
+    if (sphere.V(sphere.F(f, 0), 2) <= 0.7 && sphere.V(sphere.F(f, 1), 2) <= 0.7 &&
+        sphere.V(sphere.F(f, 2), 2) <= 0.7)
       faces.push_back(sphere.F.row(f));
   for (auto& f : faces)
     for (int c = 0; c < 3; ++c) {
       int& i = new_index[std::size_t(f(c))];
-      if (i < 0) i = int(std::count_if(new_index.begin(), new_index.end(), [](int j) { return j >= 0; }));
+      if (i < 0)
+        i = int(std::count_if(new_index.begin(), new_index.end(), [](int j) { return j >= 0; }));
       f(c) = i;
     }
-  const int n = int(std::count_if(new_index.begin(), new_index.end(), [](int j) { return j >= 0; }));
+  const int n =
+      int(std::count_if(new_index.begin(), new_index.end(), [](int j) { return j >= 0; }));
   m.V.resize(n, 3);
   for (std::size_t i = 0; i < new_index.size(); ++i)
     if (new_index[i] >= 0) m.V.row(new_index[i]) = sphere.V.row(Eigen::Index(i));
@@ -383,8 +403,10 @@ TEST(MeshHierarchy, OpenMeshKeepsItsBorderAndIsReconstructed) {
   options.level_sizes = {400, 100};
   const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, options);
   for (std::size_t k = 1; k < h.number_of_levels(); ++k) {
-    for (int v : border) EXPECT_GE(h.index_in_level(k, v), 0) << "border vertex " << v << " removed";
-    EXPECT_TRUE(is_manifold_mesh(h.faces(k), Eigen::Index(h.number_of_vertices(k)), false, euler_characteristic(m)));
+    for (int v : border)
+      EXPECT_GE(h.index_in_level(k, v), 0) << "border vertex " << v << " removed";
+    EXPECT_TRUE(is_manifold_mesh(h.faces(k), Eigen::Index(h.number_of_vertices(k)), false,
+                                 euler_characteristic(m)));
   }
   EXPECT_LT(fixtures::relative_error(h.refine_to_finest(2, h.positions(2)), m.V), 1e-9);
 }
@@ -403,7 +425,8 @@ TEST(MeshHierarchy, SmoothCoarseDeformationIsInterpolatedAndTheErrorShrinksWithR
     SMM::Hierarchy_options options;
     options.level_sizes = {coarse_size};
     const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, options);
-    const Vertex_matrix fine = h.refine(1, smoothly_deformed(h.positions(1), centre, diagonal, 0.05));
+    const Vertex_matrix fine =
+        h.refine(1, smoothly_deformed(h.positions(1), centre, diagonal, 0.05));
     errors.push_back((fine - expected).rowwise().norm().mean() / displacement);
   }
   EXPECT_LT(errors[2], errors[1]);
@@ -413,7 +436,8 @@ TEST(MeshHierarchy, SmoothCoarseDeformationIsInterpolatedAndTheErrorShrinksWithR
 
 TEST(MeshHierarchy, ProducesValidRingsAndManifoldLevelsOnSampleMeshes) {
   int tested = 0;
-  for (const char* name : {"elephant.off", "fandisk.off", "hand.off", "camel.off", "cow.off", "knot1.off"}) {
+  for (const char* name :
+       {"elephant.off", "fandisk.off", "hand.off", "camel.off", "cow.off", "knot1.off"}) {
     Matrices m;
     if (!sample_mesh(name, m)) continue;
     ++tested;
@@ -444,23 +468,29 @@ TEST(MeshHierarchy, ProducesValidRingsAndManifoldLevelsOnSampleMeshes) {
 
 TEST(MeshHierarchy, PartBoundaryVerticesSurviveLonger) {
   Matrices m;
-  if (!sample_mesh("elephant.off", m)) m = fixtures::deformed_icosphere(4, Row(1, 0.6, 1.4), 0.01, 11, Row(0, 0, 0));
+  if (!sample_mesh("elephant.off", m))
+    m = fixtures::deformed_icosphere(4, Row(1, 0.6, 1.4), 0.01, 11, Row(0, 0, 0));
   // Two parts split by a plane through the centroid.
   const Row centre = m.V.colwise().mean();
   std::vector<int> labels(std::size_t(m.V.rows()));
-  for (Eigen::Index i = 0; i < m.V.rows(); ++i) labels[std::size_t(i)] = m.V(i, 0) > centre.x() ? 1 : 0;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    labels[std::size_t(i)] = m.V(i, 0) > centre.x() ? 1 : 0;
   std::vector<char> on_boundary(labels.size(), 0);
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
     for (int c = 0; c < 3; ++c) {
       const int a = m.F(f, c), b = m.F(f, (c + 1) % 3);
-      if (labels[std::size_t(a)] != labels[std::size_t(b)]) on_boundary[std::size_t(a)] = on_boundary[std::size_t(b)] = 1;
+      if (labels[std::size_t(a)] != labels[std::size_t(b)])
+        on_boundary[std::size_t(a)] = on_boundary[std::size_t(b)] = 1;
     }
   const int boundary_count = int(std::count(on_boundary.begin(), on_boundary.end(), 1));
   ASSERT_GT(boundary_count, 20);
 
   // Mean removal step (0 = removed first, the survivors count as removed last) of the boundary
   // vertices, relative to the number of removals; and the fraction of them that survive.
-  struct Survival { double mean_rank; double surviving; };
+  struct Survival {
+    double mean_rank;
+    double surviving;
+  };
   auto survival = [&](double importance) {
     SMM::Hierarchy_options options;
     options.level_sizes = {int(m.V.rows() / 10)};
@@ -468,7 +498,8 @@ TEST(MeshHierarchy, PartBoundaryVerticesSurviveLonger) {
     const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, options, labels);
     const auto& removed = h.removed_vertices(1);
     std::vector<double> rank(labels.size(), 1.0);
-    for (std::size_t s = 0; s < removed.size(); ++s) rank[std::size_t(removed[s].vertex)] = double(s) / double(removed.size());
+    for (std::size_t s = 0; s < removed.size(); ++s)
+      rank[std::size_t(removed[s].vertex)] = double(s) / double(removed.size());
     Survival out{0, 0};
     for (std::size_t i = 0; i < labels.size(); ++i)
       if (on_boundary[i]) {
@@ -482,6 +513,50 @@ TEST(MeshHierarchy, PartBoundaryVerticesSurviveLonger) {
   EXPECT_GT(boosted.mean_rank, plain.mean_rank);
   EXPECT_GT(boosted.surviving, 2 * plain.surviving);
   EXPECT_GT(boosted.surviving, 0.1 * 2) << "twice the fraction of all vertices that survive";
+}
+
+// Connected components of each part (vertices joined by edges inside the part), by label, and
+// the pairs of labels that share an edge.
+struct Part_structure {
+  std::map<int, int> components;
+  std::set<std::pair<int, int>> adjacent;
+  bool operator==(const Part_structure& o) const {
+    return components == o.components && adjacent == o.adjacent;
+  }
+};
+
+Part_structure part_structure(const Face_matrix& F, const std::vector<int>& labels) {
+  std::vector<int> parent(labels.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> find = [&](int i) {
+    return parent[i] == i ? i : parent[i] = find(parent[i]);
+  };
+  Part_structure p;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      const int a = F(f, c), b = F(f, (c + 1) % 3);
+      if (labels[a] == labels[b])
+        parent[find(a)] = find(b);
+      else
+        p.adjacent.insert(std::minmax(labels[a], labels[b]));
+    }
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    if (find(int(i)) == int(i)) ++p.components[labels[i]];
+  return p;
+}
+
+TEST(MeshHierarchy, PartsStayConnectedAndAdjacentOnEveryLevel) {
+  Matrices m;
+  if (!sample_mesh("elephant.off", m)) m = fixtures::icosphere(4);
+  // Three parts by two planes.
+  const Row centre = m.V.colwise().mean();
+  std::vector<int> labels(std::size_t(m.V.rows()));
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    labels[std::size_t(i)] = m.V(i, 0) > centre.x() ? 2 : (m.V(i, 1) > centre.y() ? 1 : 0);
+  const Part_structure input = part_structure(m.F, labels);
+  const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, two_levels(m), labels);
+  for (std::size_t k = 1; k < h.number_of_levels(); ++k)
+    EXPECT_TRUE(part_structure(h.faces(k), h.labels(k)) == input) << "level " << k;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -537,10 +612,12 @@ TEST(MeshHierarchy, RefusesNonManifoldAndMalformedInput) {
   bow_tie.V << 0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0;
   bow_tie.F.resize(2, 3);
   bow_tie.F << 0, 1, 2, 0, 3, 4;
-  expect_invalid([&] { SMM::build_mesh_hierarchy(bow_tie.V, bow_tie.F); }, "vertex 0 is non-manifold");
+  expect_invalid([&] { SMM::build_mesh_hierarchy(bow_tie.V, bow_tie.F); },
+                 "vertex 0 is non-manifold");
   fixtures::Mesh bow_tie_mesh;
   std::vector<fixtures::Mesh::Vertex_index> v;
-  for (Eigen::Index i = 0; i < 5; ++i) v.push_back(bow_tie_mesh.add_vertex(fixtures::Point(bow_tie.V(i, 0), bow_tie.V(i, 1), 0)));
+  for (Eigen::Index i = 0; i < 5; ++i)
+    v.push_back(bow_tie_mesh.add_vertex(fixtures::Point(bow_tie.V(i, 0), bow_tie.V(i, 1), 0)));
   bow_tie_mesh.add_face(v[0], v[1], v[2]);
   bow_tie_mesh.add_face(v[0], v[3], v[4]);
   expect_invalid([&] { SMM::build_mesh_hierarchy(bow_tie_mesh); }, "vertex 0 is non-manifold");
@@ -550,18 +627,21 @@ TEST(MeshHierarchy, RefusesNonManifoldAndMalformedInput) {
   expect_invalid([&] { SMM::build_mesh_hierarchy(flipped.V, flipped.F); }, "opposite orientations");
   Matrices out_of_range = t;
   out_of_range.F(2, 1) = 9;
-  expect_invalid([&] { SMM::build_mesh_hierarchy(out_of_range.V, out_of_range.F); }, "outside 0..3");
+  expect_invalid([&] { SMM::build_mesh_hierarchy(out_of_range.V, out_of_range.F); },
+                 "outside 0..3");
   Matrices isolated = t;
   isolated.V.conservativeResize(5, 3);
   isolated.V.row(4) << 5, 5, 5;
-  expect_invalid([&] { SMM::build_mesh_hierarchy(isolated.V, isolated.F); }, "vertex 4 is in no face");
+  expect_invalid([&] { SMM::build_mesh_hierarchy(isolated.V, isolated.F); },
+                 "vertex 4 is in no face");
   Matrices not_finite = t;
   not_finite.V(2, 1) = std::nan("");
   expect_invalid([&] { SMM::build_mesh_hierarchy(not_finite.V, not_finite.F); }, "non-finite");
   Matrices flat = t;
   flat.V.row(3) << 0.5, 0.5, 0;  // every face through vertex 3 ... face 1-2-3 has zero area
   expect_invalid([&] { SMM::build_mesh_hierarchy(flat.V, flat.F); }, "zero area");
-  expect_invalid([&] { SMM::build_mesh_hierarchy(Vertex_matrix(0, 3), Face_matrix(0, 3)); }, "empty");
+  expect_invalid([&] { SMM::build_mesh_hierarchy(Vertex_matrix(0, 3), Face_matrix(0, 3)); },
+                 "empty");
 }
 
 TEST(MeshHierarchy, RefusesLevelsThatCannotBeReached) {
@@ -570,7 +650,8 @@ TEST(MeshHierarchy, RefusesLevelsThatCannotBeReached) {
   options.level_sizes = {100};
   options.protected_vertices.resize(150);
   std::iota(options.protected_vertices.begin(), options.protected_vertices.end(), 0);
-  expect_invalid([&] { SMM::build_mesh_hierarchy(m.V, m.F, options); }, "150 vertices are protected");
+  expect_invalid([&] { SMM::build_mesh_hierarchy(m.V, m.F, options); },
+                 "150 vertices are protected");
   // A torus cannot become smaller than its smallest triangulation (7 vertices): the
   // simplification stops above the requested 5 vertices.
   Matrices torus;
@@ -580,15 +661,17 @@ TEST(MeshHierarchy, RefusesLevelsThatCannotBeReached) {
   for (int i = 0; i < rings; ++i)
     for (int j = 0; j < sides; ++j) {
       const double a = 2 * M_PI * i / rings, b = 2 * M_PI * j / sides;
-      torus.V.row(i * sides + j) << (2 + std::cos(b)) * std::cos(a), (2 + std::cos(b)) * std::sin(a), std::sin(b);
-      const int p = i * sides + j, q = ((i + 1) % rings) * sides + j, r = ((i + 1) % rings) * sides + (j + 1) % sides,
-                s = i * sides + (j + 1) % sides;
+      torus.V.row(i * sides + j) << (2 + std::cos(b)) * std::cos(a),
+          (2 + std::cos(b)) * std::sin(a), std::sin(b);
+      const int p = i * sides + j, q = ((i + 1) % rings) * sides + j,
+                r = ((i + 1) % rings) * sides + (j + 1) % sides, s = i * sides + (j + 1) % sides;
       torus.F.row(2 * p) << p, q, r;
       torus.F.row(2 * p + 1) << p, r, s;
     }
   options = SMM::Hierarchy_options();
   options.level_sizes = {5};
-  expect_invalid([&] { SMM::build_mesh_hierarchy(torus.V, torus.F, options); }, "cannot be reached");
+  expect_invalid([&] { SMM::build_mesh_hierarchy(torus.V, torus.F, options); },
+                 "cannot be reached");
 }
 
 TEST(MeshHierarchy, RefusesInvalidOptionsAndArguments) {
@@ -608,8 +691,11 @@ TEST(MeshHierarchy, RefusesInvalidOptionsAndArguments) {
   options = SMM::Hierarchy_options();
   options.part_boundary_importance = 0.5;
   expect_invalid([&] { SMM::build_mesh_hierarchy(m.V, m.F, options); }, "part_boundary_importance");
-  expect_invalid([&] { SMM::build_mesh_hierarchy(m.V, m.F, SMM::Hierarchy_options(), std::vector<int>(5, 0)); },
-                 "5 part labels");
+  expect_invalid(
+      [&] {
+        SMM::build_mesh_hierarchy(m.V, m.F, SMM::Hierarchy_options(), std::vector<int>(5, 0));
+      },
+      "5 part labels");
 
   options = SMM::Hierarchy_options();
   options.level_sizes = {40};
@@ -621,7 +707,8 @@ TEST(MeshHierarchy, RefusesInvalidOptionsAndArguments) {
   not_finite(3, 0) = INFINITY;
   expect_invalid([&] { h.refine(1, not_finite); }, "non-finite");
   expect_invalid([&] { h.index_in_level(1, -1); }, "not an input vertex");
-  expect_invalid([&] { h.restrict_to_level(1, Vertex_matrix::Zero(10, 3)); }, "one entry per input vertex");
+  expect_invalid([&] { h.restrict_to_level(1, Vertex_matrix::Zero(10, 3)); },
+                 "one entry per input vertex");
 }
 
 TEST(MeshHierarchy, CollapsedCoarsePositionsGiveFiniteFinePositions) {

@@ -87,12 +87,14 @@ public:
     check_input_size(per_input_vertex.rows(), "restrict_to_level");
     const Level& l = at(level);
     Vertex_matrix out(Eigen::Index(l.vertices.size()), 3);
-    for (std::size_t j = 0; j < l.vertices.size(); ++j) out.row(Eigen::Index(j)) = per_input_vertex.row(l.vertices[j]);
+    for (std::size_t j = 0; j < l.vertices.size(); ++j)
+      out.row(Eigen::Index(j)) = per_input_vertex.row(l.vertices[j]);
     return out;
   }
   /// Entries of per-input-vertex data (labels, flags) for the vertices of `level`.
   template <class T>
-  std::vector<T> restrict_to_level(std::size_t level, const std::vector<T>& per_input_vertex) const {
+  std::vector<T> restrict_to_level(std::size_t level,
+                                   const std::vector<T>& per_input_vertex) const {
     check_input_size(Eigen::Index(per_input_vertex.size()), "restrict_to_level");
     const Level& l = at(level);
     std::vector<T> out;
@@ -101,7 +103,9 @@ public:
     return out;
   }
   /// The input positions of the vertices of a level (the undeformed level).
-  Vertex_matrix positions(std::size_t level) const { return restrict_to_level(level, input_positions_); }
+  Vertex_matrix positions(std::size_t level) const {
+    return restrict_to_level(level, input_positions_);
+  }
   /// The part labels of the vertices of a level; empty when the hierarchy was built without.
   std::vector<int> labels(std::size_t level) const {
     return labels_.empty() ? labels_ : restrict_to_level(level, labels_);
@@ -114,20 +118,22 @@ public:
   Vertex_matrix refine(std::size_t level, const Vertex_matrix& X) const {
     const Level& c = coarse(level, "refine");
     if (std::size_t(X.rows()) != c.vertices.size())
-      throw Surface_mesh_flows::Invalid_input(
-          "mesh hierarchy: refine(" + std::to_string(level) + ") expects " +
-          std::to_string(c.vertices.size()) + " positions, got " + std::to_string(X.rows()));
+      throw Surface_mesh_flows::Invalid_input("mesh hierarchy: refine(" + std::to_string(level) +
+                                              ") expects " + std::to_string(c.vertices.size()) +
+                                              " positions, got " + std::to_string(X.rows()));
     if (!X.allFinite())
       throw Surface_mesh_flows::Invalid_input("mesh hierarchy: refine(" + std::to_string(level) +
                                               ") got a non-finite coordinate");
     const Level& f = levels_[level - 1];
     Vertex_matrix Y(Eigen::Index(f.vertices.size()), 3);
-    for (std::size_t j = 0; j < c.vertices.size(); ++j) Y.row(c.indices_in_finer[j]) = X.row(Eigen::Index(j));
+    for (std::size_t j = 0; j < c.vertices.size(); ++j)
+      Y.row(c.indices_in_finer[j]) = X.row(Eigen::Index(j));
     std::vector<Eigen::RowVector3d> ring;
     for (auto r = c.removed.rbegin(); r != c.removed.rend(); ++r) {
       ring.clear();
       for (int u : r->ring) ring.push_back(Y.row(f.index_of_input[std::size_t(u)]));
-      Y.row(f.index_of_input[std::size_t(r->vertex)]) = reconstruct_from_pyramid_coordinates(ring, r->coordinates);
+      Y.row(f.index_of_input[std::size_t(r->vertex)]) =
+          reconstruct_from_pyramid_coordinates(ring, r->coordinates);
     }
     return Y;
   }
@@ -156,7 +162,8 @@ private:
   const Level& at(std::size_t level) const {
     if (level >= levels_.size())
       throw Surface_mesh_flows::Invalid_input("mesh hierarchy: no level " + std::to_string(level) +
-                                              " (levels 0 to " + std::to_string(coarsest_level()) + ")");
+                                              " (levels 0 to " + std::to_string(coarsest_level()) +
+                                              ")");
     return levels_[level];
   }
   const Level& coarse(std::size_t level, const char* what) const {
@@ -190,20 +197,22 @@ inline std::vector<int> hierarchy_level_sizes(int input_vertices, const Hierarch
       if (size < smallest || size >= previous)
         throw Invalid_input("mesh hierarchy: level sizes must decrease from the input's " +
                             std::to_string(input_vertices) + " vertices and stay at least " +
-                            std::to_string(smallest) + "; got " + std::to_string(size) +
-                            " after " + std::to_string(previous));
+                            std::to_string(smallest) + "; got " + std::to_string(size) + " after " +
+                            std::to_string(previous));
       sizes.push_back(previous = size);
     }
     return sizes;
   }
   if (!(o.level_ratio > 0 && o.level_ratio < 1))
-    throw Invalid_input("mesh hierarchy: level_ratio must be in (0, 1), got " + std::to_string(o.level_ratio));
+    throw Invalid_input("mesh hierarchy: level_ratio must be in (0, 1), got " +
+                        std::to_string(o.level_ratio));
   if (o.coarse_levels < 0)
     throw Invalid_input("mesh hierarchy: coarse_levels must be 0 (automatic) or more, got " +
                         std::to_string(o.coarse_levels));
   if (o.coarse_levels == 0 && o.minimum_coarse_vertices < smallest)
     throw Invalid_input("mesh hierarchy: minimum_coarse_vertices must be at least " +
-                        std::to_string(smallest) + ", got " + std::to_string(o.minimum_coarse_vertices));
+                        std::to_string(smallest) + ", got " +
+                        std::to_string(o.minimum_coarse_vertices));
   for (int previous = input_vertices;;) {
     const int size = int(std::lround(o.level_ratio * previous));
     if (o.coarse_levels == 0) {
@@ -227,16 +236,19 @@ inline std::vector<int> hierarchy_level_sizes(int input_vertices, const Hierarch
 inline Simplification_mesh hierarchy_input_mesh(const Surface_mesh_flows::Vertex_matrix& V,
                                                 const Surface_mesh_flows::Face_matrix& F) {
   using Surface_mesh_flows::Invalid_input;
-  if (V.rows() == 0 || F.rows() == 0) throw Invalid_input("mesh hierarchy: the mesh is empty (no vertices or no faces)");
+  if (V.rows() == 0 || F.rows() == 0)
+    throw Invalid_input("mesh hierarchy: the mesh is empty (no vertices or no faces)");
   Simplification_mesh mesh;
-  mesh.reserve(Simplification_mesh::size_type(V.rows()), Simplification_mesh::size_type(3 * F.rows() / 2),
+  mesh.reserve(Simplification_mesh::size_type(V.rows()),
+               Simplification_mesh::size_type(3 * F.rows() / 2),
                Simplification_mesh::size_type(F.rows()));
   for (Eigen::Index i = 0; i < V.rows(); ++i) mesh.add_vertex({V(i, 0), V(i, 1), V(i, 2)});
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int c = 0; c < 3; ++c)
       if (F(f, c) < 0 || F(f, c) >= V.rows())
         throw Invalid_input("mesh hierarchy: face " + std::to_string(f) + " has vertex index " +
-                            std::to_string(F(f, c)) + ", outside 0.." + std::to_string(V.rows() - 1));
+                            std::to_string(F(f, c)) + ", outside 0.." +
+                            std::to_string(V.rows() - 1));
     const Simplification_vertex a(F(f, 0)), b(F(f, 1)), c(F(f, 2));
     if (a == b || b == c || c == a)
       throw Invalid_input("mesh hierarchy: face " + std::to_string(f) + " repeats a vertex");
@@ -247,7 +259,8 @@ inline Simplification_mesh hierarchy_input_mesh(const Surface_mesh_flows::Vertex
   }
   for (auto v : mesh.vertices())
     if (mesh.is_isolated(v))
-      throw Invalid_input("mesh hierarchy: vertex " + std::to_string(std::size_t(v)) + " is in no face");
+      throw Invalid_input("mesh hierarchy: vertex " + std::to_string(std::size_t(v)) +
+                          " is in no face");
   Surface_mesh_flows::Vertex_matrix checked_V;
   Surface_mesh_flows::Face_matrix checked_F;
   Surface_mesh_flows::extract_mesh_matrices(mesh, checked_V, checked_F);
@@ -255,7 +268,8 @@ inline Simplification_mesh hierarchy_input_mesh(const Surface_mesh_flows::Vertex
 }
 
 // Which vertices may be removed and how much each removal costs extra.
-inline Vertex_rules hierarchy_vertex_rules(const Simplification_mesh& mesh, const Hierarchy_options& o,
+inline Vertex_rules hierarchy_vertex_rules(const Simplification_mesh& mesh,
+                                           const Hierarchy_options& o,
                                            const std::vector<int>& labels) {
   using Surface_mesh_flows::Invalid_input;
   const std::size_t n = mesh.number_of_vertices();
@@ -263,11 +277,13 @@ inline Vertex_rules hierarchy_vertex_rules(const Simplification_mesh& mesh, cons
     throw Invalid_input("mesh hierarchy: " + std::to_string(labels.size()) +
                         " part labels for a mesh of " + std::to_string(n) + " vertices");
   if (!(o.part_boundary_importance >= 1) || !std::isfinite(o.part_boundary_importance))
-    throw Invalid_input("mesh hierarchy: part_boundary_importance must be finite and at least 1, got " +
-                        std::to_string(o.part_boundary_importance));
+    throw Invalid_input(
+        "mesh hierarchy: part_boundary_importance must be finite and at least 1, got " +
+        std::to_string(o.part_boundary_importance));
   Vertex_rules rules;
   rules.removable.assign(n, 1);
   rules.importance.assign(n, 1.0);
+  rules.labels = labels;
   for (int i : o.protected_vertices) {
     if (i < 0 || std::size_t(i) >= n)
       throw Invalid_input("mesh hierarchy: protected vertex " + std::to_string(i) +
@@ -296,10 +312,12 @@ inline Vertex_rules hierarchy_vertex_rules(const Simplification_mesh& mesh, cons
 /// - cost(remove r, keep k) = importance(r) q_k^T (Q_r + Q_k) q_k, importance =
 ///   `part_boundary_importance` for a vertex with a neighbour of another label in `labels`
 ///   (one per vertex; empty: no segmentation), 1 elsewhere;
-/// - a vertex whose projected 1-ring is not star-shaped (its pyramid coordinates would be
-///   invalid) is not removed, nor are protected and border vertices;
+/// - r is removed into k only if its 1-ring, projected onto its plane, is star-shaped with
+///   respect to r (valid pyramid coordinates) and to k (the new faces do not fold over there);
+/// - protected and border vertices are not removed; r goes only into a neighbour with its
+///   label, so every part stays connected and adjacent parts stay adjacent;
 /// - CGAL's link condition keeps the mesh manifold (and its topology), its geometric test
-///   rejects folded triangles.
+///   rejects strongly folded triangles.
 /// The level sizes come from `options` (by default 10% of the level below, as long as at least
 /// 200 vertices remain). Cost O(P log P).
 ///
@@ -341,8 +359,10 @@ inline Mesh_hierarchy build_mesh_hierarchy(const Surface_mesh_flows::Vertex_matr
     if (history.level_ends.size() < sizes.size())
       throw Invalid_input(
           "mesh hierarchy: level " + std::to_string(history.level_ends.size() + 1) + " of " +
-          std::to_string(sizes[history.level_ends.size()]) + " vertices cannot be reached: the "
-          "simplification stopped at " + std::to_string(history.vertex_count) +
+          std::to_string(sizes[history.level_ends.size()]) +
+          " vertices cannot be reached: the "
+          "simplification stopped at " +
+          std::to_string(history.vertex_count) +
           " vertices, where every remaining collapse would break manifoldness, fold a "
           "triangle, remove a protected or border vertex, or leave an invalid ring");
   }
@@ -390,7 +410,8 @@ Mesh_hierarchy build_mesh_hierarchy(const TriangleMesh& mesh,
                                     const NamedParameters& np = parameters::default_values()) {
   Surface_mesh_flows::Vertex_matrix V;
   Surface_mesh_flows::Face_matrix F;
-  Surface_mesh_flows::extract_mesh_matrices(mesh, V, F, Surface_mesh_flows::Mesh_requirements(), np);
+  Surface_mesh_flows::extract_mesh_matrices(mesh, V, F, Surface_mesh_flows::Mesh_requirements(),
+                                            np);
   return build_mesh_hierarchy(V, F, options, labels);
 }
 

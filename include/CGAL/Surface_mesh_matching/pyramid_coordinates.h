@@ -72,10 +72,9 @@ inline std::optional<Pyramid_coordinates> compute_pyramid_coordinates(
   std::iota(indices.begin(), indices.end(), std::size_t(0));
   std::vector<std::size_t> hull;
   const auto point_of_index = CGAL::make_property_map(projection.points());
-  CGAL::convex_hull_2(
-      indices.begin(), indices.end(), std::back_inserter(hull),
-      CGAL::Convex_hull_traits_adapter_2<internal::Projected_ring::Kernel, decltype(point_of_index)>(
-          point_of_index));
+  CGAL::convex_hull_2(indices.begin(), indices.end(), std::back_inserter(hull),
+                      CGAL::Convex_hull_traits_adapter_2<internal::Projected_ring::Kernel,
+                                                         decltype(point_of_index)>(point_of_index));
   std::vector<Point_2> hull_points;
   hull_points.reserve(hull.size());
   for (std::size_t i : hull) hull_points.push_back(projection.points()[i]);
@@ -88,8 +87,8 @@ inline std::optional<Pyramid_coordinates> compute_pyramid_coordinates(
   c.weights.assign(ring.size(), 0.0);
   for (std::size_t j = 0; j < hull.size(); ++j) c.weights[hull[j]] = hull_weights[j];
   const Eigen::RowVector3d v_projected = projection.project_in_space(v);
-  c.normal_offset = (v - v_projected).dot(projection.normal()) /
-                    projection.mean_distance_to(v_projected);
+  c.normal_offset =
+      (v - v_projected).dot(projection.normal()) / projection.mean_distance_to(v_projected);
   return c;
 }
 

@@ -26,11 +26,19 @@ using Simplification_kernel = CGAL::Exact_predicates_inexact_constructions_kerne
 using Simplification_mesh = CGAL::Surface_mesh<Simplification_kernel::Point_3>;
 using Simplification_vertex = Simplification_mesh::Vertex_index;
 
-// Per input vertex: whether a collapse may remove it (protected and border vertices stay), and
-// the factor its removal cost is multiplied by (the importance of part-boundary vertices).
+// Per input vertex: whether a collapse may remove it (protected and border vertices stay), the
+// factor its removal cost is multiplied by (the importance of part-boundary vertices), and its
+// part label (empty without a segmentation).
 struct Vertex_rules {
   std::vector<char> removable;
   std::vector<double> importance;
+  std::vector<int> labels;
+  // A vertex goes only into a neighbour of its own part: its neighbours in that part then stay
+  // connected through the kept vertex, so every part stays connected and keeps its neighbours.
+  bool may_collapse(int removed, int kept) const {
+    return removable[std::size_t(removed)] &&
+           (labels.empty() || labels[std::size_t(removed)] == labels[std::size_t(kept)]);
+  }
 };
 
 // The input vertex each mesh vertex stands for. The Euler collapse keeps the target of the
@@ -58,14 +66,16 @@ inline void one_ring(Simplification_vertex v, const Simplification_mesh& mesh,
 // least cost
 //   cost(remove r, keep k) = importance(r) * q_k^T (Q_r + Q_k) q_k
 // (Q the Garland-Heckbert plane quadrics, CGAL's, summed over the collapses; q_k the
-// homogeneous position of k) among the directions allowed: r removable, and the projected
+// homogeneous position of k) among the directions allowed: r removable into k (not protected,
+// not on the border, k in the same part), and the projected
 // ring of r star-shaped with respect to r (valid pyramid coordinates) and to k (the faces
 // replacing the fan of r do not fold over in that plane; without this, the coarse levels fill
 // up with folded rings that block further collapses). No placement, so no collapse, when
 // neither direction is allowed. CGAL's link condition keeps the mesh manifold.
 class Half_edge_collapse_policy {
-  using Quadrics = Surface_mesh_simplification::GarlandHeckbert_plane_policies<
-      Simplification_mesh, Simplification_kernel>;
+  using Quadrics =
+      Surface_mesh_simplification::GarlandHeckbert_plane_policies<Simplification_mesh,
+                                                                  Simplification_kernel>;
   using Point = Simplification_kernel::Point_3;
 
 public:
@@ -96,7 +106,8 @@ public:
     for (const bool keep_v1 : {v1_first, !v1_first}) {
       const Simplification_vertex removed = keep_v1 ? profile.v0() : profile.v1();
       const Simplification_vertex kept = keep_v1 ? profile.v1() : profile.v0();
-      if (rules_.removable[std::size_t(identities_(removed))] && is_valid_collapse(removed, kept))
+      if (rules_.may_collapse(identities_(removed), identities_(kept)) &&
+          is_valid_collapse(removed, kept))
         return keep_v1 ? profile.p1() : profile.p0();
     }
     return boost::none;
@@ -152,7 +163,7 @@ private:
 // What the simplification records: every removal in order, and for each level reached the
 // number of removals before it and its faces (input indices).
 struct Collapse_history {
-  std::size_t vertex_count = 0;  // vertices of the current mesh
+  std::size_t vertex_count = 0;          // vertices of the current mesh
   std::vector<Removed_vertex> removals;  // input indices
   std::vector<std::size_t> level_ends;
   std::vector<Surface_mesh_flows::Face_matrix> level_faces;
