@@ -1,0 +1,279 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Motion-compensated vertex prediction (the text's section 2.4.3), shared by encoder and
+// decoder: both run it on the previous decoded frame, so it must use nothing else.
+//
+// The previous frame is kept as a Reference_surface: its decoded vertices, their normals
+// (area-weighted triangle normals) and a table from grid cells to their vertices. For a
+// vertex of patch p in the new crossed cell with lowest corner o, in a block with motion T
+// (p + T lies on the previous surface):
+// 1. Candidates: the previous vertices of the cells within one cell of the translated cell
+//    (origins o + round(T) + {-1,0,1}^3).
+// 2. Motion-compensated distance at each corner c: n_v . (c + T - v), v the candidate
+//    nearest to c + T (the previous surface's tangent plane there). The prediction is used only
+//    where these signs agree with the 8 true corner signs: elsewhere the surface changed
+//    too much locally for the previous frame to help.
+// 3. x1 = mean of the linear zero crossings of that distance on the patch's crossed edges,
+//    mapped back to the previous frame as x1 + T; x2 = the candidate closest to it in the
+//    likelihood ellipsoid of the patch's local frame,
+//       ((d.n / r_n)^2 + (d.t1 / r_t)^2 + (d.t2 / r_t)^2 <= 1,  d = x2 - (x1 + T)),
+//    and no prediction if there is none, or if n_x2 . n < 1/2 (opposite orientation).
+// 4. Only the normal component is predicted: the geometry coder codes the tangential
+//    components statically, then predicts the normal coordinate s where the frame's normal
+//    line through the decoded tangential position b, b + T + s n, meets the previous surface:
+//    the hit on the triangles around x2 nearest to the hit on the tangent plane of x2, or, if
+//    the line misses them, the plane's hit  s = n_x2 . (x2 - T - b) / (n_x2 . n); clamped to
+//    [-1, 1] voxel. The triangle hit h is lifted halfway towards its Phong tessellation,
+//       h + 1/2 sum_i lambda_i ((x_i - h) . n_i) n_i   (lambda: barycentric, n_i: normals),
+//    since flat triangles lie inside convex parts by about curvature * edge^2 / 8 while the
+//    full Phong surface lies outside as much (the tangent plane alone is off by
+//    curvature * distance^2 / 2); on a translated sphere of radius 12 voxels the residual
+//    RMS is 0.63, 0.56 and 0.63 normal steps (1/32) for a lift of 0, 1/2 and 1.
+// Cost: 27 cell look-ups in a two-level table and O(candidates + one ring) work per vertex.
+#ifndef CGAL_ISOSURFACE_COMPRESSION_VERTEX_PREDICTION_H
+#define CGAL_ISOSURFACE_COMPRESSION_VERTEX_PREDICTION_H
+
+#include <CGAL/Isosurface_compression/internal/Contouring.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <tuple>
+#include <vector>
+
+namespace CGAL {
+namespace Isosurface_compression {
+
+/// Radii of the likelihood ellipsoid in voxels (the expected normal and tangential errors).
+struct Likelihood_ellipsoid {
+  double normal_radius = 0.5;
+  double tangential_radius = 1.0;
+};
+
+/// A vertex prediction: the previous vertex x2 it rests on and the block's motion T.
+struct Vertex_prediction {
+  std::uint32_t previous_vertex;
+  internal::Vec3 motion;
+};
+
+namespace internal {
+
+/// Map from grid cells to (first vertex, vertex count): a top-level array over 8^3-cell
+/// tiles, each tile a dense array allocated when first used, so memory follows the surface.
+class Cell_vertex_table {
+public:
+  Cell_vertex_table() = default;
+  explicit Cell_vertex_table(int exponent)
+      : tiles_per_axis_(((std::uint32_t(1) << exponent) + 7) / 8),
+        tile_of_(std::size_t(tiles_per_axis_) * tiles_per_axis_ * tiles_per_axis_, -1) {}
+
+  void insert(const std::array<std::uint32_t, 3>& o, std::uint32_t first, std::uint32_t count) {
+    std::int32_t& t = tile_of_[tile_index(o)];
+    if (t < 0) {
+      t = std::int32_t(tiles_.size());
+      tiles_.emplace_back();
+      tiles_.back().fill(0);
+    }
+    tiles_[std::size_t(t)][entry_index(o)] = (first << 3) | count;  // count <= 4
+  }
+
+  /// Calls visit(vertex) for the vertices of the cell at `o` (any coordinates).
+  template <class Visit>
+  void for_each_vertex(const std::array<std::int64_t, 3>& o, Visit&& visit) const {
+    const std::int64_t cells = std::int64_t(tiles_per_axis_) * 8;
+    for (std::int64_t c : o)
+      if (c < 0 || c >= cells) return;
+    const std::array<std::uint32_t, 3> u{{std::uint32_t(o[0]), std::uint32_t(o[1]), std::uint32_t(o[2])}};
+    const std::int32_t t = tile_of_[tile_index(u)];
+    if (t < 0) return;
+    const std::uint32_t e = tiles_[std::size_t(t)][entry_index(u)];
+    for (std::uint32_t i = 0; i < (e & 7u); ++i) visit((e >> 3) + i);
+  }
+
+private:
+  std::size_t tile_index(const std::array<std::uint32_t, 3>& o) const {
+    return (std::size_t(o[2] / 8) * tiles_per_axis_ + o[1] / 8) * tiles_per_axis_ + o[0] / 8;
+  }
+  static std::size_t entry_index(const std::array<std::uint32_t, 3>& o) {
+    return (o[2] % 8) * 64 + (o[1] % 8) * 8 + o[0] % 8;
+  }
+  std::uint32_t tiles_per_axis_ = 0;
+  std::vector<std::int32_t> tile_of_;
+  std::vector<std::array<std::uint32_t, 512>> tiles_;
+};
+
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline Vec3 minus(const Vec3& a, const Vec3& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
+inline Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+}
+
+}  // namespace internal
+
+/// The previous decoded frame as prediction needs it (lattice units).
+class Reference_surface {
+public:
+  Reference_surface() = default;
+  /// `cells`: the crossed grid cells of `signs` in stream order; `surface`: the decoded
+  /// mesh, one point per (cell, patch) in that order.
+  Reference_surface(const Sign_grid& signs, const std::vector<Cell_key>& cells, Triangle_soup surface)
+      : surface_(std::move(surface)), table_(signs.exponent()) {
+    using internal::Vec3;
+    std::uint32_t next = 0;
+    for (Cell_key k : cells) {
+      const auto o = cell_origin(k);
+      const std::uint32_t count = internal::cell_tables().patch_count[cell_configuration(signs, o, 1)];
+      table_.insert(o, next, count);
+      next += count;
+    }
+    normals_.assign(surface_.points.size(), Vec3{{0, 0, 0}});
+    for (const auto& t : surface_.triangles) {
+      const Vec3 a = internal::minus(surface_.points[t[1]], surface_.points[t[0]]);
+      const Vec3 b = internal::minus(surface_.points[t[2]], surface_.points[t[0]]);
+      const Vec3 n = internal::cross(a, b);
+      for (std::uint32_t v : t)
+        for (int k = 0; k < 3; ++k) normals_[v][k] += n[k];
+    }
+    for (Vec3& n : normals_) {
+      const double l = std::sqrt(internal::dot(n, n));
+      if (l > 0)
+        for (double& x : n) x /= l;
+    }
+    ring_start_.assign(surface_.points.size() + 1, 0);
+    for (const auto& t : surface_.triangles)
+      for (std::uint32_t v : t) ++ring_start_[v + 1];
+    for (std::size_t i = 1; i < ring_start_.size(); ++i) ring_start_[i] += ring_start_[i - 1];
+    ring_.resize(ring_start_.back());
+    std::vector<std::uint32_t> fill(ring_start_.begin(), ring_start_.end() - 1);
+    for (std::uint32_t f = 0; f < surface_.triangles.size(); ++f)
+      for (std::uint32_t v : surface_.triangles[f]) ring_[fill[v]++] = f;
+  }
+
+  const Triangle_soup& surface() const { return surface_; }
+  const std::vector<internal::Vec3>& normals() const { return normals_; }
+  const internal::Cell_vertex_table& table() const { return table_; }
+  /// Calls visit(triangle) for the triangles incident to vertex v.
+  template <class Visit>
+  void for_each_incident_triangle(std::uint32_t v, Visit&& visit) const {
+    for (std::uint32_t i = ring_start_[v]; i < ring_start_[v + 1]; ++i) visit(surface_.triangles[ring_[i]]);
+  }
+
+private:
+  Triangle_soup surface_;
+  std::vector<internal::Vec3> normals_;
+  std::vector<std::uint32_t> ring_start_, ring_;
+  internal::Cell_vertex_table table_;
+};
+
+/// Predicts vertices of the new frame from a reference surface and a block's motion.
+class Vertex_predictor {
+public:
+  Vertex_predictor(const Reference_surface& reference, const Likelihood_ellipsoid& ellipsoid)
+      : reference_(reference), ellipsoid_(ellipsoid) {}
+
+  /// The prediction of patch `patch` of the cell at `o` with configuration `config`, in a
+  /// block moved by `T`; none where the previous surface does not explain the cell.
+  std::optional<Vertex_prediction> predict(const std::array<std::uint32_t, 3>& o, unsigned config,
+                                         unsigned patch, const internal::Vec3& T) {
+    using internal::Vec3;
+    const auto& P = reference_.surface().points;
+    const auto& N = reference_.normals();
+    candidates_.clear();
+    const std::array<std::int64_t, 3> shift{{std::llround(T[0]), std::llround(T[1]), std::llround(T[2])}};
+    for (int i = 0; i < 27; ++i)
+      reference_.table().for_each_vertex(
+          {{o[0] + shift[0] + i % 3 - 1, o[1] + shift[1] + (i / 3) % 3 - 1, o[2] + shift[2] + i / 9 - 1}},
+          [&](std::uint32_t v) { candidates_.push_back(v); });
+    if (candidates_.empty()) return std::nullopt;
+    std::array<double, 8> distance;
+    for (unsigned c = 0; c < 8; ++c) {
+      const Vec3 y{{o[0] + (c & 1) + T[0], o[1] + ((c >> 1) & 1) + T[1], o[2] + ((c >> 2) & 1) + T[2]}};
+      std::uint32_t nearest = candidates_[0];
+      double best = std::numeric_limits<double>::infinity();
+      for (std::uint32_t v : candidates_) {
+        const double d = internal::squared_distance(y, P[v]);
+        if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
+      }
+      distance[c] = internal::dot(N[nearest], internal::minus(y, P[nearest]));
+      const bool inside = (config >> c) & 1u;
+      if (inside != (distance[c] < 0)) return std::nullopt;
+    }
+    const internal::Cell_tables& t = internal::cell_tables();
+    Vec3 x1{{0, 0, 0}};
+    int crossings = 0;
+    for (unsigned e = 0; e < 12; ++e) {
+      if (t.patch_of_edge[config][e] != int(patch)) continue;
+      const auto ends = internal::edge_corners(e);
+      const double da = distance[ends[0]], db = distance[ends[1]];
+      const double s = da / (da - db);  // signs differ: s in (0, 1]
+      for (int k = 0; k < 3; ++k) {
+        const double a = o[k] + ((ends[0] >> k) & 1u), b = o[k] + ((ends[1] >> k) & 1u);
+        x1[k] += a + s * (b - a) + T[k];
+      }
+      ++crossings;
+    }
+    for (double& x : x1) x /= crossings;
+    const internal::Patch_frame& f = t.frames[config][patch];
+    std::optional<std::uint32_t> x2;
+    double best = 1;
+    for (std::uint32_t v : candidates_) {
+      const Vec3 d = internal::minus(P[v], x1);
+      const double a = internal::dot(d, f.normal) / ellipsoid_.normal_radius;
+      const double b = internal::dot(d, f.tangent1) / ellipsoid_.tangential_radius;
+      const double c = internal::dot(d, f.tangent2) / ellipsoid_.tangential_radius;
+      const double m = a * a + b * b + c * c;
+      if (m <= best) std::tie(best, x2) = std::make_pair(m, std::optional<std::uint32_t>(v));
+    }
+    if (!x2 || internal::dot(N[*x2], f.normal) < 0.5) return std::nullopt;
+    return Vertex_prediction{*x2, T};
+  }
+
+  /// The predicted normal coordinate s of a vertex at b + s n (b: the decoded tangential
+  /// position, n: the frame normal).
+  double normal_coordinate(const Vertex_prediction& p, const internal::Vec3& b, const internal::Vec3& n) const {
+    using internal::Vec3;
+    const auto& P = reference_.surface().points;
+    const Vec3& x2 = P[p.previous_vertex];
+    const Vec3& n2 = reference_.normals()[p.previous_vertex];
+    const Vec3 origin{{b[0] + p.motion[0], b[1] + p.motion[1], b[2] + p.motion[2]}};
+    const double plane = internal::dot(n2, internal::minus(x2, origin)) / internal::dot(n2, n);
+    double best = plane, margin = std::numeric_limits<double>::infinity();
+    reference_.for_each_incident_triangle(p.previous_vertex, [&](const std::array<std::uint32_t, 3>& t) {
+      // The line origin + s n against triangle t (Moller-Trumbore, barycentric test).
+      const Vec3 e1 = internal::minus(P[t[1]], P[t[0]]), e2 = internal::minus(P[t[2]], P[t[0]]);
+      const Vec3 h = internal::cross(n, e2);
+      const double det = internal::dot(e1, h);
+      if (std::abs(det) < 1e-12) return;
+      const Vec3 w = internal::minus(origin, P[t[0]]);
+      const double u = internal::dot(w, h) / det;
+      const Vec3 q = internal::cross(w, e1);
+      const double v = internal::dot(n, q) / det;
+      if (u < 0 || v < 0 || u + v > 1) return;
+      double s = internal::dot(e2, q) / det;
+      // Phong tessellation: the hit moved to the blend of its projections onto the
+      // vertices' tangent planes, which follows the surface's curvature.
+      const Vec3 hit{{origin[0] + s * n[0], origin[1] + s * n[1], origin[2] + s * n[2]}};
+      const double lambda[3] = {1 - u - v, u, v};
+      double lift = 0;
+      for (int i = 0; i < 3; ++i) {
+        const Vec3& ni = reference_.normals()[t[i]];
+        lift -= lambda[i] * internal::dot(internal::minus(hit, P[t[i]]), ni) * internal::dot(ni, n);
+      }
+      s += 0.5 * lift;
+      if (std::abs(s - plane) < margin) std::tie(margin, best) = std::make_pair(std::abs(s - plane), s);
+    });
+    return std::clamp(best, -1.0, 1.0);
+  }
+
+private:
+  const Reference_surface& reference_;
+  Likelihood_ellipsoid ellipsoid_;
+  std::vector<std::uint32_t> candidates_;
+};
+
+}  // namespace Isosurface_compression
+}  // namespace CGAL
+
+#endif
