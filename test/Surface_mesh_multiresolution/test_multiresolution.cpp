@@ -2,6 +2,7 @@
 // Mesh hierarchy and pyramid coordinates: exact reconstruction, rigid and scale covariance,
 // interpolation of smooth deformations, part-boundary importance, valid rings and manifold
 // levels on CGAL's sample meshes, and bad input.
+#include <CGAL/Surface_mesh_flows/Part_segmentation.h>
 #include <CGAL/Surface_mesh_matching/Mesh_hierarchy.h>
 #include <CGAL/Surface_mesh_matching/pyramid_coordinates.h>
 
@@ -557,6 +558,22 @@ TEST(MeshHierarchy, PartsStayConnectedAndAdjacentOnEveryLevel) {
   const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, two_levels(m), labels);
   for (std::size_t k = 1; k < h.number_of_levels(); ++k)
     EXPECT_TRUE(part_structure(h.faces(k), h.labels(k)) == input) << "level " << k;
+}
+
+TEST(MeshHierarchy, PartSegmentationCanBeRebuiltOnEveryLevel) {
+  // Three connected parts of an irregular sphere: two caps and the band between them.
+  const Matrices m = fixtures::deformed_icosphere(4, Row(1, 0.8, 1.5), 0.01, 3, Row(0, 0, 0));
+  std::vector<int> labels(std::size_t(m.V.rows()));
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    labels[std::size_t(i)] = m.V(i, 2) > 0.6 ? 2 : (m.V(i, 2) < -0.6 ? 0 : 1);
+  const SMF::Part_segmentation finest(SMF::Discrete_geometry(m.V, m.F), labels);
+  const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, two_levels(m), labels);
+  for (std::size_t k = 1; k < h.number_of_levels(); ++k) {
+    const SMF::Part_segmentation level(SMF::Discrete_geometry(h.positions(k), h.faces(k)),
+                                       h.labels(k), finest.tree());
+    EXPECT_EQ(level.number_of_parts(), finest.number_of_parts());
+    EXPECT_EQ(level.tree(), finest.tree());
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
