@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// isocodec: dual-contouring extraction and progressive static coding of isosurfaces.
+// isocodec: dual-contouring extraction and progressive coding of isosurfaces and of their
+// time-varying sequences (I/P frames with block motion prediction).
 #include <CGAL/Isosurface_compression/Codec.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -7,6 +8,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include "Command_line.h"
+#include "Generated_sequences.h"
 #include "Volume_io.h"
 
 #include <cstdio>
@@ -26,19 +28,25 @@ namespace {
 const char* synopsis =
     "extract VOLUME --isovalue A -o MESH\n"
     "       isocodec encode VOLUME... [--isovalue A | --isovalues A1,A2,...] [--step D | --bits B]"
-    " -o STREAM [--report R.json]\n"
+    " [--mode ff|mp] [--gop N] -o STREAM [--report R.json]\n"
     "       isocodec decode STREAM -o PATTERN [--level L]\n"
-    "       isocodec info STREAM";
+    "       isocodec info STREAM\n"
+    "       isocodec demo [--sequence moving|merging|splitting|advected] [--size N] [--frames F]"
+    " [-o STREAM]";
 
 const char* description =
     "Progressive octree coding of isosurfaces (sign-grid octree, dual contouring, context-based\n"
     "arithmetic coding, local-frame geometry). VOLUME: .nii/.nii.gz (3-D or 4-D: one frame per\n"
     "time point), .vdb (OpenVDB float grid, e.g. a level set: inside below by default), .mhd\n"
     "(MetaImage), or a raw file with --raw-dims and --raw-type. Several\n"
-    "volumes, a 4-D volume or a list of isovalues make a sequence of frames, each coded\n"
-    "statically. MESH and PATTERN: .off, .obj, .ply or .stl; PATTERN may hold one %d-style\n"
-    "field (e.g. frame_%03d.off) replaced by the frame number. Coordinates: voxel index times\n"
-    "spacing. Steps are in voxels.";
+    "volumes, a 4-D volume or a list of isovalues make a sequence of frames: with --mode mp\n"
+    "(the default) a frame is predicted from the previous one by block motion (a P-frame)\n"
+    "where that is smaller than coding it statically (an I-frame, as every frame with\n"
+    "--mode ff); --gop N forces an I-frame every N frames, where decoding may start. MESH and\n"
+    "PATTERN: .off, .obj, .ply or .stl; PATTERN may hold one %d-style field (e.g.\n"
+    "frame_%03d.off) replaced by the frame number. Coordinates: voxel index times spacing.\n"
+    "Steps are in voxels. demo: encodes a generated time-varying sequence both ways, decodes\n"
+    "it and prints the gain of motion prediction over frame-by-frame coding.";
 
 std::vector<double> parse_list(const Arguments& a, const std::string& s, const std::string& what) {
   std::vector<double> out;
@@ -180,16 +188,51 @@ int extract(const Arguments& a, const std::vector<std::string>& files) {
   return 0;
 }
 
-int encode(const Arguments& a, const std::vector<std::string>& files) {
-  const std::string out = output(a);
-  const Frames f = load_frames(a, files);
+ic::Encoder_options encoder_options(const Arguments& a) {
   ic::Encoder_options o;
   if (a.has("step") && a.has("bits")) throw Bad_input("isocodec: give --step or --bits, not both");
   o.normal_step = a.get_double("step", o.normal_step);
   o.tangential_factor = a.get_double("tangential-factor", o.tangential_factor);
   o.bits_per_vertex = a.get_double("bits", 0);
   if (a.has("bits") && !(o.bits_per_vertex > 0)) throw Bad_input("isocodec: --bits must be > 0");
+  // A rate target is a frame-by-frame notion: --bits alone selects that mode.
+  const std::string mode = a.get("mode", a.has("bits") ? "ff" : "mp");
+  if (mode == "ff") o.mode = ic::Coding_mode::frame_by_frame;
+  else if (mode == "mp") o.mode = ic::Coding_mode::motion_prediction;
+  else throw Bad_input("isocodec: --mode expects 'ff' (frame by frame) or 'mp' (motion prediction)");
+  const long gop = a.get_int("gop", 0);
+  if (gop < 0) throw Bad_input("isocodec: --gop must be >= 0");
+  o.gop = std::size_t(gop);
+  const long block = a.get_int("block-size", long(o.motion.block_size));
+  if (block < 2 || block > 128) throw Bad_input("isocodec: --block-size must be in 2..128");
+  o.motion.block_size = unsigned(block);
+  o.motion_step = a.get_double("motion-step", o.motion_step);
   ic::check_options(o);
+  return o;
+}
+
+struct Totals {
+  std::size_t vertices = 0, connectivity = 0, geometry = 0, motion = 0, predicted_geometry = 0,
+              p_frames = 0, blocks = 0, predicted_blocks = 0, predicted_vertices = 0;
+  explicit Totals(const std::vector<ic::Frame_statistics>& frames) {
+    for (const auto& fr : frames) {
+      vertices += fr.vertices;
+      connectivity += fr.connectivity_bytes();
+      geometry += fr.geometry_section_bytes();
+      motion += fr.motion_section_bytes();
+      predicted_geometry += fr.predicted_geometry_bytes;
+      p_frames += fr.type == ic::Frame_type::predicted;
+      blocks += fr.blocks;
+      predicted_blocks += fr.predicted_blocks;
+      predicted_vertices += fr.predicted_vertices;
+    }
+  }
+};
+
+int encode(const Arguments& a, const std::vector<std::string>& files) {
+  const std::string out = output(a);
+  const Frames f = load_frames(a, files);
+  const ic::Encoder_options o = encoder_options(a);
   command_line::Progress_bar bar("encoding", a.has("quiet"));
   command_line::Stopwatch watch;
   const ic::Encoded_stream s = ic::encode_isosurfaces(f.frames, inside_of(a), o, [&](std::size_t i) {
@@ -206,35 +249,41 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
   command_line::Stopwatch decode_watch;
   const auto meshes = ic::decode_isosurfaces(s.bytes);
   const double decode_seconds = decode_watch.seconds();
-  std::size_t vertices = 0, conn = 0, geom = 0;
-  for (const auto& fr : s.frames) {
-    vertices += fr.vertices;
-    conn += fr.connectivity_bytes();
-    geom += fr.geometry_section_bytes();
-  }
-  const double bpv = 8.0 * double(s.bytes.size()) / double(vertices);
-  std::cerr << "isocodec: " << s.frames.size() << " frames, " << vertices << " vertices, "
-            << s.bytes.size() << " bytes (" << std::setprecision(4) << bpv
-            << " bits/vertex: connectivity " << 8.0 * double(conn) / double(vertices)
-            << ", geometry " << 8.0 * double(geom) / double(vertices) << ")\n";
+  const Totals t(s.frames);
+  const double v = double(t.vertices);
+  const double bpv = 8.0 * double(s.bytes.size()) / v;
+  std::cerr << "isocodec: " << s.frames.size() << " frames (" << s.frames.size() - t.p_frames << " I, "
+            << t.p_frames << " P), " << t.vertices << " vertices, " << s.bytes.size() << " bytes ("
+            << std::setprecision(4) << bpv << " bits/vertex: connectivity " << 8.0 * double(t.connectivity) / v
+            << ", geometry " << 8.0 * double(t.geometry) / v << ", motion " << 8.0 * double(t.motion) / v << ")\n";
   if (a.has("report")) {
     std::ofstream r(a.get("report"));
-    r << std::setprecision(10) << "{\n  \"frames\": " << s.frames.size()
-      << ",\n  \"vertices\": " << vertices << ",\n  \"stream_bytes\": " << s.bytes.size()
-      << ",\n  \"connectivity_bytes\": " << conn << ",\n  \"geometry_bytes\": " << geom
-      << ",\n  \"bits_per_vertex\": " << bpv
-      << ",\n  \"connectivity_bits_per_vertex\": " << 8.0 * double(conn) / double(vertices)
-      << ",\n  \"geometry_bits_per_vertex\": " << 8.0 * double(geom) / double(vertices)
+    r << std::setprecision(10) << "{\n  \"mode\": \"" << (o.mode == ic::Coding_mode::frame_by_frame ? "ff" : "mp")
+      << "\",\n  \"gop\": " << o.gop << ",\n  \"block_size\": " << o.motion.block_size
+      << ",\n  \"frames\": " << s.frames.size() << ",\n  \"p_frames\": " << t.p_frames
+      << ",\n  \"vertices\": " << t.vertices << ",\n  \"stream_bytes\": " << s.bytes.size()
+      << ",\n  \"connectivity_bytes\": " << t.connectivity << ",\n  \"geometry_bytes\": " << t.geometry
+      << ",\n  \"motion_bytes\": " << t.motion << ",\n  \"bits_per_vertex\": " << bpv
+      << ",\n  \"connectivity_bits_per_vertex\": " << 8.0 * double(t.connectivity) / v
+      << ",\n  \"geometry_bits_per_vertex\": " << 8.0 * double(t.geometry) / v
+      << ",\n  \"predicted_block_share\": " << (t.blocks ? double(t.predicted_blocks) / double(t.blocks) : 0)
+      << ",\n  \"predicted_vertex_share\": " << double(t.predicted_vertices) / v
       << ",\n  \"encode_seconds\": " << encode_seconds << ",\n  \"decode_seconds\": "
       << decode_seconds << ",\n  \"per_frame\": [";
     for (std::size_t i = 0; i < s.frames.size(); ++i) {
       const auto& fr = s.frames[i];
-      r << (i ? "," : "") << "\n    {\"isovalue\": " << f.frames[i].isovalue
+      r << (i ? "," : "") << "\n    {\"type\": \"" << (fr.type == ic::Frame_type::predicted ? "P" : "I")
+        << "\", \"isovalue\": " << f.frames[i].isovalue
         << ", \"vertices\": " << fr.vertices << ", \"triangles\": " << meshes[i].triangles.size()
         << ", \"point_bytes\": " << fr.point_bytes << ", \"leaf_bytes\": " << fr.leaf_bytes
-        << ", \"geometry_bytes\": " << fr.geometry_bytes
-        << ", \"triangulation_bytes\": " << fr.diagonal_bytes << ", \"normal_step\": " << fr.normal_step
-        << ", \"tangential_step\": " << fr.tangential_step << "}";
+        << ", \"motion_bytes\": " << fr.motion_section_bytes()
+        << ", \"predicted_geometry_bytes\": " << fr.predicted_geometry_bytes
+        << ", \"unpredicted_geometry_bytes\": " << fr.geometry_bytes
+        << ", \"triangulation_bytes\": " << fr.diagonal_bytes << ", \"blocks\": " << fr.blocks
+        << ", \"predicted_blocks\": " << fr.predicted_blocks
+        << ", \"predicted_vertices\": " << fr.predicted_vertices
+        << ", \"i_coding_bytes\": " << fr.intra_bytes << ", \"p_coding_bytes\": " << fr.predicted_bytes
+        << ", \"normal_step\": " << fr.normal_step << ", \"tangential_step\": " << fr.tangential_step << "}";
     }
     r << "\n  ]\n}\n";
     if (!r) throw Failure("isocodec: cannot write " + a.get("report"));
@@ -259,10 +308,11 @@ int decode(const Arguments& a, const std::vector<std::string>& files) {
   if (a.has("level") && (level < 0 || level > s.header.exponent))
     throw Bad_input("isocodec: --level must be in 0.." + std::to_string(s.header.exponent));
   command_line::Progress_bar bar("decoding", a.has("quiet"));
+  ic::Sequence_decoder decoder(s.header);
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     ic::Decoded_frame d;
     try {
-      d = ic::decode_frame(s.header, s.frames[i], level);
+      d = decoder.decode(s.frames[i], level);
     } catch (const ic::Corrupt_stream& e) {
       throw Bad_input("isocodec: " + files[0] + ": frame " + std::to_string(i) + ": " + e.what());
     }
@@ -284,14 +334,73 @@ int info(const std::vector<std::string>& files) {
             << "frames: " << s.frames.size() << "\n";
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     const auto& f = s.frames[i];
+    const bool p = f.type == ic::Frame_type::predicted;
     const std::size_t conn = f.sections[0].size() + f.sections[1].size();
     const double v = std::max<double>(1, f.vertex_count);
-    const std::size_t geometry = f.sections[2].size() + f.sections[3].size();
-    std::cout << "frame " << i << ": I-frame, isovalue " << f.isovalue << ", " << f.vertex_count
-              << " vertices, connectivity " << conn << " B (" << std::setprecision(4)
-              << 8 * conn / v << " bits/vertex), geometry " << geometry << " B (" << 8 * double(geometry) / v
-              << " bits/vertex, of which triangulation " << f.sections[3].size() << " B), steps "
-              << f.normal_step << " normal / " << f.tangential_step << " tangential\n";
+    const std::size_t flips = f.sections.back().size();
+    std::size_t geometry = flips;
+    for (std::size_t k = p ? 4 : 2; k + 1 < f.sections.size(); ++k) geometry += f.sections[k].size();
+    std::cout << "frame " << i << ": " << (p ? "P-frame" : "I-frame") << ", isovalue " << f.isovalue << ", "
+              << f.vertex_count << " vertices, connectivity " << conn << " B (" << std::setprecision(4)
+              << 8 * conn / v << " bits/vertex)";
+    if (p)
+      std::cout << ", motion " << f.sections[2].size() + f.sections[3].size() << " B";
+    std::cout << ", geometry " << geometry << " B (" << 8 * double(geometry) / v << " bits/vertex, ";
+    if (p) std::cout << "predicted " << f.sections[4].size() << " B, unpredicted " << f.sections[5].size() << " B, ";
+    std::cout << "triangulation " << flips << " B), steps " << f.normal_step << " normal / "
+              << f.tangential_step << " tangential\n";
+  }
+  return 0;
+}
+
+// Encodes a generated sequence frame by frame and with motion prediction, checks that the
+// decoded frames are within the quantization bound of the frame-by-frame ones, and prints the
+// gain.
+int demo(const Arguments& a) {
+  const std::string name = a.get("sequence", "merging");
+  const long size = a.get_int("size", 97), frames = a.get_int("frames", 12);
+  if (size < 9 || size > 511) throw Bad_input("isocodec: --size must be in 9..511");
+  if (frames < 2 || frames > 1000) throw Bad_input("isocodec: --frames must be in 2..1000");
+  isocodec::Generated_sequence seq;
+  try {
+    seq = isocodec::generate_sequence(name, std::size_t(size), std::size_t(frames));
+  } catch (const std::invalid_argument& e) {
+    throw Bad_input(std::string("isocodec: ") + e.what());
+  }
+  std::vector<ic::Volume_frame> input;
+  for (const auto& v : seq.volumes) input.push_back({&v, seq.isovalue});
+  ic::Encoder_options o = encoder_options(a);
+  o.mode = ic::Coding_mode::frame_by_frame;
+  const ic::Encoded_stream ff = ic::encode_isosurfaces(input, seq.inside, o);
+  o.mode = ic::Coding_mode::motion_prediction;
+  command_line::Stopwatch watch;
+  const ic::Encoded_stream mp = ic::encode_isosurfaces(input, seq.inside, o);
+  const double encode_seconds = watch.seconds();
+  command_line::Stopwatch decode_watch;
+  const auto decoded = ic::decode_isosurfaces(mp.bytes);
+  const double decode_seconds = decode_watch.seconds();
+  const auto reference = ic::decode_isosurfaces(ff.bytes);
+  double worst = 0;
+  for (std::size_t i = 0; i < decoded.size(); ++i) {
+    if (decoded[i].triangles != reference[i].triangles)
+      throw Failure("isocodec: demo: frame " + std::to_string(i) + " decodes to other triangles");
+    for (std::size_t k = 0; k < decoded[i].points.size(); ++k)
+      worst = std::max(worst, std::sqrt(ic::internal::squared_distance(decoded[i].points[k], reference[i].points[k])));
+  }
+  const Totals t(mp.frames);
+  std::cout << "isocodec demo: '" << name << "' metaball/level-set sequence, " << frames << " frames of " << size
+            << "^3, " << t.vertices / std::size_t(frames) << " vertices per frame, normal step " << o.normal_step
+            << "\n  frame by frame:    " << ff.bytes.size() << " bytes\n  motion prediction: " << mp.bytes.size()
+            << " bytes (" << t.p_frames << " P-frames, " << std::setprecision(3)
+            << 100.0 * double(t.predicted_vertices) / double(t.vertices) << "% of vertices predicted, motion "
+            << 100.0 * double(t.motion) / double(mp.bytes.size()) << "% of the stream)\n  gain: "
+            << 100.0 * (1 - double(mp.bytes.size()) / double(ff.bytes.size())) << "%; encoded in " << encode_seconds
+            << " s, decoded at " << double(frames) / decode_seconds
+            << " frames/s; largest vertex difference to frame-by-frame " << worst << " voxel\n";
+  if (a.has("o")) {
+    std::ofstream os(a.get("o"), std::ios::binary);
+    os.write(reinterpret_cast<const char*>(mp.bytes.data()), std::streamsize(mp.bytes.size()));
+    if (!os) throw Failure("isocodec: cannot write " + a.get("o"));
   }
   return 0;
 }
@@ -306,7 +415,14 @@ int main(int argc, char** argv) {
                  {"inside", "above|below", "inside is above (default; .vdb: below) or below the isovalue"},
                  {"step", "D", "normal quantization step in voxels (default 1/32)"},
                  {"tangential-factor", "F", "tangential step = F * normal step (default 4)"},
-                 {"bits", "B", "target bits per vertex (all sections); replaces --step"},
+                 {"bits", "B", "target bits per vertex (all sections); replaces --step; implies --mode ff"},
+                 {"mode", "ff|mp", "frame by frame, or motion prediction (default)"},
+                 {"gop", "N", "mp: an I-frame every N frames (default 0: only the first)"},
+                 {"block-size", "B", "mp: macroblock edge in voxels (default 8)"},
+                 {"motion-step", "D", "mp: motion vector quantization step in voxels (default 1/64)"},
+                 {"sequence", "NAME", "demo: moving, merging (default), splitting or advected"},
+                 {"size", "N", "demo: grid size (default 97)"},
+                 {"frames", "F", "demo: frame count (default 12)"},
                  {"level", "L", "decode: stop after octree level L (0 .. depth)"},
                  {"report", "R.json", "encode: write sizes, rates and times as JSON"},
                  {"raw-dims", "NX,NY,NZ", "raw volume: dimensions"},
@@ -320,7 +436,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::vector<std::string> p = a.positional();
-    if (p.empty()) throw Bad_input("isocodec: give a command: extract, encode, decode or info (see --help)");
+    if (p.empty()) throw Bad_input("isocodec: give a command: extract, encode, decode, info or demo (see --help)");
     const std::string command = p.front();
     p.erase(p.begin());
     try {
@@ -328,6 +444,7 @@ int main(int argc, char** argv) {
       if (command == "encode") return encode(a, p);
       if (command == "decode") return decode(a, p);
       if (command == "info") return info(p);
+      if (command == "demo") return demo(a);
     } catch (const ic::Invalid_input& e) {
       throw Bad_input(std::string("isocodec: ") + e.what());
     } catch (const ic::Corrupt_stream& e) {

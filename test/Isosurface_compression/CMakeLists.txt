@@ -1,6 +1,6 @@
 include(${PROJECT_SOURCE_DIR}/cmake/Isosurface_compression_dependencies.cmake)
 add_package_test(test_isosurface_compression
-  test_isosurface_compression.cpp)
+  test_isosurface_compression.cpp test_time_varying.cpp)
 target_link_libraries(test_isosurface_compression PRIVATE ZLIB::ZLIB)
 target_include_directories(test_isosurface_compression PRIVATE
   ${PROJECT_SOURCE_DIR}/examples/Isosurface_compression)

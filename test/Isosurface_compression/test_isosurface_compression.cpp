@@ -433,6 +433,7 @@ TEST(GeometryCoder, BitsPerVertexTargetIsMet) {
   for (double bits : {6.0, 10.0, 16.0}) {
     ic::Encoder_options o;
     o.bits_per_vertex = bits;
+    o.mode = ic::Coding_mode::frame_by_frame;
     const ic::Frame_statistics s = encode(v, 0, ic::Inside::below, o).statistics;
     const double bpv = 8.0 * double(s.connectivity_bytes() + s.geometry_bytes) / double(s.vertices);
     EXPECT_NEAR(bpv, bits, 0.1 * bits);

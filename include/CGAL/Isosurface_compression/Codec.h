@@ -1,47 +1,84 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// The static isosurface codec: a sequence of (volume, isovalue) frames to one stream and back.
+// The isosurface codec: a sequence of (volume, isovalue) frames to one stream and back.
 //
-// Each frame is coded as an I-frame (Lee, Desbrun, Schroeder 2003): sign grid -> octree
+// An I-frame is coded statically (Lee, Desbrun, Schroeder 2003): sign grid -> octree
 // (Sign_octree.h) -> connectivity streams (Connectivity_coder.h); dual-contouring vertices
 // of the crossed grid cells (dual_contouring.h) -> local-frame residuals (Geometry_coder.h);
 // all in the container of Stream.h. Decoding may stop after any octree level L: the surface
 // of the sign grid at spacing 2^(n-L), vertices at their predicted positions; at L = n the
 // coded geometry and triangulation flips are applied.
 // Quantization: normal_step (lattice units, i.e. voxels) and tangential_step =
-// tangential_factor * normal_step; or, with bits_per_vertex > 0, the normal step whose total
-// rate (connectivity + geometry) is closest to that target, found by bisection on log(step).
+// tangential_factor * normal_step; or, with bits_per_vertex > 0 (frame-by-frame coding only),
+// the normal step whose total rate (connectivity + geometry) is closest to that target, found
+// by bisection on log(step).
+// Time-varying coding (Coding_mode::motion_prediction, the text's sections 2.3-2.4): after the
+// first frame, each frame is also coded as a P-frame: the same static connectivity, block
+// motion estimated against the previous decoded surface (Motion_estimation.h), coded
+// (Motion_coder.h), and the vertices predicted from the motion-compensated previous surface
+// (Vertex_prediction.h) with their residuals in two streams (Geometry_coder.h). The encoder
+// keeps whichever of the I- and P-coding is smaller (so a frame the previous one does not
+// explain costs what static coding costs), and codes an I-frame every `gop` frames so that a
+// stream can be entered there. Encoder and decoder predict from the same decoded frame, so
+// errors do not accumulate: every frame is within its own quantization bound.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_CODEC_H
 #define CGAL_ISOSURFACE_COMPRESSION_CODEC_H
 
 #include <CGAL/Isosurface_compression/Connectivity_coder.h>
 #include <CGAL/Isosurface_compression/Geometry_coder.h>
+#include <CGAL/Isosurface_compression/Motion_coder.h>
+#include <CGAL/Isosurface_compression/Motion_estimation.h>
 #include <CGAL/Isosurface_compression/Sign_octree.h>
 #include <CGAL/Isosurface_compression/Stream.h>
 #include <CGAL/Isosurface_compression/dual_contouring.h>
 
 #include <cmath>
+#include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace CGAL {
 namespace Isosurface_compression {
 
+/// Frame-by-frame: every frame an I-frame; motion prediction: P-frames where they pay.
+enum class Coding_mode { frame_by_frame, motion_prediction };
+
 struct Encoder_options {
   /// Quantization step of the normal residual component, in voxels.
   double normal_step = 1.0 / 32;
   /// Tangential step = tangential_factor * normal step (>= 1).
   double tangential_factor = 4;
-  /// If > 0, the target bits per vertex (all sections); overrides normal_step.
+  /// If > 0, the target bits per vertex (all sections); overrides normal_step. Frame-by-frame
+  /// coding only (a P-frame's rate depends on the previous frame's step).
   double bits_per_vertex = 0;
+  Coding_mode mode = Coding_mode::motion_prediction;
+  /// Motion prediction: an I-frame every `gop` frames (0: only the first frame is forced).
+  std::size_t gop = 0;
+  /// Quantization step of the motion vector components, in voxels.
+  double motion_step = 1.0 / 64;
+  Motion_options motion;
+  Likelihood_ellipsoid ellipsoid;
 };
 
 struct Frame_statistics {
+  Frame_type type = Frame_type::intra;
   std::size_t vertices = 0;
+  /// geometry_bytes: the static (I-frame) or unpredicted (P-frame) vertex residuals.
   std::size_t point_bytes = 0, leaf_bytes = 0, geometry_bytes = 0, diagonal_bytes = 0;
+  /// P-frames: prediction parameters and motion vectors, predicted vertex residuals.
+  std::size_t parameter_bytes = 0, motion_bytes = 0, predicted_geometry_bytes = 0;
+  /// P-frames: blocks holding vertices, those with a motion vector, predicted vertices.
+  std::size_t blocks = 0, predicted_blocks = 0, predicted_vertices = 0;
+  /// Section bytes of the two codings the encoder compared (0 where not tried).
+  std::size_t intra_bytes = 0, predicted_bytes = 0;
   double normal_step = 0, tangential_step = 0;
   std::size_t connectivity_bytes() const { return point_bytes + leaf_bytes; }
   /// Vertex positions and the triangulation flips.
-  std::size_t geometry_section_bytes() const { return geometry_bytes + diagonal_bytes; }
+  std::size_t geometry_section_bytes() const { return geometry_bytes + predicted_geometry_bytes + diagonal_bytes; }
+  std::size_t motion_section_bytes() const { return parameter_bytes + motion_bytes; }
+  std::size_t section_bytes() const {
+    return connectivity_bytes() + geometry_section_bytes() + motion_section_bytes();
+  }
 };
 
 /// One input frame: a volume (not copied; must outlive the call) and its isovalue.
@@ -55,7 +92,17 @@ struct Encoded_frame {
   Frame_record record;
   Frame_statistics statistics;
   Sign_grid signs;
+  std::vector<Cell_key> cells;  // crossed grid cells, stream order
   std::vector<std::array<double, 3>> exact_positions, decoded_positions;
+  std::vector<bool> exact_diagonals;
+  /// What the decoder reconstructs (positions and triangles).
+  Triangle_soup decoded_surface() const {
+    std::size_t next = 0;
+    return internal::contour_cells(signs, cells, 1, decoded_positions,
+                                   [&](const std::vector<internal::Vec3>&, const std::array<std::uint32_t, 4>&) {
+                                     return bool(exact_diagonals[next++]);
+                                   });
+  }
 };
 
 inline void check_options(const Encoder_options& o) {
@@ -65,33 +112,79 @@ inline void check_options(const Encoder_options& o) {
     throw Invalid_input("tangential factor must be >= 1 and the tangential step <= 1 voxel");
   if (!(o.bits_per_vertex >= 0) || !std::isfinite(o.bits_per_vertex))
     throw Invalid_input("bits per vertex must be a finite number >= 0");
+  if (o.bits_per_vertex > 0 && o.mode == Coding_mode::motion_prediction)
+    throw Invalid_input("a bits-per-vertex target needs frame-by-frame coding; give a step instead");
+  if (!(o.motion_step >= min_quantization_step && o.motion_step <= 1))
+    throw Invalid_input("motion quantization step must be in [1e-6, 1] voxel");
+  if (o.motion.block_size < 2 || o.motion.block_size > 128)
+    throw Invalid_input("macroblock size must be in 2..128 voxels");
+  if (o.motion.search_radius < 0 || o.motion.search_radius > 32 || o.motion.search_samples == 0 ||
+      o.motion.max_iterations < 0 || !(o.motion.max_registration_error > 0))
+    throw Invalid_input("bad motion search parameters");
+  if (!(o.ellipsoid.normal_radius > 0 && o.ellipsoid.normal_radius <= 4) ||
+      !(o.ellipsoid.tangential_radius > 0 && o.ellipsoid.tangential_radius <= 4))
+    throw Invalid_input("likelihood ellipsoid radii must be in (0, 4] voxels");
 }
 
-/// Codes one frame statically.
-inline Encoded_frame encode_frame(const Signed_field& field, double isovalue,
-                                  const Encoder_options& options) {
-  check_options(options);
+namespace internal {
+
+/// What both codings of a frame share: signs, connectivity, the exact vertices and diagonals.
+struct Frame_analysis {
+  Sign_grid signs;
+  Connectivity_streams connectivity;
+  std::vector<Cell_key> cells;
+  std::vector<Vec3> exact_positions;
+  std::vector<bool> exact_diagonals;
+};
+
+inline Frame_analysis analyse_frame(const Signed_field& field) {
+  Frame_analysis a;
+  a.signs = field.sign_grid();
+  a.cells = encode_connectivity(a.signs, Sign_octree(a.signs), a.connectivity);
+  a.exact_positions = qef_positions(field, a.signs, a.cells);
+  a.exact_diagonals = exact_diagonals(a.signs, a.cells, a.exact_positions);
+  return a;
+}
+
+inline Encoded_frame start_frame(const Frame_analysis& a, double isovalue, const Quantization& q) {
   Encoded_frame out;
-  out.signs = field.sign_grid();
-  const Sign_octree tree(out.signs);
-  Connectivity_streams conn;
-  const std::vector<Cell_key> cells = encode_connectivity(out.signs, tree, conn);
-  out.exact_positions = qef_positions(field, out.signs, cells);
+  out.signs = a.signs;
+  out.cells = a.cells;
+  out.exact_positions = a.exact_positions;
+  out.exact_diagonals = a.exact_diagonals;
+  out.record.isovalue = isovalue;
+  out.record.normal_step = q.normal_step;
+  out.record.tangential_step = q.tangential_step;
+  out.record.vertex_count = std::uint32_t(a.exact_positions.size());
+  out.statistics.vertices = a.exact_positions.size();
+  out.statistics.point_bytes = a.connectivity.points.size();
+  out.statistics.leaf_bytes = a.connectivity.leaf_bits.size();
+  out.statistics.normal_step = q.normal_step;
+  out.statistics.tangential_step = q.tangential_step;
+  return out;
+}
+
+inline Quantization quantization(const Encoder_options& o, double normal_step) {
+  return {normal_step, std::min(1.0, normal_step * o.tangential_factor)};
+}
+
+/// Codes an analysed frame statically.
+inline Encoded_frame encode_intra(const Frame_analysis& a, double isovalue, const Encoder_options& options) {
+  std::vector<Vec3> decoded;
   auto code = [&](double normal_step, std::vector<std::uint8_t>& bytes) {
-    const Quantization q{normal_step, std::min(1.0, normal_step * options.tangential_factor)};
-    out.decoded_positions = out.exact_positions;
-    bytes = encode_geometry(out.signs, cells, q, out.decoded_positions);
+    const Quantization q = quantization(options, normal_step);
+    decoded = a.exact_positions;
+    bytes = encode_geometry(a.signs, a.cells, q, decoded);
     return q;
   };
   std::vector<std::uint8_t> geometry;
   Quantization q;
-  const std::size_t n = out.exact_positions.size();
+  const std::size_t n = a.exact_positions.size();
   if (options.bits_per_vertex > 0 && n > 0) {
-    const double target_bytes =
-        options.bits_per_vertex * double(n) / 8 - double(conn.points.size() + conn.leaf_bits.size());
-    const double lo0 = std::log(min_quantization_step), hi0 = std::log(1.0 / options.tangential_factor);
-    double lo = lo0, hi = hi0;  // geometry bytes decrease as the step grows
-    for (int it = 0; it < 30; ++it) {
+    const double target_bytes = options.bits_per_vertex * double(n) / 8 -
+                                double(a.connectivity.points.size() + a.connectivity.leaf_bits.size());
+    double lo = std::log(min_quantization_step), hi = std::log(1.0 / options.tangential_factor);
+    for (int it = 0; it < 30; ++it) {  // geometry bytes decrease as the step grows
       const double mid = 0.5 * (lo + hi);
       code(std::exp(mid), geometry);
       (double(geometry.size()) > target_bytes ? lo : hi) = mid;
@@ -100,17 +193,172 @@ inline Encoded_frame encode_frame(const Signed_field& field, double isovalue,
   } else {
     q = code(options.normal_step, geometry);
   }
-  std::vector<std::uint8_t> diagonals = encode_diagonals(
-      out.signs, cells, out.decoded_positions, exact_diagonals(out.signs, cells, out.exact_positions));
-  out.record.isovalue = isovalue;
-  out.record.normal_step = q.normal_step;
-  out.record.tangential_step = q.tangential_step;
-  out.record.vertex_count = std::uint32_t(n);
-  out.statistics = {n, conn.points.size(), conn.leaf_bits.size(), geometry.size(),
-                    diagonals.size(), q.normal_step, q.tangential_step};
-  out.record.sections = {std::move(conn.points), std::move(conn.leaf_bits), std::move(geometry),
+  Encoded_frame out = start_frame(a, isovalue, q);
+  out.decoded_positions = std::move(decoded);
+  std::vector<std::uint8_t> diagonals = encode_diagonals(a.signs, a.cells, out.decoded_positions, a.exact_diagonals);
+  out.statistics.geometry_bytes = geometry.size();
+  out.statistics.diagonal_bytes = diagonals.size();
+  out.record.sections = {a.connectivity.points, a.connectivity.leaf_bits, std::move(geometry), std::move(diagonals)};
+  return out;
+}
+
+/// The parameters a P-frame's decoder needs besides the steps (its third section).
+struct Prediction_parameters {
+  unsigned block_size = 8;
+  double motion_step = 1.0 / 64;
+  Likelihood_ellipsoid ellipsoid;
+  Lloyd_quantizer lloyd;
+
+  std::vector<std::uint8_t> bytes() const {
+    Byte_writer w;
+    w.put(std::uint8_t(block_size));
+    w.put(motion_step);
+    w.put(ellipsoid.normal_radius);
+    w.put(ellipsoid.tangential_radius);
+    for (std::int8_t o : lloyd.offsets()) w.put(o);
+    return std::move(w.bytes);
+  }
+  static Prediction_parameters read(const std::vector<std::uint8_t>& b) {
+    Byte_reader r(b.data(), b.size());
+    Prediction_parameters p;
+    p.block_size = r.get<std::uint8_t>("the block size");
+    p.motion_step = r.get<double>("the motion step");
+    p.ellipsoid.normal_radius = r.get<double>("an ellipsoid radius");
+    p.ellipsoid.tangential_radius = r.get<double>("an ellipsoid radius");
+    std::array<std::int8_t, Lloyd_quantizer::levels> offsets;
+    for (auto& o : offsets) o = r.get<std::int8_t>("the Lloyd levels");
+    p.lloyd = Lloyd_quantizer(offsets);
+    if (r.remaining() != 0 || p.block_size < 2 || p.block_size > 128 ||
+        !(p.motion_step >= min_quantization_step && p.motion_step <= 1) ||
+        !(p.ellipsoid.normal_radius > 0 && p.ellipsoid.normal_radius <= 4) ||
+        !(p.ellipsoid.tangential_radius > 0 && p.ellipsoid.tangential_radius <= 4) ||
+        std::any_of(offsets.begin(), offsets.end(), [](std::int8_t o) { return o == -128; }))
+      throw Corrupt_stream("bad prediction parameters");
+    return p;
+  }
+  /// Largest motion vector component, in motion steps (twice the grid).
+  std::int32_t motion_limit(int exponent) const {
+    return std::int32_t(std::min(1e9, std::ldexp(2.0, exponent) / motion_step));
+  }
+};
+
+/// The blocks holding the vertices of `cells` (sorted keys) and each vertex's block index.
+inline std::vector<Cell_key> vertex_blocks(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                                           unsigned block_size, std::vector<std::uint32_t>* of_vertex) {
+  std::vector<Cell_key> per_vertex;
+  for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o, unsigned, unsigned) {
+    per_vertex.push_back(block_of(o, block_size));
+  });
+  std::vector<Cell_key> blocks = per_vertex;
+  std::sort(blocks.begin(), blocks.end());
+  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  if (of_vertex)
+    for (Cell_key b : per_vertex)
+      of_vertex->push_back(std::uint32_t(std::lower_bound(blocks.begin(), blocks.end(), b) - blocks.begin()));
+  return blocks;
+}
+
+/// The predictor of a P-frame: the motion of the vertex's block, then Vertex_predictor; none
+/// in no-motion blocks. (Interpolating the motion between neighbouring blocks, as video
+/// coders' overlapped block compensation does, was tried and lost 3-5% on the metaball
+/// sequences: neighbouring blocks often hold different, independently moving blobs.)
+/// Counts the predicted vertices.
+class Block_predictor {
+public:
+  Block_predictor(const Reference_surface& reference, const Prediction_parameters& p,
+                  const std::vector<Cell_key>& blocks, const std::vector<Quantized_motion>& motion)
+      : predictor_(reference, p.ellipsoid), block_size_(p.block_size), motion_step_(p.motion_step),
+        blocks_(blocks), motion_(motion) {}
+
+  std::optional<Vertex_prediction> operator()(const std::array<std::uint32_t, 3>& o, unsigned config, unsigned patch) {
+    const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), block_of(o, block_size_));
+    const Quantized_motion& m = motion_[std::size_t(it - blocks_.begin())];
+    if (!m) return std::nullopt;
+    const Vec3 T{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
+    auto prediction = predictor_.predict(o, config, patch, T);
+    predicted_ += prediction.has_value();
+    return prediction;
+  }
+  double normal_coordinate(const Vertex_prediction& p, const Vec3& b, const Vec3& n) const {
+    return predictor_.normal_coordinate(p, b, n);
+  }
+  std::size_t predicted() const { return predicted_; }
+
+private:
+  Vertex_predictor predictor_;
+  unsigned block_size_;
+  double motion_step_;
+  const std::vector<Cell_key>& blocks_;
+  const std::vector<Quantized_motion>& motion_;
+  std::size_t predicted_ = 0;
+};
+
+/// Codes an analysed frame as a P-frame predicted from `reference` (the previous decoded
+/// frame) and `previous` (the squared distance to it).
+inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, const Encoder_options& options,
+                                      const Reference_surface& reference, Squared_distance_approximant& previous) {
+  const Quantization q = quantization(options, options.normal_step);
+  Prediction_parameters p;
+  p.block_size = options.motion.block_size;
+  p.motion_step = options.motion_step;
+  p.ellipsoid = options.ellipsoid;
+  std::vector<std::uint32_t> block_of_vertex;
+  const std::vector<Cell_key> blocks = vertex_blocks(a.signs, a.cells, p.block_size, &block_of_vertex);
+  std::vector<Cell_key> vertex_block_keys;
+  for (std::uint32_t b : block_of_vertex) vertex_block_keys.push_back(blocks[b]);
+  const auto estimated = estimate_block_motion(a.exact_positions, vertex_block_keys, previous, options.motion);
+  const std::int32_t limit = p.motion_limit(a.signs.exponent());
+  std::vector<Quantized_motion> motion(blocks.size());
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Block_motion& m = estimated.at(blocks[i]);
+    if (!m.has_motion) continue;
+    std::array<std::int32_t, 3> v;
+    for (int k = 0; k < 3; ++k)
+      v[k] = std::int32_t(std::clamp<double>(std::round(m.translation[k] / p.motion_step), -limit, limit));
+    motion[i] = v;
+  }
+  std::vector<std::uint8_t> motion_bytes = encode_motion(blocks, motion, limit);
+  // Lloyd levels from a first pass over the residuals (the thresholds, hence the residual
+  // indices, do not depend on the levels), then the real pass.
+  std::vector<double> residuals;
+  {
+    std::vector<Vec3> positions = a.exact_positions;
+    Bit_encoder u, v;
+    Block_predictor predict(reference, p, blocks, motion);
+    code_geometry(u, v, a.signs, a.cells, q, p.lloyd, predict, positions, &residuals);
+  }
+  p.lloyd = Lloyd_quantizer::fit(residuals);
+  Encoded_frame out = start_frame(a, isovalue, q);
+  out.record.type = Frame_type::predicted;
+  out.decoded_positions = a.exact_positions;
+  Bit_encoder unpredicted, predicted;
+  Block_predictor predict(reference, p, blocks, motion);
+  code_geometry(unpredicted, predicted, a.signs, a.cells, q, p.lloyd, predict, out.decoded_positions);
+  std::vector<std::uint8_t> diagonals = encode_diagonals(a.signs, a.cells, out.decoded_positions, a.exact_diagonals);
+  std::vector<std::uint8_t> parameters = p.bytes();
+  std::vector<std::uint8_t> predicted_bytes = predicted.coder.finish(), unpredicted_bytes = unpredicted.coder.finish();
+  Frame_statistics& s = out.statistics;
+  s.type = Frame_type::predicted;
+  s.parameter_bytes = parameters.size();
+  s.motion_bytes = motion_bytes.size();
+  s.predicted_geometry_bytes = predicted_bytes.size();
+  s.geometry_bytes = unpredicted_bytes.size();
+  s.diagonal_bytes = diagonals.size();
+  s.blocks = blocks.size();
+  s.predicted_blocks = std::size_t(std::count_if(motion.begin(), motion.end(), [](const Quantized_motion& m) { return m.has_value(); }));
+  s.predicted_vertices = predict.predicted();
+  out.record.sections = {a.connectivity.points, a.connectivity.leaf_bits, std::move(parameters),
+                         std::move(motion_bytes), std::move(predicted_bytes), std::move(unpredicted_bytes),
                          std::move(diagonals)};
   return out;
+}
+
+}  // namespace internal
+
+/// Codes one frame statically.
+inline Encoded_frame encode_frame(const Signed_field& field, double isovalue, const Encoder_options& options) {
+  check_options(options);
+  return internal::encode_intra(internal::analyse_frame(field), isovalue, options);
 }
 
 struct Encoded_stream {
@@ -123,6 +371,7 @@ struct Encoded_stream {
 template <class Visit>
 Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Inside inside,
                                   const Encoder_options& options, Visit&& visit) {
+  check_options(options);
   if (frames.empty()) throw Invalid_input("no frame to encode");
   Stream_contents s;
   const Scalar_grid& first = *frames.front().volume;
@@ -130,13 +379,25 @@ Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Insid
   s.header.spacing = first.spacing;
   for (int k = 0; k < 3; ++k) s.header.dims[k] = std::uint32_t(first.dims[k]);
   Encoded_stream out;
+  std::optional<Reference_surface> reference;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Scalar_grid& v = *frames[i].volume;
     if (v.dims != first.dims)
       throw Invalid_input("frame " + std::to_string(i) + " has other dimensions than frame 0");
     const Signed_field field(v, frames[i].isovalue, inside);
     s.header.exponent = field.exponent();
-    Encoded_frame f = encode_frame(field, frames[i].isovalue, options);
+    const internal::Frame_analysis a = internal::analyse_frame(field);
+    Encoded_frame f = internal::encode_intra(a, frames[i].isovalue, options);
+    const bool forced_intra = options.gop > 0 && i % options.gop == 0;
+    if (options.mode == Coding_mode::motion_prediction && !forced_intra && reference) {
+      Squared_distance_approximant previous(reference->surface());
+      Encoded_frame p = internal::encode_predicted(a, frames[i].isovalue, options, *reference, previous);
+      const std::size_t intra_bytes = f.statistics.section_bytes(), predicted_bytes = p.statistics.section_bytes();
+      if (predicted_bytes < intra_bytes) f = std::move(p);
+      f.statistics.intra_bytes = intra_bytes;
+      f.statistics.predicted_bytes = predicted_bytes;
+    }
+    if (options.mode == Coding_mode::motion_prediction) reference.emplace(f.signs, f.cells, f.decoded_surface());
     out.frames.push_back(f.statistics);
     s.frames.push_back(std::move(f.record));
     visit(i);
@@ -158,13 +419,17 @@ struct Decoded_frame {
 };
 
 /// Decodes frame `record` of a stream with `header`, up to octree level `level` (-1 = all).
+/// A P-frame decoded in full needs the previous frame's decoded surface, `previous`.
 inline Decoded_frame decode_frame(const Stream_header& header, const Frame_record& record,
-                                  int level = -1) {
+                                  int level = -1, const Reference_surface* previous = nullptr) {
   const int n = header.exponent;
   if (level < 0) level = n;
   if (level > n)
     throw Invalid_input("level " + std::to_string(level) + " exceeds the octree depth " +
                         std::to_string(n));
+  const bool predicted = record.type == Frame_type::predicted;
+  if (predicted && level == n && !previous)
+    throw Corrupt_stream("a P-frame without its previous frame (decode from an I-frame)");
   Decoded_frame out;
   out.isovalue = record.isovalue;
   out.connectivity =
@@ -177,26 +442,67 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
     const unsigned c = cell_configuration(g, cell_origin(k), size);
     if (c != 0 && c != 255) crossed.push_back(k);
   }
-  if (level == n) {
-    if (internal::vertex_count(g, crossed, 1) != record.vertex_count)
-      throw Corrupt_stream("vertex count does not match the connectivity");
-    out.mesh = decode_surface(record.sections[3], g, crossed,
-                              decode_geometry(record.sections[2], g, crossed,
-                                              Quantization{record.normal_step, record.tangential_step}));
-  } else {
-    out.mesh = internal::contour_cells(g, crossed, size,
-                                       internal::predicted_positions(g, crossed, size));
+  if (level < n) {
+    out.mesh = internal::contour_cells(g, crossed, size, internal::predicted_positions(g, crossed, size));
+    return out;
   }
+  if (internal::vertex_count(g, crossed, 1) != record.vertex_count)
+    throw Corrupt_stream("vertex count does not match the connectivity");
+  const Quantization q{record.normal_step, record.tangential_step};
+  if (!predicted) {
+    out.mesh = decode_surface(record.sections[3], g, crossed, decode_geometry(record.sections[2], g, crossed, q));
+    return out;
+  }
+  const internal::Prediction_parameters p = internal::Prediction_parameters::read(record.sections[2]);
+  const std::vector<Cell_key> blocks = internal::vertex_blocks(g, crossed, p.block_size, nullptr);
+  const std::vector<Quantized_motion> motion = decode_motion(record.sections[3], blocks, p.motion_limit(n));
+  std::vector<internal::Vec3> positions(record.vertex_count, {{0, 0, 0}});
+  Bit_decoder predicted_coder{Range_decoder(record.sections[4].data(), record.sections[4].size())};
+  Bit_decoder unpredicted_coder{Range_decoder(record.sections[5].data(), record.sections[5].size())};
+  internal::Block_predictor predict(*previous, p, blocks, motion);
+  internal::code_geometry(unpredicted_coder, predicted_coder, g, crossed, q, p.lloyd, predict, positions);
+  internal::check_inside_grid(positions, g, q);
+  out.mesh = decode_surface(record.sections[6], g, crossed, std::move(positions));
   return out;
 }
 
-/// Decodes every frame of a stream to world-coordinate meshes.
+/// Decodes the frames of a stream in order, keeping what the next P-frame predicts from.
+/// Start it at frame 0 or at any I-frame; after a frame that failed to decode, it refuses
+/// P-frames until the next I-frame (where decoding resynchronizes).
+class Sequence_decoder {
+public:
+  explicit Sequence_decoder(const Stream_header& header) : header_(header) {}
+
+  /// The next frame, up to octree level `level` (-1 = all); a P-frame is also decoded in full
+  /// for the frames after it.
+  Decoded_frame decode(const Frame_record& record, int level = -1) {
+    std::optional<Reference_surface> previous;
+    if (record.type == Frame_type::predicted && last_)
+      previous.emplace(last_->connectivity.signs, last_->connectivity.cells, last_->mesh);
+    last_.reset();  // after a failure, P-frames are refused until the next I-frame
+    Decoded_frame d = decode_frame(header_, record, -1, previous ? &*previous : nullptr);
+    last_ = d;
+    return level < 0 || level == header_.exponent ? d : decode_frame(header_, record, level);
+  }
+
+private:
+  Stream_header header_;
+  std::optional<Decoded_frame> last_;  // at full resolution: its cells are the crossed ones
+};
+
+/// Decodes the frames `first` .. end of a stream to world-coordinate meshes; `first` must be
+/// 0 or an I-frame. Errors name the frame.
 inline std::vector<Triangle_soup> decode_isosurfaces(const std::vector<std::uint8_t>& bytes,
-                                                     int level = -1) {
+                                                     int level = -1, std::size_t first = 0) {
   const Stream_contents s = read_stream(bytes.data(), bytes.size());
+  Sequence_decoder decoder(s.header);
   std::vector<Triangle_soup> out;
-  for (const Frame_record& f : s.frames) {
-    out.push_back(decode_frame(s.header, f, level).mesh);
+  for (std::size_t i = first; i < s.frames.size(); ++i) {
+    try {
+      out.push_back(decoder.decode(s.frames[i], level).mesh);
+    } catch (const Corrupt_stream& e) {
+      throw Corrupt_stream("frame " + std::to_string(i) + ": " + e.what());
+    }
     to_world(out.back(), s.header.spacing);
   }
   return out;

@@ -9,8 +9,13 @@
 // with normal_step <= tangential_step (the normal component carries the shape), and
 // reconstructed as o + f.origin + q_n normal_step normal + sum q_t tangential_step tangent_i
 // (not clamped: each component of the reconstruction error is at most half its step, so a
-// vertex leaves its cell by at most that much). The q are coded with
-// code_integer(), each component in its own context set per configuration c (3 x 256 sets).
+// vertex leaves its cell by at most that much). The q are coded with code_integer(), the
+// tangential ones first, each component in its own context set per configuration c.
+// Predicted vertices (P-frames, Vertex_prediction.h) differ in the normal component only:
+// with b the decoded tangential position and s the predicted normal coordinate there,
+//   q_n = round((r . normal - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
+// level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in a fourth
+// context set per configuration; the predicted vertices' residuals go to their own stream.
 // Triangulation: each quad of the exact surface is split along its shorter diagonal. The
 // decoder guesses the same rule on the decoded positions; where the guess differs (nearly
 // equal diagonals), a flip bit corrects it, so the decoded mesh has exactly the encoder's
@@ -23,12 +28,15 @@
 
 #include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/Errors.h>
+#include <CGAL/Isosurface_compression/Lloyd_quantizer.h>
+#include <CGAL/Isosurface_compression/Vertex_prediction.h>
 #include <CGAL/Isosurface_compression/internal/Contouring.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace CGAL {
@@ -45,14 +53,35 @@ constexpr double min_quantization_step = 1e-6;
 
 namespace internal {
 
+/// The predictor of static coding: no vertex is predicted.
+struct No_prediction {
+  std::optional<Vertex_prediction> operator()(const std::array<std::uint32_t, 3>&, unsigned, unsigned) const {
+    return std::nullopt;
+  }
+  double normal_coordinate(const Vertex_prediction&, const Vec3&, const Vec3&) const { return 0; }
+};
+
+/// Context sets of the residual components, per configuration.
+struct Geometry_models {
+  std::vector<Integer_models> normal = std::vector<Integer_models>(256);
+  std::vector<Integer_models> tangential = std::vector<Integer_models>(512);  // [config][component]
+  std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(256);
+};
+
 /// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
-/// order) holds the decoded positions. The encoder passes the exact ones in.
-template <class Coder>
-void code_geometry(Coder& coder, const Sign_grid& g, const std::vector<Cell_key>& cells,
-                   const Quantization& q, std::vector<Vec3>& positions) {
+/// order) holds the decoded positions. The encoder passes the exact ones in. `predict(o,
+/// config, patch)` gives the vertex's prediction or none, and predict.normal_coordinate(
+/// prediction, b, normal) its normal coordinate at the decoded tangential position b
+/// (Vertex_predictor's interface); predicted vertices go to
+/// `predicted`, the others to `unpredicted` (the same coder in static coding). The residuals
+/// of predicted normal components, in steps, are appended to `predicted_residuals` if given.
+template <class Coder, class Predict>
+void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
+                   const std::vector<Cell_key>& cells, const Quantization& q,
+                   const Lloyd_quantizer& lloyd, Predict&& predict, std::vector<Vec3>& positions,
+                   std::vector<double>* predicted_residuals = nullptr) {
   const Cell_tables& t = cell_tables();
-  std::vector<Integer_models> normal(256);
-  std::vector<Integer_models> tangential(512);  // [config][component]
+  Geometry_models models;
   std::size_t i = 0;
   for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
                                         unsigned config, unsigned patch) {
@@ -60,16 +89,29 @@ void code_geometry(Coder& coder, const Sign_grid& g, const std::vector<Cell_key>
     const Vec3 base{{o[0] + f.origin[0], o[1] + f.origin[1], o[2] + f.origin[2]}};
     Vec3& x = positions[i++];
     const Vec3 r{{x[0] - base[0], x[1] - base[1], x[2] - base[2]}};
-    auto along = [&](const Vec3& a) { return r[0] * a[0] + r[1] * a[1] + r[2] * a[2]; };
-    const std::int32_t qn =
-        code_integer(coder, std::int32_t(std::lround(along(f.normal) / q.normal_step)), normal[config]);
+    const std::optional<Vertex_prediction> prediction = predict(o, config, patch);
+    Coder& coder = prediction ? predicted : unpredicted;
     const std::int32_t q1 = code_integer(
-        coder, std::int32_t(std::lround(along(f.tangent1) / q.tangential_step)), tangential[2 * config]);
+        coder, std::int32_t(std::lround(dot(r, f.tangent1) / q.tangential_step)), models.tangential[2 * config]);
     const std::int32_t q2 = code_integer(
-        coder, std::int32_t(std::lround(along(f.tangent2) / q.tangential_step)), tangential[2 * config + 1]);
+        coder, std::int32_t(std::lround(dot(r, f.tangent2) / q.tangential_step)), models.tangential[2 * config + 1]);
+    Vec3 b;
     for (int k = 0; k < 3; ++k)
-      x[k] = base[k] + qn * q.normal_step * f.normal[k] + q1 * q.tangential_step * f.tangent1[k] +
-             q2 * q.tangential_step * f.tangent2[k];
+      b[k] = base[k] + q1 * q.tangential_step * f.tangent1[k] + q2 * q.tangential_step * f.tangent2[k];
+    double normal_coordinate;
+    if (prediction) {
+      const double s = predict.normal_coordinate(*prediction, b, f.normal);
+      const double e = (dot(r, f.normal) - s) / q.normal_step;
+      if (predicted_residuals) predicted_residuals->push_back(e);
+      const std::int32_t qn =
+          code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)), models.predicted_normal[config]);
+      normal_coordinate = s + lloyd.reconstruct(qn) * q.normal_step;
+    } else {
+      const std::int32_t qn =
+          code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[config]);
+      normal_coordinate = qn * q.normal_step;
+    }
+    for (int k = 0; k < 3; ++k) x[k] = b[k] + normal_coordinate * f.normal[k];
   });
 }
 
@@ -93,6 +135,22 @@ struct Diagonal_split {
     return guess != flip;
   }
 };
+
+}  // namespace internal
+
+namespace internal {
+
+/// An encoder's vertex lies in its cell up to its reconstruction error (half a step per
+/// frame axis; a full normal step for predicted vertices): anything farther outside the grid
+/// box comes from corrupted residuals.
+inline void check_inside_grid(const std::vector<Vec3>& positions, const Sign_grid& g, const Quantization& q) {
+  const double slack = std::sqrt(q.normal_step * q.normal_step + 0.5 * q.tangential_step * q.tangential_step);
+  const double high = double(g.size() - 1) + slack;
+  for (const auto& p : positions)
+    for (double x : p)
+      if (!(x >= -slack && x <= high))
+        throw Corrupt_stream("a decoded vertex lies outside the grid (corrupted geometry)");
+}
 
 }  // namespace internal
 
@@ -135,7 +193,7 @@ inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g,
                                                  const Quantization& q,
                                                  std::vector<std::array<double, 3>>& positions) {
   Bit_encoder coder;
-  internal::code_geometry(coder, g, cells, q, positions);
+  internal::code_geometry(coder, coder, g, cells, q, Lloyd_quantizer(), internal::No_prediction(), positions);
   return coder.coder.finish();
 }
 
@@ -147,15 +205,8 @@ inline std::vector<std::array<double, 3>> decode_geometry(const std::vector<std:
   std::vector<std::array<double, 3>> positions(internal::vertex_count(g, cells, 1),
                                                {{0, 0, 0}});
   Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
-  internal::code_geometry(coder, g, cells, q, positions);
-  // An encoder's vertex lies in its cell up to half a step per frame axis: anything farther
-  // outside the grid box comes from corrupted residuals.
-  const double slack = 0.5 * std::sqrt(q.normal_step * q.normal_step + 2 * q.tangential_step * q.tangential_step);
-  const double high = double(g.size() - 1) + slack;
-  for (const auto& p : positions)
-    for (double x : p)
-      if (!(x >= -slack && x <= high))
-        throw Corrupt_stream("a decoded vertex lies outside the grid (corrupted geometry)");
+  internal::code_geometry(coder, coder, g, cells, q, Lloyd_quantizer(), internal::No_prediction(), positions);
+  internal::check_inside_grid(positions, g, q);
   return positions;
 }
 

@@ -1,16 +1,20 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The stream container of the isosurface codec (all integers little-endian).
 //
-//   header   "ISOC"  u16 version (1)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//   header   "ISOC"  u16 version (2)  u8 grid exponent n  u8 inside (0 above, 1 below)
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
-//   frame    u8 type (0 = I-frame: coded statically)  f64 isovalue
-//            f64 normal step  f64 tangential step  u32 vertex count
+//   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
+//            previous frame)  f64 isovalue  f64 normal step  f64 tangential step
+//            u32 vertex count
 //            u8 section count, then per section u32 length, then the sections' bytes
-//            (I-frame: connectivity points, leaf bits, geometry, triangulation flips)
+//            (I-frame: connectivity points, leaf bits, geometry, triangulation flips;
+//             P-frame: connectivity points, leaf bits, prediction parameters, motion
+//             vectors, predicted geometry, unpredicted geometry, triangulation flips)
 //   trailer  u32 CRC-32 (zlib) of every byte before it
-// A frame type names its sections, so a predicted frame type (P-frame: motion vectors,
-// prediction residuals) is added by a new type code without changing the layout. Every read
-// is bounds-checked; sizes are validated before any allocation that depends on them.
+// A frame type names its sections, so frame types are added without changing the layout.
+// Version 2 added P-frames and codes the tangential residual components before the normal
+// one. Every read is bounds-checked; sizes are validated before any allocation that depends
+// on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 
@@ -30,9 +34,9 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-constexpr std::uint16_t stream_version = 1;
+constexpr std::uint16_t stream_version = 2;
 
-enum class Frame_type : std::uint8_t { intra = 0 };
+enum class Frame_type : std::uint8_t { intra = 0, predicted = 1 };
 
 struct Stream_header {
   int exponent = 1;
@@ -106,7 +110,7 @@ inline std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
   return std::uint32_t(crc);
 }
 
-inline std::size_t section_count_of(Frame_type t) { return t == Frame_type::intra ? 4 : 0; }
+inline std::size_t section_count_of(Frame_type t) { return t == Frame_type::intra ? 4 : 7; }
 
 }  // namespace internal
 
@@ -168,7 +172,7 @@ inline Stream_contents read_stream(const std::uint8_t* data, std::size_t size) {
   s.frames.resize(frames);
   for (Frame_record& f : s.frames) {
     const auto type = r.get<std::uint8_t>("a frame type");
-    if (type != std::uint8_t(Frame_type::intra))
+    if (type != std::uint8_t(Frame_type::intra) && type != std::uint8_t(Frame_type::predicted))
       throw Corrupt_stream("unknown frame type " + std::to_string(type));
     f.type = Frame_type(type);
     f.isovalue = r.get<double>("an isovalue");

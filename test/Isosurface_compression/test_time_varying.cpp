@@ -1,0 +1,365 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Tests of time-varying coding: squared-distance approximant, block motion estimation, the
+// Lloyd quantizer, motion vector coding, P-frames (round trips, bounds, entry at I-frames,
+// fallback to I-coding) and bad sequences and streams.
+#include "Analytic_volumes.h"
+#include "Generated_sequences.h"
+
+#include <CGAL/Isosurface_compression/Codec.h>
+#include <CGAL/Isosurface_compression/Lloyd_quantizer.h>
+#include <CGAL/Isosurface_compression/Motion_coder.h>
+#include <CGAL/Isosurface_compression/Motion_estimation.h>
+#include <CGAL/Isosurface_compression/Squared_distance_approximant.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <random>
+
+namespace ic = CGAL::Isosurface_compression;
+
+namespace {
+
+ic::Scalar_grid sphere_at(std::size_t n, const std::array<double, 3>& c, double radius) {
+  return test_volumes::sample(n, n, n, [&](double x, double y, double z) {
+    return std::sqrt((x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2])) - radius;
+  });
+}
+
+// The uncompressed dual-contouring surface of a signed-distance volume, lattice units.
+struct Exact_surface {
+  ic::Sign_grid signs;
+  std::vector<ic::Cell_key> cells;
+  std::vector<std::array<double, 3>> points;
+  ic::Triangle_soup soup;
+};
+
+Exact_surface exact_surface(const ic::Scalar_grid& v, double isovalue, ic::Inside inside) {
+  const ic::Signed_field f(v, isovalue, inside);
+  Exact_surface s;
+  s.signs = f.sign_grid();
+  s.cells = ic::heterogeneous_grid_cells(s.signs);
+  s.points = ic::qef_positions(f, s.signs, s.cells);
+  s.soup = ic::internal::contour_cells(s.signs, s.cells, 1, s.points);
+  return s;
+}
+
+std::vector<ic::Volume_frame> frames_of(const isocodec::Generated_sequence& s) {
+  std::vector<ic::Volume_frame> out;
+  for (const auto& v : s.volumes) out.push_back({&v, s.isovalue});
+  return out;
+}
+
+ic::Encoder_options mode(ic::Coding_mode m, std::size_t gop = 0) {
+  ic::Encoder_options o;
+  o.mode = m;
+  o.gop = gop;
+  return o;
+}
+
+// Decodes every frame with a Sequence_decoder started at frame `first`.
+std::vector<ic::Decoded_frame> decode_all(const std::vector<std::uint8_t>& bytes, std::size_t first = 0) {
+  const ic::Stream_contents s = ic::read_stream(bytes.data(), bytes.size());
+  ic::Sequence_decoder d(s.header);
+  std::vector<ic::Decoded_frame> out;
+  for (std::size_t i = first; i < s.frames.size(); ++i) out.push_back(d.decode(s.frames[i]));
+  return out;
+}
+
+std::vector<std::uint8_t> with_checksum(std::vector<std::uint8_t> bytes) {
+  const std::uint32_t crc = ic::internal::crc32_of(bytes.data(), bytes.size() - 4);
+  std::memcpy(bytes.data() + bytes.size() - 4, &crc, 4);
+  return bytes;
+}
+
+// ---------------------------------------------------------------- approximant, motion
+
+TEST(SquaredDistanceApproximant, MatchesTheExactSquaredDistanceNearTheSurface) {
+  const Exact_surface s = exact_surface(sphere_at(33, {{16.2, 15.9, 16.1}}, 9), 0, ic::Inside::below);
+  ic::Squared_distance_approximant d2(s.soup);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 200; ++i) {
+    // Points within a voxel of the surface: d2 is smooth there, the fit nearly exact.
+    const auto& p = s.points[std::size_t(i) * 7 % s.points.size()];
+    const Eigen::Vector3d y(p[0] + 1 + u(rng), p[1] + 1 + u(rng), p[2] + 1 + u(rng));
+    const double exact = d2.squared_distance(y);
+    const ic::Quadratic_model m = d2.model(y);
+    EXPECT_NEAR(m.value, exact, 0.05 + 0.05 * exact);
+    // The gradient of d^2 = 2 d n has length 2 sqrt(d^2).
+    EXPECT_NEAR(m.gradient.norm(), 2 * std::sqrt(exact), 0.25);
+  }
+  EXPECT_LT(d2.evaluated_samples(), std::size_t(20000)) << "the approximant is evaluated lazily";
+}
+
+TEST(MotionEstimation, RecoversASubVoxelTranslation) {
+  const std::size_t n = 65;
+  const std::array<double, 3> c{{30.1, 31.2, 32.3}};
+  const Eigen::Vector3d moved(0.3, -0.2, 0.45);
+  const Exact_surface before = exact_surface(sphere_at(n, c, 12), 0, ic::Inside::below);
+  const Exact_surface after =
+      exact_surface(sphere_at(n, {{c[0] + moved[0], c[1] + moved[1], c[2] + moved[2]}}, 12), 0, ic::Inside::below);
+  ic::Squared_distance_approximant d2(before.soup);
+  for (unsigned block : {16u, 64u}) {
+    SCOPED_TRACE("block size " + std::to_string(block));
+    std::vector<ic::Cell_key> blocks;
+    ic::internal::for_each_cell_vertex(after.signs, after.cells, 1,
+                                       [&](std::size_t, const std::array<std::uint32_t, 3>& o, unsigned, unsigned) {
+                                         blocks.push_back(ic::internal::block_of(o, block));
+                                       });
+    std::map<ic::Cell_key, std::size_t> members;
+    for (ic::Cell_key b : blocks) ++members[b];
+    ic::Motion_options o;
+    o.block_size = block;
+    const auto motion = ic::estimate_block_motion(after.points, blocks, d2, o);
+    std::size_t checked = 0;
+    for (const auto& [key, m] : motion) {
+      if (members[key] < 100) continue;  // a small corner of the sphere does not fix T
+      EXPECT_TRUE(m.has_motion);
+      EXPECT_LT((m.translation + moved).norm(), 0.05) << m.translation.transpose();
+      ++checked;
+    }
+    EXPECT_GE(checked, 1u);
+  }
+}
+
+TEST(MotionEstimation, FastMotionIsFoundByTheIntegerSearch) {
+  const std::size_t n = 49;
+  const Exact_surface before = exact_surface(sphere_at(n, {{20.3, 24.1, 23.7}}, 7), 0, ic::Inside::below);
+  const Exact_surface after = exact_surface(sphere_at(n, {{23.1, 22.4, 24.9}}, 7), 0, ic::Inside::below);
+  ic::Squared_distance_approximant d2(before.soup);
+  const std::vector<ic::Cell_key> one_block(after.points.size(), 0);
+  ic::Motion_options o;
+  o.block_size = 64;
+  const auto motion = ic::estimate_block_motion(after.points, one_block, d2, o);
+  ASSERT_EQ(motion.size(), 1u);
+  EXPECT_TRUE(motion.begin()->second.has_motion);
+  EXPECT_LT((motion.begin()->second.translation + Eigen::Vector3d(2.8, -1.7, 1.2)).norm(), 0.05);
+}
+
+// ---------------------------------------------------------------- quantizer, motion coder
+
+TEST(LloydQuantizer, LevelsAreTheCentroidsAndStayInTheirIntervals) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0, 1.5);
+  std::vector<double> e;
+  for (int i = 0; i < 20000; ++i) e.push_back(g(rng));
+  const ic::Lloyd_quantizer q = ic::Lloyd_quantizer::fit(e);
+  for (long k = 1; k <= ic::Lloyd_quantizer::levels; ++k) {
+    double sum = 0;
+    std::size_t count = 0;
+    for (double x : e)
+      if (ic::Lloyd_quantizer::index(x) == k) {
+        sum += x;
+        ++count;
+      }
+    ASSERT_GT(count, 0u);
+    EXPECT_NEAR(q.reconstruct(k), sum / double(count), 0.02);  // fit pools both signs
+    EXPECT_LT(q.reconstruct(k), double(k)) << "a peaked distribution's centroid lies inside";
+    EXPECT_NEAR(q.reconstruct(-k), -q.reconstruct(k), 1e-12);
+  }
+  for (double x : e) EXPECT_LT(std::abs(x - q.reconstruct(ic::Lloyd_quantizer::index(x))), 1.0);
+  EXPECT_EQ(q.reconstruct(0), 0.0);
+  EXPECT_EQ(q.reconstruct(9), 9.0);
+}
+
+TEST(MotionCoder, RandomFieldsRoundTrip) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<ic::Cell_key> blocks;
+    for (std::uint32_t z = 0; z < 6; ++z)
+      for (std::uint32_t y = 0; y < 6; ++y)
+        for (std::uint32_t x = 0; x < 6; ++x)
+          if (rng() % 3 == 0) blocks.push_back(ic::cell_key(x, y, z));
+    std::vector<ic::Quantized_motion> motion(blocks.size());
+    std::uniform_int_distribution<std::int32_t> c(-300, 300);
+    for (auto& m : motion)
+      if (rng() % 4 != 0) m = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
+    const auto bytes = ic::encode_motion(blocks, motion, 1000);
+    EXPECT_EQ(ic::decode_motion(bytes, blocks, 1000), motion);
+    if (!blocks.empty() && std::any_of(motion.begin(), motion.end(), [](const auto& m) { return m && (*m)[0] > 100; }))
+      EXPECT_THROW(ic::decode_motion(bytes, blocks, 100), ic::Corrupt_stream);
+  }
+}
+
+// ---------------------------------------------------------------- P-frames
+
+TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
+  const ic::internal::Cell_tables& t = ic::internal::cell_tables();
+  for (const std::string name : {"merging", "advected"}) {
+    SCOPED_TRACE(name);
+    const auto seq = isocodec::generate_sequence(name, 65, 5);
+    const ic::Encoded_stream s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction));
+    const auto decoded = decode_all(s.bytes);
+    std::size_t p_frames = 0;
+    for (std::size_t i = 0; i < decoded.size(); ++i) {
+      SCOPED_TRACE("frame " + std::to_string(i));
+      const bool predicted = s.frames[i].type == ic::Frame_type::predicted;
+      p_frames += predicted;
+      const Exact_surface e = exact_surface(seq.volumes[i], seq.isovalue, seq.inside);
+      ASSERT_TRUE(decoded[i].connectivity.signs == e.signs) << "connectivity is not bit-exact";
+      const auto& cells = decoded[i].connectivity.cells;
+      const auto exact = ic::qef_positions(ic::Signed_field(seq.volumes[i], seq.isovalue, seq.inside), e.signs, cells);
+      EXPECT_EQ(decoded[i].mesh.triangles, ic::internal::contour_cells(e.signs, cells, 1, exact).triangles);
+      // Normal components within a step (predicted, Lloyd levels) or half a step (static);
+      // tangential ones within half their step.
+      const double ns = s.frames[i].normal_step, ts = s.frames[i].tangential_step;
+      double worst_n = 0, worst_t = 0;
+      std::size_t v = 0;
+      ic::internal::for_each_cell_vertex(
+          e.signs, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
+            const auto& fr = t.frames[config][p];
+            const auto d = ic::internal::minus(exact[v], decoded[i].mesh.points[v]);
+            ++v;
+            worst_n = std::max(worst_n, std::abs(ic::internal::dot(d, fr.normal)));
+            worst_t = std::max({worst_t, std::abs(ic::internal::dot(d, fr.tangent1)),
+                                std::abs(ic::internal::dot(d, fr.tangent2))});
+          });
+      EXPECT_LE(worst_n, (predicted ? 1.0 : 0.5) * ns + 1e-9);
+      EXPECT_LE(worst_t, 0.5 * ts + 1e-9);
+    }
+    EXPECT_GE(p_frames, 2u) << "the moving blobs are predicted";
+  }
+}
+
+TEST(TimeVarying, AShapeMovingRigidlyCostsLessThanFrameByFrame) {
+  std::vector<ic::Scalar_grid> volumes;
+  for (int f = 0; f < 5; ++f) volumes.push_back(sphere_at(49, {{20.1 + 0.7 * f, 22.2 - 0.4 * f, 23.3 + 0.2 * f}}, 10));
+  std::vector<ic::Volume_frame> frames;
+  for (const auto& v : volumes) frames.push_back({&v, 0});
+  const auto ff = ic::encode_isosurfaces(frames, ic::Inside::below, mode(ic::Coding_mode::frame_by_frame));
+  const auto mp = ic::encode_isosurfaces(frames, ic::Inside::below, mode(ic::Coding_mode::motion_prediction));
+  for (std::size_t i = 1; i < mp.frames.size(); ++i) {
+    EXPECT_EQ(mp.frames[i].type, ic::Frame_type::predicted);
+    EXPECT_GT(mp.frames[i].predicted_vertices, mp.frames[i].vertices / 2);
+    EXPECT_LT(mp.frames[i].section_bytes(), ff.frames[i].section_bytes());
+  }
+  EXPECT_EQ(mp.frames[0].section_bytes(), ff.frames[0].section_bytes());
+}
+
+TEST(TimeVarying, DecodingFromAnIFrameEqualsTheFullDecode) {
+  const auto seq = isocodec::generate_sequence("splitting", 49, 7);
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction, 3));
+  const auto full = decode_all(s.bytes);
+  for (std::size_t first : {std::size_t(3), std::size_t(6)}) {
+    ASSERT_EQ(s.frames[first].type, ic::Frame_type::intra) << "--gop 3 forces frame " << first;
+    const auto entered = decode_all(s.bytes, first);
+    for (std::size_t i = first; i < full.size(); ++i) {
+      EXPECT_EQ(entered[i - first].mesh.points, full[i].mesh.points) << "frame " << i;
+      EXPECT_EQ(entered[i - first].mesh.triangles, full[i].mesh.triangles) << "frame " << i;
+    }
+  }
+  EXPECT_EQ(s.frames[1].type, ic::Frame_type::predicted);
+  // Starting at a P-frame is refused with the frame's index.
+  try {
+    ic::decode_isosurfaces(s.bytes, -1, 1);
+    ADD_FAILURE() << "a decode starting at a P-frame succeeded";
+  } catch (const ic::Corrupt_stream& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 1"), std::string::npos) << e.what();
+  }
+  // A progressive decode of a P-frame is the static one of its connectivity.
+  const ic::Stream_contents c = ic::read_stream(s.bytes.data(), s.bytes.size());
+  ic::Sequence_decoder d(c.header);
+  d.decode(c.frames[0]);
+  const ic::Decoded_frame coarse = d.decode(c.frames[1], 3);
+  EXPECT_EQ(coarse.mesh.triangles, ic::decode_frame(c.header, c.frames[1], 3).mesh.triangles);
+  EXPECT_EQ(d.decode(c.frames[2]).mesh.points, full[2].mesh.points) << "the coarse decode kept the reference";
+}
+
+TEST(TimeVarying, AnUnpredictableFrameFallsBackToIntraCodingAtStaticCost) {
+  auto seq = isocodec::generate_sequence("merging", 49, 3);
+  seq.volumes.push_back(test_volumes::torus(49, 14, 5));  // a new shape elsewhere
+  for (float& x : seq.volumes.back().values) x = -x;       // and inside out
+  const auto frames = frames_of(seq);
+  const auto ff = ic::encode_isosurfaces(frames, seq.inside, mode(ic::Coding_mode::frame_by_frame));
+  const auto mp = ic::encode_isosurfaces(frames, seq.inside, mode(ic::Coding_mode::motion_prediction));
+  const ic::Frame_statistics& last = mp.frames.back();
+  EXPECT_EQ(last.type, ic::Frame_type::intra);
+  EXPECT_GT(last.predicted_bytes, last.intra_bytes) << "the encoder tried the P-coding";
+  EXPECT_EQ(last.section_bytes(), ff.frames.back().section_bytes());
+  // The whole stream: the new shape costs what it costs statically, the frames before it at
+  // most that (the P-frames' larger section tables are 12 bytes each).
+  EXPECT_LE(mp.bytes.size(), ff.bytes.size() + 12 * (frames.size() - 1));
+}
+
+// ---------------------------------------------------------------- bad input
+
+TEST(TimeVarying, FramesOfDifferentGridSizesAreRefused) {
+  const auto a = test_volumes::sphere(33, 10), b = test_volumes::sphere(35, 10);
+  try {
+    ic::encode_isosurfaces({{&a, 0}, {&a, 0}, {&b, 0}}, ic::Inside::below);
+    ADD_FAILURE() << "frames of different sizes were encoded";
+  } catch (const ic::Invalid_input& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TimeVarying, CorruptPFramesAreReportedWithTheirIndexAndDecodingResynchronizes) {
+  const auto seq = isocodec::generate_sequence("merging", 49, 6);
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction, 4));
+  const ic::Stream_contents good = ic::read_stream(s.bytes.data(), s.bytes.size());
+  ASSERT_EQ(good.frames[2].type, ic::Frame_type::predicted);
+  ASSERT_EQ(good.frames[4].type, ic::Frame_type::intra);
+  const auto full = decode_all(s.bytes);
+  // Each P-frame section made unreadable in turn: empty, or the parameters out of range.
+  for (std::size_t section = 2; section < 7; ++section) {
+    SCOPED_TRACE("section " + std::to_string(section));
+    ic::Stream_contents bad = good;
+    if (section == 2) bad.frames[2].sections[2][0] = 0;  // block size 0
+    else bad.frames[2].sections[section].clear();
+    const auto bytes = ic::write_stream(bad);
+    try {
+      ic::decode_isosurfaces(bytes);
+      ADD_FAILURE() << "the corrupt P-frame decoded";
+    } catch (const ic::Corrupt_stream& e) {
+      EXPECT_NE(std::string(e.what()).find("frame 2"), std::string::npos) << e.what();
+    }
+    // A decoder that goes on refuses the P-frame after it and recovers at the I-frame.
+    ic::Sequence_decoder d(bad.header);
+    d.decode(bad.frames[0]);
+    d.decode(bad.frames[1]);
+    EXPECT_THROW(d.decode(bad.frames[2]), ic::Corrupt_stream);
+    EXPECT_THROW(d.decode(bad.frames[3]), ic::Corrupt_stream);
+    EXPECT_EQ(d.decode(bad.frames[4]).mesh.points, full[4].mesh.points);
+    EXPECT_EQ(d.decode(bad.frames[5]).mesh.points, full[5].mesh.points);
+  }
+}
+
+TEST(TimeVarying, StreamsCutMidFrameAreRefused) {
+  const auto seq = isocodec::generate_sequence("merging", 49, 3);
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction));
+  ASSERT_EQ(s.frames.back().type, ic::Frame_type::predicted);
+  const std::size_t last_frame = s.frames.back().section_bytes();
+  for (std::size_t cut = 1; cut < last_frame; cut += 37) {
+    // Cut inside the last (predicted) frame; with and without a checksum that matches.
+    std::vector<std::uint8_t> bytes(s.bytes.begin(), s.bytes.end() - std::ptrdiff_t(cut) - 4);
+    bytes.resize(bytes.size() + 4);
+    EXPECT_THROW(ic::decode_isosurfaces(bytes), ic::Corrupt_stream);
+    EXPECT_THROW(ic::decode_isosurfaces(with_checksum(bytes)), ic::Corrupt_stream);
+  }
+}
+
+TEST(TimeVarying, HostilePFramesNeverCrashTheDecoder) {
+  const auto seq = isocodec::generate_sequence("splitting", 49, 3);
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction));
+  const ic::Stream_contents good = ic::read_stream(s.bytes.data(), s.bytes.size());
+  std::mt19937 rng(17);
+  std::size_t refused = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    ic::Stream_contents bad = good;
+    auto& section = bad.frames[2].sections[2 + std::size_t(trial) % 5];
+    if (section.empty()) continue;
+    for (int k = 0; k < 3; ++k) section[rng() % section.size()] ^= std::uint8_t(1u << (rng() % 8));
+    try {
+      const auto meshes = ic::decode_isosurfaces(ic::write_stream(bad));
+      for (const auto& p : meshes[2].points)
+        for (double x : p) ASSERT_TRUE(std::isfinite(x));
+    } catch (const ic::Corrupt_stream&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 0u);
+}
+
+}  // namespace
