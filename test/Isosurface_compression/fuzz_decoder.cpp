@@ -9,6 +9,8 @@
 // that satisfies the format's invariants; a violation aborts with a message, which libFuzzer
 // reports as a failure:
 // - the container is canonical: re-serializing what was read gives the input bytes back;
+// - frames are decoded in order by a Sequence_decoder (P-frames predicted from the frame
+//   before), which after a refused frame must refuse P-frames until the next I-frame;
 // - a full decode has exactly the declared vertex count, and is deterministic;
 // - every decoded mesh (full or progressive) has finite points inside the grid box (a vertex
 //   lies in its cell up to half a quantization step per axis, at most 0.87 voxel) and
@@ -53,15 +55,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const ic::Stream_contents s = ic::read_stream(bytes.data(), bytes.size());
     expect(ic::write_stream(s) == bytes, "re-serializing the stream changes its bytes");
     if (s.header.exponent > 6) return 0;
+    ic::Sequence_decoder decoder(s.header), again(s.header);
+    bool resynchronizing = false;
     for (const ic::Frame_record& f : s.frames) {
-      const ic::Decoded_frame progressive = ic::decode_frame(s.header, f, 2);
-      expect_valid_mesh(progressive.mesh, s.header.exponent);
-      const ic::Decoded_frame full = ic::decode_frame(s.header, f);
-      expect_valid_mesh(full.mesh, s.header.exponent);
-      expect(full.mesh.points.size() == f.vertex_count, "the vertex count differs from the declared one");
-      const ic::Decoded_frame again = ic::decode_frame(s.header, f);
-      expect(again.mesh.points == full.mesh.points && again.mesh.triangles == full.mesh.triangles,
-             "decoding the same frame twice differs");
+      try {
+        const ic::Decoded_frame progressive = ic::decode_frame(s.header, f, 2);
+        expect_valid_mesh(progressive.mesh, s.header.exponent);
+        const ic::Decoded_frame full = decoder.decode(f);
+        expect(!resynchronizing || f.type == ic::Frame_type::intra, "a P-frame decoded after a refused frame");
+        resynchronizing = false;
+        expect_valid_mesh(full.mesh, s.header.exponent);
+        expect(full.mesh.points.size() == f.vertex_count, "the vertex count differs from the declared one");
+        const ic::Decoded_frame repeated = again.decode(f);
+        expect(repeated.mesh.points == full.mesh.points && repeated.mesh.triangles == full.mesh.triangles,
+               "decoding the same frame twice differs");
+      } catch (const ic::Corrupt_stream&) {
+        resynchronizing = true;
+        again = ic::Sequence_decoder(s.header);
+      }
     }
   } catch (const ic::Corrupt_stream&) {
   } catch (const ic::Invalid_input&) {

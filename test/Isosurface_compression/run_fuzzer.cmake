@@ -23,6 +23,15 @@ foreach(step 0.5 0.05 0.005)
   endif()
   math(EXPR i "${i} + 1")
 endforeach()
+# Time-varying streams with P-frames, from the generated sequences.
+foreach(sequence merging splitting)
+  execute_process(COMMAND ${TOOL} demo --sequence ${sequence} --size 41 --frames 3
+                  -o corpus/seed${i}.isoc WORKING_DIRECTORY ${DIR} RESULT_VARIABLE rc OUTPUT_QUIET)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "could not make the seed corpus")
+  endif()
+  math(EXPR i "${i} + 1")
+endforeach()
 execute_process(COMMAND ${FUZZER} -max_total_time=${SECONDS} -timeout=10 -rss_limit_mb=2048
                 -print_final_stats=1 corpus WORKING_DIRECTORY ${DIR} RESULT_VARIABLE rc
                 ERROR_VARIABLE log)
