@@ -95,6 +95,37 @@ TEST(PseudoHausdorff, NearestNeighbourhoodDifferentialMatchesFiniteDifferences) 
   expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options), X, "nearest");
 }
 
+TEST(PseudoHausdorff, FixedNeighbourhoodsMakeTheEnergySmoothAlongLongSteps) {
+  // Along a segment long enough to change the nearest neighbourhoods (a shift of a tenth of the
+  // radius), E(X1) - E(X0) must equal the integral of the directional derivative (Simpson's
+  // rule), which holds for a smooth function only: with the neighbourhoods fixed at X0 it does;
+  // with neighbourhoods that follow the positions the energy jumps and it does not.
+  const Discrete_geometry X0 = perturbed_sphere(2, 0.03, 5);
+  const Discrete_geometry Y = perturbed_sphere(3, 0.02, 6);
+  const Vertex_matrix step = Vertex_matrix::Constant(X0.number_of_vertices(), 3, 0.0).rowwise() +
+                             Eigen::RowVector3d(0.1, 0.05, 0);
+  SMM::Distance_options options;
+  options.neighbourhood = SMM::Neighbourhood::nearest;
+  options.padding = 0.2;
+  auto mismatch = [&](bool fixed) {
+    const SMM::Pseudo_hausdorff_energy energy(Y, X0, options);
+    if (fixed) energy.update(X0);
+    auto at = [&](double t) { return Discrete_geometry(X0.positions() + t * step, X0.faces()); };
+    const int n = 200;
+    double integral = 0;
+    for (int k = 0; k <= n; ++k) {
+      Vertex_matrix dE;
+      energy.differential(at(double(k) / n), dE);
+      integral += (k == 0 || k == n ? 1 : k % 2 ? 4 : 2) * dE.cwiseProduct(step).sum() / (3.0 * n);
+    }
+    const double difference = energy.value(at(1)) - energy.value(at(0));
+    return std::abs(integral - difference) / std::abs(difference);
+  };
+  const double fixed = mismatch(true), following = mismatch(false);
+  EXPECT_LT(fixed, 1e-6);
+  EXPECT_GT(following, 1e-3);
+}
+
 TEST(PseudoHausdorff, NearestNeighbourhoodAgreesWithExactFormOnAlignedShapes) {
   // Stated tolerance: the differentials point the same way (cosine > 0.97) at every alpha; the
   // values differ by the normalization (the all-pairs sums are averages over the whole target,

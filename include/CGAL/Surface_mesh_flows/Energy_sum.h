@@ -8,7 +8,8 @@ namespace CGAL {
 namespace Surface_mesh_flows {
 
 /// E = E1 + E2 for two models of `FlowEnergy` (e.g. a distance plus landmark constraints); it
-/// has a linearization when both have one. The parts are held by reference.
+/// has a linearization when both have one, and an `update()` when either has one. The parts are
+/// held by reference.
 template <class Energy1, class Energy2>
 class Energy_sum {
 public:
@@ -31,6 +32,13 @@ public:
     second_.linearization(g, A2, B2);
     A += A2;
     B += B2;
+  }
+
+  template <class E1 = Energy1, class E2 = Energy2,
+            std::enable_if_t<internal::has_update<E1>::value || internal::has_update<E2>::value, int> = 0>
+  void update(const Discrete_geometry& g) const {
+    internal::update_energy(first_, g);
+    internal::update_energy(second_, g);
   }
 
 private:

@@ -14,7 +14,9 @@ namespace Surface_mesh_flows {
 /// creates no new self-intersection); a step that does not decrease the energy is never taken.
 /// After a step accepted at its first trial length dt grows by step_growth. A prior with
 /// `move(X, v, dt, X')` replaces X - dt v (the quasi-rigid prior applies its rigid part as an
-/// exact rigid motion). The geometry ends at the last accepted state.
+/// exact rigid motion). An energy with `update(g)` is updated at each accepted state (the
+/// distances fix their nearest neighbourhoods there, so that the step search sees a smooth
+/// function). The geometry ends at the last accepted state.
 ///
 /// \tparam Energy a model of `FlowEnergy`;  \tparam Prior a model of `FlowPrior`
 /// \param geometry the mesh state, updated in place
@@ -35,6 +37,7 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   double dt = options.time_step;
   while (result.iterations < driver.max_iterations()) {
     prior.update(geometry);
+    if (internal::update_energy(energy, geometry)) E = energy.value(geometry);
     energy.differential(geometry, dE);
     prior.apply_inverse(geometry, dE, velocity);
     const double slope = (dE.array() * velocity.array()).sum();  // ||grad_L E||_L^2

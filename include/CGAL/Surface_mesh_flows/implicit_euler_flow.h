@@ -84,6 +84,7 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   Sparse_matrix A;
   while (result.iterations < driver.max_iterations()) {
     prior.update(geometry);
+    if (internal::update_energy(energy, geometry)) E = energy.value(geometry);
     energy.linearization(geometry, A, B);
     if (nominal_dt <= 0 || options.gradient_tolerance > 0) {
       Vertex_matrix dE, velocity;

@@ -123,7 +123,10 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& target,
       result.iterations += ri.iterations;
       result.status = ri.status;
     }
-    if (last) result.final_distance = distance.value(g);
+    if (last) {
+      distance.update(g);  // neighbourhoods of the final state
+      result.final_distance = distance.value(g);
+    }
   }
 }
 

@@ -31,6 +31,25 @@ struct has_linearization<Energy, std::void_t<decltype(std::declval<const Energy&
     std::declval<const Discrete_geometry&>(), std::declval<Sparse_matrix&>(),
     std::declval<Vertex_matrix&>()))>> : std::true_type {};
 
+template <class Energy, class = void>
+struct has_update : std::false_type {};
+template <class Energy>
+struct has_update<Energy, std::void_t<decltype(std::declval<const Energy&>().update(
+    std::declval<const Discrete_geometry&>()))>> : std::true_type {};
+
+/// Lets an energy with `update(g)` re-fix at an accepted state what it holds fixed between
+/// states (the distances' nearest neighbourhoods); true when it did, so that the caller
+/// re-evaluates the energy there.
+template <class Energy>
+bool update_energy(const Energy& energy, const Discrete_geometry& g) {
+  if constexpr (has_update<Energy>::value) {
+    energy.update(g);
+    return true;
+  } else {
+    return false;
+  }
+}
+
 template <class Prior, class = void>
 struct has_metric_matrix : std::false_type {};
 template <class Prior>

@@ -140,15 +140,26 @@ public:
   const Vector& log_f() const { return log_f_; }
   const Vector& log_g() const { return log_g_; }
 
-  /// Computes the neighbourhoods (nearest form) and log f, log g for the template positions.
+  /// Builds the nearest neighbourhoods at `g` and keeps them for later evaluations, until the
+  /// next call (see Soft_distance_energy::update()).
+  void fix_neighbourhoods(const Discrete_geometry& g) {
+    if (options_.neighbourhood != Neighbourhood::nearest) return;
+    check_size(g);
+    X_ = g.positions() / scale_;
+    build_neighbourhoods();
+    neighbourhoods_fixed_ = true;
+    evaluated_ = false;
+  }
+
+  /// Computes log f, log g for the template positions, and the neighbourhoods (nearest form)
+  /// unless they are fixed.
   void evaluate(const Discrete_geometry& g) {
-    if (g.number_of_vertices() != mx_.size())
-      throw Surface_mesh_flows::Invalid_input("distance: the template's vertex count changed");
+    check_size(g);
     if (evaluated_ && (g.positions() / scale_ - X_).isZero(0))
       return;  // the integrators ask for the value and then the differential of one state
     evaluated_ = true;
     X_ = g.positions() / scale_;
-    if (options_.neighbourhood == Neighbourhood::nearest) build_neighbourhoods();
+    if (options_.neighbourhood == Neighbourhood::nearest && !neighbourhoods_fixed_) build_neighbourhoods();
     const double alpha = options_.alpha;
     log_f_.resize(X_.rows());
     parallel_for(std::size_t(X_.rows()), [&](std::size_t i) {
@@ -258,6 +269,11 @@ private:
     affecting_.for_each(std::size_t(i), fn);
   }
 
+  void check_size(const Discrete_geometry& g) const {
+    if (g.number_of_vertices() != mx_.size())
+      throw Surface_mesh_flows::Invalid_input("distance: the template's vertex count changed");
+  }
+
   // N(q) = { p : |q - p| <= (1 + delta) min |q - p'| } in `points`, with weights mass / mass sum.
   void padded_neighbourhoods(const Vertex_matrix& queries, const Indexed_points& points,
                              const Vector& masses, Neighbour_lists& lists) const {
@@ -311,6 +327,7 @@ private:
 
   Distance_options options_;
   bool evaluated_ = false;
+  bool neighbourhoods_fixed_ = false;
   bool linear_ = true;
   double scale_ = 1;
   Vertex_matrix Y_, X_;

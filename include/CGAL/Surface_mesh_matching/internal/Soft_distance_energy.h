@@ -28,6 +28,12 @@ public:
     kernel_.set_template_reference(reference);
   }
 
+  /// Fixes the nearest neighbourhoods at `g` until the next update (the flows update at each
+  /// accepted state): between updates the energy is a smooth function of the positions, so a
+  /// step search is not defeated by neighbourhoods that change under it. Without updates they
+  /// follow every evaluated state. No effect on the all-pairs form.
+  void update(const Discrete_geometry& g) const { kernel_.fix_neighbourhoods(g); }
+
   double value(const Discrete_geometry& g) const {
     kernel_.evaluate(g);
     return kernel_.scale() * distance().normalized_value(kernel_);
