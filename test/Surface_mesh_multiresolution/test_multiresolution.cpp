@@ -689,6 +689,26 @@ TEST(MeshHierarchy, RefusesLevelsThatCannotBeReached) {
   options.level_sizes = {5};
   expect_invalid([&] { SMM::build_mesh_hierarchy(torus.V, torus.F, options); },
                  "cannot be reached");
+
+  // The automatic choice asks for 48, 24, 12 and 6 vertices and keeps the levels it reaches
+  // (6 cannot be: the smallest torus triangulation has 7 vertices).
+  SMM::Hierarchy_options automatic;
+  automatic.level_ratio = 0.5;
+  automatic.minimum_coarse_vertices = 4;
+  const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(torus.V, torus.F, automatic);
+  ASSERT_GE(h.number_of_levels(), 3u);
+  ASSERT_LT(h.number_of_levels(), 5u);
+  for (std::size_t k = 1; k < h.number_of_levels(); ++k)
+    EXPECT_EQ(h.number_of_vertices(k), std::size_t(96 >> k));
+  options.level_sizes = {48, 24, 12, 6};
+  expect_invalid([&] { SMM::build_mesh_hierarchy(torus.V, torus.F, options); },
+                 "cannot be reached");
+  // A level with fewer vertices than are protected is dropped too.
+  automatic.protected_vertices = {0, 10, 20, 30, 40, 50, 60, 70, 80, 90, 95, 85, 75, 65};
+  const SMM::Mesh_hierarchy p = SMM::build_mesh_hierarchy(torus.V, torus.F, automatic);
+  EXPECT_LE(p.number_of_levels(), 3u);
+  for (std::size_t k = 1; k < p.number_of_levels(); ++k)
+    EXPECT_GE(p.number_of_vertices(k), automatic.protected_vertices.size());
 }
 
 TEST(MeshHierarchy, RefusesInvalidOptionsAndArguments) {

@@ -27,7 +27,8 @@ struct Hierarchy_options {
   /// keeps 10%). In (0, 1).
   double level_ratio = 0.1;
   /// Number of coarse levels above the input. 0 chooses it: levels are added while the next
-  /// one keeps at least `minimum_coarse_vertices` vertices (none for a small mesh).
+  /// one keeps at least `minimum_coarse_vertices` vertices (none for a small mesh) and the
+  /// simplification can reach it.
   int coarse_levels = 0;
   /// Smallest level the automatic choice of `coarse_levels` accepts. At least 4.
   int minimum_coarse_vertices = 200;
@@ -319,13 +320,14 @@ inline Vertex_rules hierarchy_vertex_rules(const Simplification_mesh& mesh,
 /// - CGAL's link condition keeps the mesh manifold (and its topology), its geometric test
 ///   rejects strongly folded triangles.
 /// The level sizes come from `options` (by default 10% of the level below, as long as at least
-/// 200 vertices remain). Cost O(P log P).
+/// 200 vertices remain and the rules let the simplification get there). Cost O(P log P).
 ///
 /// \throws Surface_mesh_flows::Invalid_input naming the problem: an empty mesh, a face index
 ///   out of range or repeated, a non-manifold edge or vertex, inconsistent orientation, an
 ///   isolated vertex, a non-finite coordinate, a zero-area face, labels or protected vertices
 ///   that do not fit the mesh, invalid options, a mesh too small for the requested levels, or a
-///   level size the simplification cannot reach under the rules.
+///   requested level size (`coarse_levels` or `level_sizes`) the simplification cannot reach
+///   under the rules or that is smaller than the number of protected and border vertices.
 inline Mesh_hierarchy build_mesh_hierarchy(const Surface_mesh_flows::Vertex_matrix& V,
                                            const Surface_mesh_flows::Face_matrix& F,
                                            const Hierarchy_options& options = Hierarchy_options(),
@@ -334,9 +336,13 @@ inline Mesh_hierarchy build_mesh_hierarchy(const Surface_mesh_flows::Vertex_matr
   namespace SMS = Surface_mesh_simplification;
   internal::Simplification_mesh mesh = internal::hierarchy_input_mesh(V, F);
   const int n = int(V.rows());
-  const std::vector<int> sizes = internal::hierarchy_level_sizes(n, options);
+  std::vector<int> sizes = internal::hierarchy_level_sizes(n, options);
   const internal::Vertex_rules rules = internal::hierarchy_vertex_rules(mesh, options, labels);
+  // The automatic choice drops the levels it cannot reach; an explicit request is refused.
+  const bool automatic = options.level_sizes.empty() && options.coarse_levels == 0;
   const auto kept_anyway = std::count(rules.removable.begin(), rules.removable.end(), 0);
+  if (automatic)
+    while (!sizes.empty() && kept_anyway > sizes.back()) sizes.pop_back();
   if (!sizes.empty() && kept_anyway > sizes.back())
     throw Invalid_input("mesh hierarchy: " + std::to_string(kept_anyway) +
                         " vertices are protected or on the border, more than the " +
@@ -356,6 +362,7 @@ inline Mesh_hierarchy build_mesh_hierarchy(const Surface_mesh_flows::Vertex_matr
     };
     SMS::edge_collapse(mesh, reached_coarsest,
                        parameters::get_cost(policy).get_placement(policy).visitor(visitor));
+    if (automatic) sizes.resize(history.level_ends.size());
     if (history.level_ends.size() < sizes.size())
       throw Invalid_input(
           "mesh hierarchy: level " + std::to_string(history.level_ends.size() + 1) + " of " +
