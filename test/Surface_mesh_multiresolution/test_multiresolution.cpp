@@ -154,6 +154,9 @@ TEST(PyramidCoordinates, RefuseRingsThatAreNotStarShaped) {
   // A ring whose projection is degenerate: all points on a line.
   const std::vector<Row> line = {Row(0, 0, 0), Row(1, 0, 0), Row(2, 0, 0), Row(3, 0, 0)};
   EXPECT_FALSE(SMM::compute_pyramid_coordinates(Row(1.5, 0, 1), line));
+  // Fewer than three ring vertices.
+  EXPECT_FALSE(SMM::compute_pyramid_coordinates(Row(0, 0, 1), {Row(1, 0, 0), Row(0, 1, 0)}));
+  EXPECT_FALSE(SMM::is_projected_ring_star_shaped(Row(0, 0, 1), {}));
 }
 
 TEST(PyramidCoordinates, FollowRigidMotionsAndScalingsOfTheRing) {
@@ -170,6 +173,19 @@ TEST(PyramidCoordinates, FollowRigidMotionsAndScalingsOfTheRing) {
         (SMM::reconstruct_from_pyramid_coordinates(moved(ring, R, t, s), *c) - expected).norm(),
         1e-12 * std::max(1.0, s))
         << "scale " << s;
+  }
+}
+
+TEST(PyramidCoordinates, ReconstructionRefusesARingOfAnotherSize) {
+  const std::vector<Row> ring = planar_ring({1, 1, 1, 1, 1}, {0, 0, 0, 0, 0});
+  const auto c = SMM::compute_pyramid_coordinates(Row(0.1, 0.1, 0.5), ring);
+  ASSERT_TRUE(c);
+  try {
+    SMM::reconstruct_from_pyramid_coordinates(std::vector<Row>(ring.begin(), ring.end() - 1), *c);
+    ADD_FAILURE() << "no exception";
+  } catch (const SMF::Invalid_input& e) {
+    EXPECT_NE(std::string(e.what()).find("5 weights for a ring of 4"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -4,6 +4,7 @@
 #ifndef CGAL_SURFACE_MESH_MATCHING_PYRAMID_COORDINATES_H
 #define CGAL_SURFACE_MESH_MATCHING_PYRAMID_COORDINATES_H
 
+#include <CGAL/Surface_mesh_flows/Flow_types.h>
 #include <CGAL/Surface_mesh_matching/internal/projected_ring.h>
 
 #include <CGAL/Barycentric_coordinates_2/Mean_value_coordinates_2.h>
@@ -14,6 +15,7 @@
 #include <iterator>
 #include <numeric>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace CGAL {
@@ -52,6 +54,7 @@ struct Removed_vertex {
 /// its mean value coordinates valid; a degenerate ring (n undefined) is not star-shaped.
 inline bool is_projected_ring_star_shaped(const Eigen::RowVector3d& v,
                                           const std::vector<Eigen::RowVector3d>& ring) {
+  if (ring.size() < 3) return false;
   const internal::Projected_ring projection(ring);
   return projection.is_star_shaped_around(projection.project(v));
 }
@@ -62,6 +65,7 @@ inline bool is_projected_ring_star_shaped(const Eigen::RowVector3d& v,
 inline std::optional<Pyramid_coordinates> compute_pyramid_coordinates(
     const Eigen::RowVector3d& v, const std::vector<Eigen::RowVector3d>& ring) {
   using Point_2 = internal::Projected_ring::Point_2;
+  if (ring.size() < 3) return std::nullopt;
   const internal::Projected_ring projection(ring);
   const Point_2 query = projection.project(v);
   if (!projection.is_star_shaped_around(query)) return std::nullopt;
@@ -99,8 +103,13 @@ inline std::optional<Pyramid_coordinates> compute_pyramid_coordinates(
 /// back. Exact (to rounding) for the ring `c` was computed from, covariant under rigid motions
 /// and uniform scalings of the ring. A degenerate ring (vanishing fan normal) gives
 /// sum_i w_i v_i. Cost O(k).
+/// \throws Surface_mesh_flows::Invalid_input when the ring size differs from the weights'.
 inline Eigen::RowVector3d reconstruct_from_pyramid_coordinates(
     const std::vector<Eigen::RowVector3d>& ring, const Pyramid_coordinates& c) {
+  if (ring.size() != c.weights.size() || ring.empty())
+    throw Surface_mesh_flows::Invalid_input(
+        "pyramid coordinates: " + std::to_string(c.weights.size()) + " weights for a ring of " +
+        std::to_string(ring.size()) + " vertices");
   const internal::Projected_ring projection(ring);
   Eigen::RowVector3d v_projected = Eigen::RowVector3d::Zero();
   for (std::size_t i = 0; i < ring.size(); ++i)
