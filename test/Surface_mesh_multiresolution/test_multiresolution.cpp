@@ -18,8 +18,10 @@
 #include <functional>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -320,6 +322,28 @@ TEST(MeshHierarchy, SurfaceMeshAndPolyhedronGiveTheSameHierarchyAsMatrices) {
     for (std::size_t k = 1; k < h->number_of_levels(); ++k) {
       EXPECT_EQ(h->vertex_indices(k), from_matrices.vertex_indices(k));
       EXPECT_EQ(h->faces(k), from_matrices.faces(k));
+    }
+  }
+}
+
+TEST(MeshHierarchy, ConcurrentBuildsGiveTheSameHierarchies) {
+  // Template and target hierarchies can be built on two threads: no shared state.
+  const Matrices a = fixtures::deformed_icosphere(4, Row(1, 0.7, 1.3), 0.01, 5, Row(0, 0, 0));
+  const Matrices b = fixtures::deformed_icosphere(4, Row(1.2, 1, 0.8), 0.01, 6, Row(1, 0, 0));
+  SMM::Hierarchy_options options;
+  options.level_sizes = {500, 60};
+  std::optional<SMM::Mesh_hierarchy> from_thread;
+  std::thread worker([&] { from_thread.emplace(SMM::build_mesh_hierarchy(b.V, b.F, options)); });
+  const SMM::Mesh_hierarchy here = SMM::build_mesh_hierarchy(a.V, a.F, options);
+  worker.join();
+  ASSERT_TRUE(from_thread);
+  for (const auto& [h, m] :
+       {std::pair<const SMM::Mesh_hierarchy*, const Matrices*>(&here, &a),
+        std::pair<const SMM::Mesh_hierarchy*, const Matrices*>(&*from_thread, &b)}) {
+    const SMM::Mesh_hierarchy sequential = SMM::build_mesh_hierarchy(m->V, m->F, options);
+    for (std::size_t k = 1; k < sequential.number_of_levels(); ++k) {
+      EXPECT_EQ(h->vertex_indices(k), sequential.vertex_indices(k));
+      EXPECT_EQ(h->faces(k), sequential.faces(k));
     }
   }
 }
