@@ -351,11 +351,12 @@ inline Mesh_hierarchy build_mesh_hierarchy(const Surface_mesh_flows::Vertex_matr
   internal::Collapse_history history;
   history.vertex_count = std::size_t(n);
   if (!sizes.empty()) {
-    internal::Vertex_identities identities;
-    identities.input_vertex.resize(std::size_t(n));
-    std::iota(identities.input_vertex.begin(), identities.input_vertex.end(), 0);
-    const internal::Half_edge_collapse_policy policy(mesh, rules, identities);
-    const internal::History_visitor visitor(mesh, identities, sizes, history);
+    internal::Vertex_state state;
+    state.input_vertex.resize(std::size_t(n));
+    std::iota(state.input_vertex.begin(), state.input_vertex.end(), 0);
+    state.ring_stamp.assign(std::size_t(n), state.last_stamp);
+    const internal::Half_edge_collapse_policy policy(mesh, rules, state);
+    const internal::History_visitor visitor(mesh, state, sizes, history);
     const std::size_t coarsest = std::size_t(sizes.back());
     const auto reached_coarsest = [&history, coarsest](const auto&, const auto&, auto, auto) {
       return history.vertex_count <= coarsest;

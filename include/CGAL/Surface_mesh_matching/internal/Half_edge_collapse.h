@@ -41,11 +41,16 @@ struct Vertex_rules {
   }
 };
 
-// The input vertex each mesh vertex stands for. The Euler collapse keeps the target of the
-// edge's halfedge and gives it the placement, the position of the input vertex that stays; so
-// the kept mesh vertex takes over that input vertex's identity.
-struct Vertex_identities {
+// What the policy and the visitor share about each mesh vertex.
+// - The input vertex it stands for. The Euler collapse keeps the target of the edge's halfedge
+//   and gives it the placement, the position of the input vertex that stays; so the kept mesh
+//   vertex takes over that input vertex's identity.
+// - A stamp of its 1-ring, renewed whenever a collapse changes the ring (the kept vertex and
+//   its new neighbours), so the placement can reuse its ring tests: positions never change.
+struct Vertex_state {
   std::vector<int> input_vertex;  // by Surface_mesh vertex index
+  std::vector<unsigned> ring_stamp;
+  unsigned last_stamp = 1;
   int operator()(Simplification_vertex v) const { return input_vertex[std::size_t(v)]; }
 };
 
@@ -83,8 +88,12 @@ public:
   using Update_tag = CGAL::Tag_true;
 
   Half_edge_collapse_policy(Simplification_mesh& mesh, const Vertex_rules& rules,
-                            const Vertex_identities& identities)
-      : quadrics_(mesh), mesh_(mesh), rules_(rules), identities_(identities) {}
+                            const Vertex_state& state)
+      : quadrics_(mesh),
+        mesh_(mesh),
+        rules_(rules),
+        state_(state),
+        checks_(mesh.number_of_halfedges()) {}
 
   template <class VertexPointMap>
   void initialize(const Simplification_mesh& mesh, VertexPointMap vpm,
@@ -104,10 +113,10 @@ public:
     const double cost_keeping_v0 = cost(Q, profile.v1(), profile.p0());
     const bool v1_first = cost_keeping_v1 <= cost_keeping_v0;
     for (const bool keep_v1 : {v1_first, !v1_first}) {
-      const Simplification_vertex removed = keep_v1 ? profile.v0() : profile.v1();
-      const Simplification_vertex kept = keep_v1 ? profile.v1() : profile.v0();
-      if (rules_.may_collapse(identities_(removed), identities_(kept)) &&
-          is_valid_collapse(removed, kept))
+      const auto removed_to_kept = keep_v1 ? profile.v0_v1() : profile.v1_v0();
+      if (rules_.may_collapse(state_(mesh_.source(removed_to_kept)),
+                              state_(mesh_.target(removed_to_kept))) &&
+          is_valid_collapse(removed_to_kept))
         return keep_v1 ? profile.p1() : profile.p0();
     }
     return boost::none;
@@ -133,31 +142,44 @@ private:
   }
   double cost(const Eigen::Matrix4d& Q, Simplification_vertex removed, const Point& kept) const {
     const Eigen::Vector4d q(kept.x(), kept.y(), kept.z(), 1.0);
-    return rules_.importance[std::size_t(identities_(removed))] * q.dot(Q * q);
+    return rules_.importance[std::size_t(state_(removed))] * q.dot(Q * q);
   }
 
-  // The projected ring of `removed` is star-shaped with respect to both `removed` (valid
-  // pyramid coordinates) and `kept` (the faces that replace the fan of `removed` do not fold
-  // over in that plane).
-  bool is_valid_collapse(Simplification_vertex removed, Simplification_vertex kept) const {
+  // The projected ring of the source r of `removed_to_kept` is star-shaped with respect to r
+  // (valid pyramid coordinates) and to the target k (the faces replacing the fan of r do not
+  // fold over in that plane). Reused while the ring of r keeps its stamp.
+  bool is_valid_collapse(Simplification_mesh::Halfedge_index removed_to_kept) const {
+    const Simplification_vertex removed = mesh_.source(removed_to_kept);
+    Check& check = checks_[std::size_t(removed_to_kept)];
+    const unsigned stamp = state_.ring_stamp[std::size_t(removed)];
+    if (check.stamp == stamp) return check.valid;
     one_ring(removed, mesh_, ring_);
     ring_positions_.clear();
     for (auto u : ring_) ring_positions_.push_back(to_row(mesh_.point(u)));
     projection_.assign(ring_positions_);
-    if (!projection_.is_star_shaped_around(projection_.project(to_row(mesh_.point(removed)))))
-      return false;
-    const auto kept_position = std::find(ring_.begin(), ring_.end(), kept);
-    return projection_.is_star_shaped_around_vertex(std::size_t(kept_position - ring_.begin()));
+    const auto kept = std::find(ring_.begin(), ring_.end(), mesh_.target(removed_to_kept));
+    check.stamp = stamp;
+    check.valid =
+        projection_.is_star_shaped_around(projection_.project(to_row(mesh_.point(removed)))) &&
+        projection_.is_star_shaped_around_vertex(std::size_t(kept - ring_.begin()));
+    return check.valid;
   }
+
+  // The last ring test of a halfedge and the stamp of its source's ring then (0: none yet).
+  struct Check {
+    unsigned stamp = 0;
+    bool valid = false;
+  };
 
   Quadrics quadrics_;
   const Simplification_mesh& mesh_;
   const Vertex_rules& rules_;
-  const Vertex_identities& identities_;
+  const Vertex_state& state_;
   // Scratch space of is_valid_collapse(), kept to avoid allocations per evaluated edge.
   mutable std::vector<Simplification_vertex> ring_;
   mutable std::vector<Eigen::RowVector3d> ring_positions_;
   mutable Projected_ring projection_;
+  mutable std::vector<Check> checks_;  // by Surface_mesh halfedge index
 };
 
 // What the simplification records: every removal in order, and for each level reached the
@@ -177,22 +199,22 @@ class History_visitor
   using Point = Simplification_kernel::Point_3;
 
 public:
-  History_visitor(const Simplification_mesh& mesh, Vertex_identities& identities,
+  History_visitor(const Simplification_mesh& mesh, Vertex_state& state,
                   const std::vector<int>& level_sizes, Collapse_history& history)
-      : mesh_(mesh), identities_(identities), level_sizes_(level_sizes), history_(history) {}
+      : mesh_(mesh), state_(state), level_sizes_(level_sizes), history_(history) {}
 
   template <class Profile>
   void OnCollapsing(const Profile& profile, const boost::optional<Point>& placement) {
     const bool keeps_v0 = *placement == profile.p0();
     const Simplification_vertex removed = keeps_v0 ? profile.v1() : profile.v0();
-    kept_input_vertex_ = identities_(keeps_v0 ? profile.v0() : profile.v1());
+    kept_input_vertex_ = state_(keeps_v0 ? profile.v0() : profile.v1());
 
     one_ring(removed, mesh_, ring_);
     Removed_vertex r;
-    r.vertex = identities_(removed);
+    r.vertex = state_(removed);
     ring_positions_.clear();
     for (auto u : ring_) {
-      r.ring.push_back(identities_(u));
+      r.ring.push_back(state_(u));
       ring_positions_.push_back(to_row(mesh_.point(u)));
     }
     auto coordinates = compute_pyramid_coordinates(to_row(mesh_.point(removed)), ring_positions_);
@@ -205,7 +227,11 @@ public:
 
   template <class Profile>
   void OnCollapsed(const Profile&, Simplification_vertex kept) {
-    identities_.input_vertex[std::size_t(kept)] = kept_input_vertex_;
+    state_.input_vertex[std::size_t(kept)] = kept_input_vertex_;
+    const unsigned stamp = ++state_.last_stamp;
+    state_.ring_stamp[std::size_t(kept)] = stamp;
+    for (auto u : vertices_around_target(mesh_.halfedge(kept), mesh_))
+      state_.ring_stamp[std::size_t(u)] = stamp;
     --history_.vertex_count;
     const std::size_t level = history_.level_ends.size();
     if (level < level_sizes_.size() && history_.vertex_count == std::size_t(level_sizes_[level]))
@@ -219,14 +245,14 @@ private:
     Eigen::Index row = 0;
     for (auto f : mesh_.faces()) {
       int c = 0;
-      for (auto v : vertices_around_face(mesh_.halfedge(f), mesh_)) F(row, c++) = identities_(v);
+      for (auto v : vertices_around_face(mesh_.halfedge(f), mesh_)) F(row, c++) = state_(v);
       ++row;
     }
     history_.level_faces.push_back(std::move(F));
   }
 
   const Simplification_mesh& mesh_;
-  Vertex_identities& identities_;
+  Vertex_state& state_;
   const std::vector<int>& level_sizes_;
   Collapse_history& history_;
   int kept_input_vertex_ = -1;
