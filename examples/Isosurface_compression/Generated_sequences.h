@@ -17,7 +17,7 @@
 // deformation test (a sphere of radius 0.15 at (0.35, 0.35, 0.35) in the velocity field
 //   u = 2 sin^2(pi x) sin(2 pi y) sin(2 pi z),  v = -sin(2 pi x) sin^2(pi y) sin(2 pi z),
 //   w = -sin(2 pi x) sin(2 pi y) sin^2(pi z),
-// times cos(pi t / 3)), at t = 0.6 t_f: phi(x, t) = |X_t(x) - c| - r, X_t the backward
+// times cos(pi t / 3)), at t = 0.3 t_f: phi(x, t) = |X_t(x) - c| - r, X_t the backward
 // flow map, advanced frame to frame by one RK4 step per voxel and trilinear interpolation of
 // the previous map (semi-Lagrangian on the smooth map, so the level set stays sharp); phi in
 // voxels, inside below 0.
@@ -173,7 +173,7 @@ inline Generated_sequence generate_sequence(const std::string& name, std::size_t
     }
     return out;
   }
-  const double dt = 0.6 / 19;
+  const double dt = 0.3 / 19;
   const double scale = double(n - 1);  // phi in voxels
   std::vector<internal::Point> map(n * n * n);
   for (std::size_t k = 0; k < n; ++k)

@@ -11,8 +11,10 @@
 // 1. Coarse integer search (fast motion): candidates 0 and the vectors of the already
 //    estimated neighbouring blocks (-x, -y, -z), rounded to whole voxels, then descent over the
 //    26 integer neighbours while the truncated cost falls, within search_radius (the
-//    predictive search of Chalidabhongse and Kuo 1997, in 3-D); cost evaluated exactly on up
-//    to search_samples vertices of the block.
+//    predictive search of Chalidabhongse and Kuo 1997, in 3-D); cost evaluated on up to
+//    search_samples vertices of the block with the cached distance samples (each vertex
+//    rounded to the half-voxel lattice, the same rounding for every integer offset), which
+//    the fits then reuse.
 // 2. Gauss-Newton from there: with the local quadratics q_p of d2 at p + T, the step t solves
 //   (sum_p H_p + mu I) t = -sum_p grad q_p,
 //    damped Levenberg-Marquardt style (mu grows until the model cost falls), at most 1 voxel
@@ -79,27 +81,31 @@ public:
     for (std::uint32_t i : members) points_.push_back(to_eigen(points[i]));
   }
 
-  /// Truncated mean squared exact distance of `count` evenly spaced vertices at T.
-  double exact_cost(const Eigen::Vector3d& T, std::size_t count) const {
+  /// Truncated mean squared distance of `count` evenly spaced vertices at T, exact or from
+  /// the nearest lattice samples.
+  template <bool exact>
+  double cost(const Eigen::Vector3d& T, std::size_t count) const {
     count = std::min(count, points_.size());
     const std::size_t stride = points_.size() / count;
     double sum = 0;
-    for (std::size_t i = 0; i < count; ++i)
-      sum += std::min(registration_truncation, d2_.squared_distance(points_[i * stride] + T));
+    for (std::size_t i = 0; i < count; ++i) {
+      const Eigen::Vector3d y = points_[i * stride] + T;
+      sum += std::min(registration_truncation, exact ? d2_.squared_distance(y) : d2_.nearest_sample(y));
+    }
     return sum / double(count);
   }
 
   Eigen::Vector3d integer_search(const std::vector<Eigen::Vector3d>& candidates) const {
     const std::size_t n = options_.search_samples;
     Eigen::Vector3d best = Eigen::Vector3d::Zero();
-    double best_cost = exact_cost(best, n);
+    double best_cost = cost<false>(best, n);
     const double r = options_.search_radius;
     auto inside = [&](const Eigen::Vector3d& T) { return T.cwiseAbs().maxCoeff() <= r; };
-    for (const Eigen::Vector3d& c : candidates) {
-      const Eigen::Vector3d T = c.array().round();
+    for (const Eigen::Vector3d& candidate : candidates) {
+      const Eigen::Vector3d T = candidate.array().round();
       if (!inside(T)) continue;
-      const double cost = exact_cost(T, n);
-      if (cost < best_cost) std::tie(best, best_cost) = std::make_pair(T, cost);
+      const double c = cost<false>(T, n);
+      if (c < best_cost) std::tie(best, best_cost) = std::make_pair(T, c);
     }
     for (bool moved = true; moved;) {
       moved = false;
@@ -107,9 +113,9 @@ public:
       for (int i = 0; i < 27; ++i) {
         const Eigen::Vector3d T = centre + Eigen::Vector3d(i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1);
         if (i == 13 || !inside(T)) continue;
-        const double cost = exact_cost(T, n);
-        if (cost < best_cost) {
-          std::tie(best, best_cost) = std::make_pair(T, cost);
+        const double c = cost<false>(T, n);
+        if (c < best_cost) {
+          std::tie(best, best_cost) = std::make_pair(T, c);
           moved = true;
         }
       }
@@ -164,7 +170,7 @@ public:
     return T;
   }
 
-  double rms_error(const Eigen::Vector3d& T) const { return std::sqrt(exact_cost(T, points_.size())); }
+  double rms_error(const Eigen::Vector3d& T) const { return std::sqrt(cost<true>(T, points_.size())); }
 
 private:
   Squared_distance_approximant& d2_;

@@ -71,6 +71,11 @@ public:
     return tree_.squared_distance(Kernel::Point_3(y[0], y[1], y[2]));
   }
 
+  /// The cached sample at the lattice point nearest y (for coarse searches).
+  double nearest_sample(const Eigen::Vector3d& y) {
+    return sample({{std::llround(y[0] / spacing), std::llround(y[1] / spacing), std::llround(y[2] / spacing)}});
+  }
+
   /// The approximant q_k valid around y (k = the nearest sample point of spacing h).
   Quadratic_model model(const Eigen::Vector3d& y) {
     std::array<std::int64_t, 3> k;

@@ -10,8 +10,8 @@
 //    (origins o + round(T) + {-1,0,1}^3).
 // 2. Motion-compensated distance at each corner c: n_v . (c + T - v), v the candidate
 //    nearest to c + T (the previous surface's tangent plane there). The prediction is used only
-//    where these signs agree with the 8 true corner signs: elsewhere the surface changed
-//    too much locally for the previous frame to help.
+//    where these signs agree with the 8 true corner signs (up to sign_tolerance): elsewhere
+//    the surface changed too much locally for the previous frame to help.
 // 3. x1 = mean of the linear zero crossings of that distance on the patch's crossed edges,
 //    mapped back to the previous frame as x1 + T; x2 = the candidate closest to it in the
 //    likelihood ellipsoid of the patch's local frame,
@@ -170,6 +170,12 @@ private:
 /// Predicts vertices of the new frame from a reference surface and a block's motion.
 class Vertex_predictor {
 public:
+  /// Corners whose motion-compensated distance is within this many voxels of 0 may disagree
+  /// in sign: the distance there is below the prediction's own error. (On the merging
+  /// sequence at 65^3 a strict test rejects 21% of the vertices and gains 15%; 0.1 voxel
+  /// rejects 1.4% and gains 22%; 0.2 and 0.4 gain no more.)
+  static constexpr double sign_tolerance = 0.1;
+
   Vertex_predictor(const Reference_surface& reference, const Likelihood_ellipsoid& ellipsoid)
       : reference_(reference), ellipsoid_(ellipsoid) {}
 
@@ -198,7 +204,7 @@ public:
       }
       distance[c] = internal::dot(N[nearest], internal::minus(y, P[nearest]));
       const bool inside = (config >> c) & 1u;
-      if (inside != (distance[c] < 0)) return std::nullopt;
+      if (inside != (distance[c] < 0) && std::abs(distance[c]) > sign_tolerance) return std::nullopt;
     }
     const internal::Cell_tables& t = internal::cell_tables();
     Vec3 x1{{0, 0, 0}};
@@ -207,7 +213,7 @@ public:
       if (t.patch_of_edge[config][e] != int(patch)) continue;
       const auto ends = internal::edge_corners(e);
       const double da = distance[ends[0]], db = distance[ends[1]];
-      const double s = da / (da - db);  // signs differ: s in (0, 1]
+      const double s = da == db ? 0.5 : std::clamp(da / (da - db), 0.0, 1.0);
       for (int k = 0; k < 3; ++k) {
         const double a = o[k] + ((ends[0] >> k) & 1u), b = o[k] + ((ends[1] >> k) & 1u);
         x1[k] += a + s * (b - a) + T[k];
