@@ -72,11 +72,11 @@ inline void one_ring(Simplification_vertex v, const Simplification_mesh& mesh,
 //   cost(remove r, keep k) = importance(r) * q_k^T (Q_r + Q_k) q_k
 // (Q the Garland-Heckbert plane quadrics, CGAL's, summed over the collapses; q_k the
 // homogeneous position of k) among the directions allowed: r removable into k (not protected,
-// not on the border, k in the same part), and the projected
-// ring of r star-shaped with respect to r (valid pyramid coordinates) and to k (the faces
-// replacing the fan of r do not fold over in that plane; without this, the coarse levels fill
-// up with folded rings that block further collapses). No placement, so no collapse, when
-// neither direction is allowed. CGAL's link condition keeps the mesh manifold.
+// not on the border, k in the same part), and the projected ring of r star-shaped with respect
+// to r (valid pyramid coordinates) and to k (the faces replacing the fan of r do not fold over
+// in that plane; without this, the coarse levels fill up with folded rings that block further
+// collapses). No placement, so no collapse, when neither direction is allowed. CGAL's link
+// condition keeps the mesh manifold.
 class Half_edge_collapse_policy {
   using Quadrics =
       Surface_mesh_simplification::GarlandHeckbert_plane_policies<Simplification_mesh,
