@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // Rate/distortion benchmark of the isosurface codec against Draco and an xz baseline, on
-// the dual-contouring surface of real and analytic volumes. Writes JSON.
+// the dual-contouring surface of real and analytic volumes; with --sequences, of
+// time-varying coding (motion prediction, MP) against frame-by-frame coding (FF) and Draco per
+// frame on generated and real sequences. Writes JSON.
 //
 // Distortion of a decoded mesh: symmetric RMS of vertex-to-surface distances and the
 // bounded-error symmetric Hausdorff distance (CGAL, error bound 10% of the largest vertex
@@ -9,9 +11,13 @@
 // Peers, on the same surface: Draco (library, best-compression speed 0, position quantization
 // bits varied) and the sign grid compressed with xz plus each vertex quantized in its cell
 // (b bits per coordinate, bit-packed, xz-compressed).
+// Sequences: per normal step, FF and MP streams of the whole sequence; distortion = the RMS
+// over frames of each frame's symmetric RMS distance to its uncompressed surface, relative
+// to the first frame's bounding-box diagonal (the text's figure 2.8 measure); times per frame.
 #include "Analytic_volumes.h"
 #include "Command_line.h"
 #include "Draco_peer.h"
+#include "Generated_sequences.h"
 #include "Volume_io.h"
 
 #include <CGAL/Isosurface_compression/Codec.h>
@@ -26,7 +32,9 @@
 
 #include <lzma.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -249,13 +257,210 @@ std::vector<Dataset> datasets(const std::string& shared, bool quick) {
   return out;
 }
 
+// ---------------------------------------------------------------- time-varying sequences
+
+struct Sequence {
+  std::string name, kind;
+  std::vector<ic::Scalar_grid> volumes;
+  std::vector<double> isovalues;
+  ic::Inside inside;
+};
+
+struct Sequence_point {
+  double step = 0;
+  std::size_t bytes = 0, motion_bytes = 0, connectivity_bytes = 0, p_frames = 0, predicted_vertices = 0;
+  double rms = 0, encode_seconds_per_frame = 0, decode_seconds_per_frame = 0;
+};
+
+// The uncompressed surfaces of a sequence (world units) and their distance references.
+struct Sequence_references {
+  std::vector<std::unique_ptr<Reference>> frames;
+  std::size_t vertices = 0;
+  explicit Sequence_references(const Sequence& s) {
+    for (std::size_t i = 0; i < s.volumes.size(); ++i) {
+      const ic::Triangle_soup soup = ic::extract_isosurface(s.volumes[i], s.isovalues[i], s.inside);
+      vertices += soup.points.size();
+      frames.push_back(std::make_unique<Reference>(soup));
+    }
+  }
+  // RMS over frames of the per-frame RMS, relative to the first frame's diagonal.
+  double rms(const std::vector<ic::Triangle_soup>& decoded) const {
+    double sum = 0;
+    for (std::size_t i = 0; i < decoded.size(); ++i) {
+      const double r = frames[i]->distortion(decoded[i], false).rms * frames[i]->diagonal();
+      sum += r * r;
+    }
+    return std::sqrt(sum / double(decoded.size())) / frames[0]->diagonal();
+  }
+};
+
+Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, double step, ic::Coding_mode mode) {
+  std::vector<ic::Volume_frame> frames;
+  for (std::size_t i = 0; i < s.volumes.size(); ++i) frames.push_back({&s.volumes[i], s.isovalues[i]});
+  ic::Encoder_options o;
+  o.normal_step = step;
+  o.mode = mode;
+  Sequence_point p;
+  p.step = step;
+  command_line::Stopwatch enc;
+  const ic::Encoded_stream e = ic::encode_isosurfaces(frames, s.inside, o);
+  p.encode_seconds_per_frame = enc.seconds() / double(frames.size());
+  command_line::Stopwatch dec;
+  const auto decoded = ic::decode_isosurfaces(e.bytes);
+  p.decode_seconds_per_frame = dec.seconds() / double(frames.size());
+  p.bytes = e.bytes.size();
+  for (const auto& f : e.frames) {
+    p.motion_bytes += f.motion_section_bytes();
+    p.connectivity_bytes += f.connectivity_bytes();
+    p.p_frames += f.type == ic::Frame_type::predicted;
+    p.predicted_vertices += f.predicted_vertices;
+  }
+  p.rms = r.rms(decoded);
+  return p;
+}
+
+Sequence_point draco_sequence_point(const Sequence& s, const Sequence_references& r, int bits) {
+  Sequence_point p;
+  p.step = bits;
+  std::vector<ic::Triangle_soup> decoded;
+  for (std::size_t i = 0; i < s.volumes.size(); ++i) {
+    const ic::Triangle_soup soup = ic::extract_isosurface(s.volumes[i], s.isovalues[i], s.inside);
+    const Draco_result d = draco_round_trip(soup, bits);
+    p.bytes += d.bytes;
+    p.encode_seconds_per_frame += d.encode_seconds / double(s.volumes.size());
+    p.decode_seconds_per_frame += d.decode_seconds / double(s.volumes.size());
+    decoded.push_back(d.decoded);
+  }
+  p.rms = r.rms(decoded);
+  return p;
+}
+
+void write_sequence_points(std::ostream& os, const char* name, const std::vector<Sequence_point>& points) {
+  os << "      \"" << name << "\": [";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Sequence_point& p = points[i];
+    os << (i ? "," : "") << "\n        {\"" << (std::string(name) == "draco" ? "quantization_bits" : "normal_step")
+       << "\": " << p.step << ", \"bytes\": " << p.bytes << ", \"motion_bytes\": " << p.motion_bytes
+       << ", \"connectivity_bytes\": " << p.connectivity_bytes << ", \"p_frames\": " << p.p_frames
+       << ", \"predicted_vertices\": " << p.predicted_vertices << ", \"rms\": " << p.rms
+       << ", \"encode_seconds_per_frame\": " << p.encode_seconds_per_frame
+       << ", \"decode_seconds_per_frame\": " << p.decode_seconds_per_frame << "}";
+  }
+  os << "\n      ]";
+}
+
+// The q-quantile of a volume's values (isovalues of the real sequences).
+double quantile(const ic::Scalar_grid& v, double q) {
+  std::vector<float> values = v.values;
+  auto it = values.begin() + std::ptrdiff_t(q * double(values.size() - 1));
+  std::nth_element(values.begin(), it, values.end());
+  return *it;
+}
+
+std::vector<Sequence> sequences(const std::string& shared, bool quick) {
+  std::vector<Sequence> out;
+  const std::size_t frames = quick ? 8 : 20;
+  for (std::size_t n : {std::size_t(129), std::size_t(257)}) {
+    if (quick && n > 129) continue;
+    for (const std::string& name : isocodec::generated_sequence_names()) {
+      if (n > 129 && name != "merging" && name != "advected") continue;  // 257^3: two, for time
+      std::cerr << "benchmark: generating " << name << " " << n << "^3\n";
+      isocodec::Generated_sequence g = isocodec::generate_sequence(name, n, frames);
+      out.push_back({name + " " + std::to_string(n) + "^3", name == "advected" ? "advected level set" : "blobs",
+                     std::move(g.volumes), std::vector<double>(frames, g.isovalue), g.inside});
+    }
+  }
+  const std::string v = shared + "/volumes/";
+  auto skip = [](const std::string& what, const std::string& file) {
+    std::cerr << "benchmark: skipping " << what << " (" << file << " not found)\n";
+  };
+#ifdef ISOCODEC_WITH_OPENVDB
+  {
+    std::vector<std::string> files;
+    for (int i = 0; i < 25; ++i) {
+      char name[64];
+      std::snprintf(name, sizeof name, "synthetic_enright/enright_%02d.vdb", i);
+      if (std::filesystem::exists(v + name)) files.push_back(v + name);
+    }
+    if (files.size() == 25) {
+      if (quick) files.resize(8);
+      auto volumes = isocodec::read_openvdb(files);
+      const std::size_t count = volumes.size();
+      out.push_back({"Enright level set (OpenVDB)", "level set", std::move(volumes), std::vector<double>(count, 0.0),
+                     ic::Inside::below});
+    } else {
+      skip("the Enright sequence", v + "synthetic_enright/");
+    }
+  }
+#endif
+  for (const char* file : {"pcasl.nii.gz", "mpld_asl.nii.gz", "nibabel_example4d.nii.gz"}) {
+    const std::string path = v + "mri_4d/" + file;
+    if (!std::filesystem::exists(path)) {
+      skip(file, path);
+      continue;
+    }
+    auto volumes = isocodec::read_volume(path, {});
+    if (volumes.size() < 2) continue;
+    if (volumes.size() > frames) volumes.resize(frames);
+    const double iso = quantile(volumes[0], 0.7);
+    const std::size_t count = volumes.size();
+    out.push_back({std::string("4-D MRI ") + file, "MRI time series", std::move(volumes),
+                   std::vector<double>(count, iso), ic::Inside::above});
+  }
+  const std::string head = v + "mri_static/HeadMRVolume.mhd";
+  if (std::filesystem::exists(head)) {
+    auto volume = isocodec::read_volume(head, {});
+    volume.resize(1);
+    Sequence s{"HeadMRVolume isovalue sweep", "MRI isovalue sweep", {}, {}, ic::Inside::above};
+    const std::size_t count = quick ? 8 : 36;  // the text's head-scan sequence has 36
+    for (std::size_t i = 0; i < count; ++i) {
+      s.volumes.push_back(volume[0]);
+      s.isovalues.push_back(40 + 60.0 * double(i) / double(count - 1));
+    }
+    out.push_back(std::move(s));
+  } else {
+    skip("the head-scan sweep", head);
+  }
+  return out;
+}
+
+int run_sequences(const std::string& shared, bool quick, std::ostream& os) {
+  os << std::setprecision(6) << "{\n  \"sequences\": [";
+  bool first = true;
+  for (const Sequence& s : sequences(shared, quick)) {
+    std::cerr << "benchmark: sequence " << s.name << "\n";
+    const Sequence_references r(s);
+    std::vector<Sequence_point> ff, mp, draco;
+    for (double step : {1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128}) {
+      ff.push_back(sequence_point(s, r, step, ic::Coding_mode::frame_by_frame));
+      mp.push_back(sequence_point(s, r, step, ic::Coding_mode::motion_prediction));
+    }
+    for (int bits : {10, 12, 14}) draco.push_back(draco_sequence_point(s, r, bits));
+    const auto& d = s.volumes[0].dims;
+    os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
+       << "\", \"dims\": [" << d[0] << ", " << d[1] << ", " << d[2] << "], \"frames\": " << s.volumes.size()
+       << ", \"vertices\": " << r.vertices << ",\n";
+    write_sequence_points(os, "ff", ff);
+    os << ",\n";
+    write_sequence_points(os, "mp", mp);
+    os << ",\n";
+    write_sequence_points(os, "draco", draco);
+    os << "\n    }";
+    os.flush();
+    first = false;
+  }
+  os << "\n  ]\n}\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return command_line::run_tool("benchmark_isosurface_compression", [&] {
     command_line::Arguments a("benchmark_isosurface_compression", "-o RESULTS.json [--quick]",
                               "Rate/distortion of the isosurface codec vs Draco and an xz baseline.",
-                              {{"quick", "", "smaller analytic grids, no large head"},
+                              {{"quick", "", "smaller analytic grids, no large head; sequences: 8 frames, 129^3"},
+                               {"sequences", "", "benchmark time-varying coding (FF vs MP) instead"},
                                {"shared", "DIR", "shared data directory (default: the build's)"}});
     a.parse(argc, argv);
     if (a.help_requested()) {
@@ -264,6 +469,7 @@ int main(int argc, char** argv) {
     }
     if (!a.has("o")) throw command_line::Bad_input("benchmark: -o RESULTS.json is required");
     std::ofstream os(a.get("o"));
+    if (a.has("sequences")) return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), os);
     os << std::setprecision(6) << "{\n  \"datasets\": [";
     bool first = true;
     for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"))) {

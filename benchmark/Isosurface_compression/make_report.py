@@ -4,7 +4,10 @@
 Usage: make_report.py RESULTS.json TABLE.md PLOT.svg
 "Ratio at equal distortion": for each codec point, the Draco (or baseline) byte count at
 the same symmetric RMS distortion, interpolated log-log along the peer's curve, divided by
-the codec's byte count (only where the peer's curve covers that distortion)."""
+the codec's byte count (only where the peer's curve covers that distortion).
+A --sequences results file (time-varying coding) gives the table of FF against MP bytes at
+the median step (1/32) and the MP gain at equal distortion (FF bytes interpolated at each MP
+point's RMS), and rate/distortion curves of FF, MP and Draco per frame."""
 import json
 import math
 import sys
@@ -59,21 +62,44 @@ def table(data):
     return "\n".join(lines) + "\n"
 
 
-def svg(data):
-    """Small multiples: bits/vertex (x, log) against RMS/diagonal (y, log)."""
-    ds = data["datasets"]
+def sequence_table(data):
+    lines = [
+        "| sequence | frames | grid | vertices per frame | bytes FF | bytes MP | gain at step 1/32 | "
+        "MP gain at equal RMS (range over steps) | P-frames | predicted vertices | motion share of MP | "
+        "RMS FF / MP at 1/32 | MP decode fps | MP encode s/frame |",
+        "|---|---:|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|",
+    ]
+    for s in data["sequences"]:
+        f = min(s["ff"], key=lambda p: abs(p["normal_step"] - 1 / 32))
+        m = min(s["mp"], key=lambda p: abs(p["normal_step"] - 1 / 32))
+        gains = [1 - 1 / r for r in ratios(s["mp"], s["ff"])]
+        dims = "x".join(str(d) for d in s["dims"])
+        lines.append(
+            f'| {s["name"]} | {s["frames"]} | {dims} | {s["vertices"] // s["frames"]} | {f["bytes"]} | '
+            f'{m["bytes"]} | {100 * (1 - m["bytes"] / f["bytes"]):.1f}% | '
+            f'{fmt_range([100 * g for g in gains])}{"%" if gains else ""} | {m["p_frames"]} / {s["frames"] - 1} | '
+            f'{100 * m["predicted_vertices"] / s["vertices"]:.0f}% | {100 * m["motion_bytes"] / m["bytes"]:.1f}% | '
+            f'{f["rms"]:.2e} / {m["rms"]:.2e} | {1 / m["decode_seconds_per_frame"]:.0f} | '
+            f'{m["encode_seconds_per_frame"]:.2f} |')
+    return "\n".join(lines) + "\n"
+
+
+def svg(data, key="datasets", colours=None, labels=None, x="bits_per_vertex", xlabel="bits/vertex"):
+    """Small multiples: rate (x, log) against RMS/diagonal (y, log)."""
+    ds = data[key]
     cols, w, h, m = 3, 300, 220, 45
     rows = (len(ds) + cols - 1) // cols
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{cols * w}" height="{rows * h + 30}" '
            'font-family="sans-serif" font-size="10">',
            '<rect width="100%" height="100%" fill="white"/>']
-    colours = {"codec": "#d62728", "draco": "#1f77b4", "xz_baseline": "#2ca02c"}
+    colours = colours or {"codec": "#d62728", "draco": "#1f77b4", "xz_baseline": "#2ca02c"}
+    labels = labels or {"codec": "this codec"}
     for i, name in enumerate(colours):
         out.append(f'<text x="{10 + 130 * i}" y="{rows * h + 20}" fill="{colours[name]}">'
-                   f'{"this codec" if name == "codec" else name}</text>')
+                   f'{labels.get(name, name)}</text>')
     for k, d in enumerate(ds):
         ox, oy = (k % cols) * w, (k // cols) * h
-        pts = [(p["bits_per_vertex"], p["rms"]) for s in colours for p in d[s] if p["rms"] > 0]
+        pts = [(p[x], p["rms"]) for s in colours for p in d[s] if p["rms"] > 0]
         xs = [math.log10(x) for x, _ in pts]
         ys = [math.log10(y) for _, y in pts]
         x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
@@ -83,12 +109,12 @@ def svg(data):
         out.append(f'<line x1="{ox + m}" y1="{oy + h - 30}" x2="{ox + w - 10}" y2="{oy + h - 30}" stroke="black"/>')
         out.append(f'<line x1="{ox + m}" y1="{oy + 20}" x2="{ox + m}" y2="{oy + h - 30}" stroke="black"/>')
         out.append(f'<text x="{ox + m}" y="{oy + h - 18}">{10 ** x0:.2g}</text>')
-        out.append(f'<text x="{ox + w - 60}" y="{oy + h - 18}">{10 ** x1:.2g} bits/vertex</text>')
+        out.append(f'<text x="{ox + w - 80}" y="{oy + h - 18}">{10 ** x1:.2g} {xlabel}</text>')
         out.append(f'<text x="{ox + 2}" y="{oy + h - 32}">{10 ** y0:.1e}</text>')
         out.append(f'<text x="{ox + 2}" y="{oy + 28}">{10 ** y1:.1e}</text>')
         for s, c in colours.items():
-            line = " ".join(f'{sx(p["bits_per_vertex"]):.1f},{sy(p["rms"]):.1f}'
-                            for p in sorted(d[s], key=lambda p: p["bits_per_vertex"]) if p["rms"] > 0)
+            line = " ".join(f'{sx(p[x]):.1f},{sy(p["rms"]):.1f}'
+                            for p in sorted(d[s], key=lambda p: p[x]) if p["rms"] > 0)
             out.append(f'<polyline points="{line}" fill="none" stroke="{c}" stroke-width="1.5"/>')
     out.append('<text x="10" y="{}">y: symmetric RMS distance / bbox diagonal (log)</text>'.format(rows * h + 5))
     out.append("</svg>")
@@ -97,6 +123,12 @@ def svg(data):
 
 def main():
     data = json.load(open(sys.argv[1]))
+    if "sequences" in data:
+        open(sys.argv[2], "w").write(sequence_table(data))
+        open(sys.argv[3], "w").write(svg(data, "sequences", {"ff": "#1f77b4", "mp": "#d62728", "draco": "#7f7f7f"},
+                                         {"ff": "frame by frame", "mp": "motion prediction", "draco": "Draco per frame"},
+                                         "bytes", "bytes"))
+        return
     open(sys.argv[2], "w").write(table(data))
     open(sys.argv[3], "w").write(svg(data))
 

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs the isosurface-compression benchmark (this codec vs Draco vs xz), writing
-# results/results.json here and the table and plot into doc/Isosurface_compression/.
+# results/results.json here and the table and plot into doc/Isosurface_compression/; then the
+# time-varying one (frame by frame vs motion prediction), results/sequences.json and
+# doc/Isosurface_compression/time_varying_table.md, time_varying_rate_distortion.svg.
 # Usage: run_benchmark.sh [BUILD_DIR] [--quick]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -13,4 +15,8 @@ mkdir -p "$here/results" "$root/doc/Isosurface_compression"
 python3 "$here/make_report.py" "$here/results/results.json" \
   "$root/doc/Isosurface_compression/benchmark_table.md" \
   "$root/doc/Isosurface_compression/rate_distortion.svg"
-echo "wrote $here/results/results.json and doc/Isosurface_compression/benchmark_table.md, rate_distortion.svg"
+"$build/bin/benchmark_isosurface_compression" --sequences -o "$here/results/sequences.json" "$@"
+python3 "$here/make_report.py" "$here/results/sequences.json" \
+  "$root/doc/Isosurface_compression/time_varying_table.md" \
+  "$root/doc/Isosurface_compression/time_varying_rate_distortion.svg"
+echo "wrote $here/results/{results,sequences}.json and doc/Isosurface_compression/ tables and plots"
