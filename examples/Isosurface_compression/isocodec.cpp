@@ -388,7 +388,7 @@ int demo(const Arguments& a) {
       worst = std::max(worst, std::sqrt(ic::internal::squared_distance(decoded[i].points[k], reference[i].points[k])));
   }
   const Totals t(mp.frames);
-  std::cout << "isocodec demo: '" << name << "' metaball/level-set sequence, " << frames << " frames of " << size
+  std::cout << "isocodec demo: generated sequence '" << name << "', " << frames << " frames of " << size
             << "^3, " << t.vertices / std::size_t(frames) << " vertices per frame, normal step " << o.normal_step
             << "\n  frame by frame:    " << ff.bytes.size() << " bytes\n  motion prediction: " << mp.bytes.size()
             << " bytes (" << t.p_frames << " P-frames, " << std::setprecision(3)
@@ -396,7 +396,8 @@ int demo(const Arguments& a) {
             << 100.0 * double(t.motion) / double(mp.bytes.size()) << "% of the stream)\n  gain: "
             << 100.0 * (1 - double(mp.bytes.size()) / double(ff.bytes.size())) << "%; encoded in " << encode_seconds
             << " s, decoded at " << double(frames) / decode_seconds
-            << " frames/s; largest vertex difference to frame-by-frame " << worst << " voxel\n";
+            << " frames/s\n  decoded frames: the frame-by-frame triangles, vertices within " << worst
+            << " voxel of the frame-by-frame ones\n";
   if (a.has("o")) {
     std::ofstream os(a.get("o"), std::ios::binary);
     os.write(reinterpret_cast<const char*>(mp.bytes.data()), std::streamsize(mp.bytes.size()));
