@@ -31,8 +31,8 @@
 #include <CGAL/Isosurface_compression/Stream.h>
 #include <CGAL/Isosurface_compression/dual_contouring.h>
 
+#include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
