@@ -13,7 +13,8 @@
 // (b bits per coordinate, bit-packed, xz-compressed).
 // Sequences: per normal step, FF and MP streams of the whole sequence; distortion = the RMS
 // over frames of each frame's symmetric RMS distance to its uncompressed surface, relative
-// to the first frame's bounding-box diagonal (the text's figure 2.8 measure); times per frame.
+// to the first frame's bounding-box diagonal (the text's figure 2.8 measure); times per frame
+// (decoding: the fastest of three runs).
 #include "Analytic_volumes.h"
 #include "Command_line.h"
 #include "Draco_peer.h"
@@ -38,6 +39,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace ic = CGAL::Isosurface_compression;
@@ -305,9 +307,14 @@ Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, d
   command_line::Stopwatch enc;
   const ic::Encoded_stream e = ic::encode_isosurfaces(frames, s.inside, o);
   p.encode_seconds_per_frame = enc.seconds() / double(frames.size());
-  command_line::Stopwatch dec;
-  const auto decoded = ic::decode_isosurfaces(e.bytes);
-  p.decode_seconds_per_frame = dec.seconds() / double(frames.size());
+  // Decoding time: the fastest of three runs (the machine is shared with other builds).
+  std::vector<ic::Triangle_soup> decoded;
+  p.decode_seconds_per_frame = std::numeric_limits<double>::infinity();
+  for (int run = 0; run < 3; ++run) {
+    command_line::Stopwatch dec;
+    decoded = ic::decode_isosurfaces(e.bytes);
+    p.decode_seconds_per_frame = std::min(p.decode_seconds_per_frame, dec.seconds() / double(frames.size()));
+  }
   p.bytes = e.bytes.size();
   for (const auto& f : e.frames) {
     p.motion_bytes += f.motion_section_bytes();
