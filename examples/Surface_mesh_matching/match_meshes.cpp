@@ -142,7 +142,7 @@ SMM::Matching_result run_with(Prior& prior, Job& job, Progress_bar& bar) {
     std::ostringstream text;
     text << "distance " << std::setprecision(5) << s.energy;
     bar.update(std::min(1.0, double(steps) / expected), text.str());
-    if (!job.frames_dir.empty()) {
+    if (!job.frames_dir.empty() && s.positions->rows() == Eigen::Index(num_vertices(frame_mesh))) {  // finest level
       SMF::write_positions(*s.positions, frame_mesh);
       std::ostringstream name;
       name << job.frames_dir << "/frame_" << std::setw(5) << std::setfill('0') << frame++ << ".off";
@@ -211,6 +211,12 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   report.field("distance", job.distance);
   report.field("status", SMF::to_string(result.status));
   report.field("iterations", double(result.iterations));
+  std::ostringstream levels;
+  for (const SMM::Matching_level& l : result.levels)
+    levels << (levels.tellp() > 0 ? ", " : "[") << "{\"template_vertices\": " << l.template_vertices
+           << ", \"target_vertices\": " << l.target_vertices << ", \"iterations\": " << l.iterations
+           << ", \"seconds\": " << l.seconds << "}";
+  report.field("levels", levels.str() + "]", false);
   report.field("seconds", seconds);
   report.field("pseudo_hausdorff_initial", pseudo.value(rest));
   report.field("pseudo_hausdorff_final", pseudo.value(deformed));
@@ -241,6 +247,7 @@ int run_demo(bool quiet) {
   job.target = pair.target;
   job.prior.labels = pair.labels;
   job.prior.name = "articulated";
+  job.options.iterations_per_stage = 100;  // as close to the ground truth as 300, in a third of the time
   job.quiet = quiet;
   // correspondence error against the ground truth, filled in after the match
   const std::string tmp = (std::filesystem::temp_directory_path() / "match_meshes_demo.off").string();
@@ -275,8 +282,8 @@ int main(int argc, char** argv) {
          {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
-         {"iterations", "N", "explicit steps per continuation stage (default 300)"},
-         {"levels", "N", "multiresolution levels (only 1 in this version)"},
+         {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
+         {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"prealign", "", "align centroids and areas before matching"},
          {"report", "FILE", "write the JSON report there too"},
          {"correspondence", "FILE", "per template vertex: target face, barycentric coordinates, point"},
@@ -289,8 +296,6 @@ int main(int argc, char** argv) {
     if (args.positional().empty() && !args.has("o")) return run_demo(args.has("quiet"));
     if (args.positional().size() != 2) throw Bad_input("match_meshes: expected TEMPLATE and TARGET (see --help)");
     if (!args.has("o")) throw Bad_input("match_meshes: missing -o OUT");
-    if (args.get_int("levels", 1) != 1)
-      throw Bad_input("match_meshes: multiresolution (--levels > 1) is not available in this version");
     Job job;
     job.template_name = args.positional()[0];
     job.target_name = args.positional()[1];
@@ -301,6 +306,9 @@ int main(int argc, char** argv) {
     job.quiet = args.has("quiet");
     job.frames_dir = args.get("frames");
     job.options.prealign = args.has("prealign");
+    const long levels = args.get_int("levels", 0);
+    if (levels < 0) throw Bad_input("match_meshes: --levels must be >= 0 (0 chooses by size)");
+    job.options.levels = int(levels);
     job.options.landmark_weight = args.get_double("landmark-weight", job.options.landmark_weight);
     const long iterations = args.get_int("iterations", job.options.iterations_per_stage);
     if (iterations < 1) throw Bad_input("match_meshes: --iterations must be positive");

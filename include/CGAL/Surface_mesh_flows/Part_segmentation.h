@@ -94,6 +94,13 @@ public:
       if (k != root_) t.emplace_back(label_of_part(k), label_of_part(parent(k)));
     return t;
   }
+  /// The label of each vertex (the labels it was built from).
+  std::vector<int> vertex_labels() const {
+    std::vector<int> labels(part_of_vertex_.size());
+    for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = label_of_part(part_of_vertex_[i]);
+    return labels;
+  }
+  const Part_segmentation_options& options() const { return options_; }
   /// The edges (vertex pairs) between a non-root part and its parent.
   const std::vector<std::pair<int, int>>& joint_edges(int k) const {
     return joint_edges_[static_cast<std::size_t>(k)];
@@ -251,6 +258,7 @@ private:
   }
 
   void finish(const Discrete_geometry& g, const Part_segmentation_options& options) {
+    options_ = options;
     const int K = number_of_parts();
     // Breadth-first order and depths from the parent array.
     std::vector<std::vector<int>> children(static_cast<std::size_t>(K));
@@ -340,6 +348,7 @@ private:
 
   std::vector<int> part_labels_, part_of_vertex_, sizes_, parent_, depth_, order_;
   int root_ = 0;
+  Part_segmentation_options options_;
   std::vector<std::vector<std::pair<int, int>>> joint_edges_;
   Sparse_matrix weights_, subtree_weights_;
   // Connectivity of the geometry under construction (valid only inside the constructors).

@@ -6,6 +6,8 @@
 #include <CGAL/Surface_mesh_flows/Point_constraint_energy.h>
 #include <CGAL/Surface_mesh_flows/explicit_euler_flow.h>
 #include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
+#include <CGAL/Surface_mesh_matching/Mesh_hierarchy.h>
+#include <CGAL/Surface_mesh_matching/Prior_on_levels.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_hausdorff_energy.h>
 
@@ -14,7 +16,10 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/Polygon_mesh_processing/locate.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <vector>
 
 namespace CGAL {
@@ -42,6 +47,16 @@ struct Landmark {
   Eigen::RowVector3d target;
 };
 
+namespace internal {
+// Coarse levels of at least 500 vertices: on the armadillo pair a 260-vertex level misled the
+// finer ones (correspondence error 1.0% against 0.34% with 2600 vertices at the coarsest).
+inline Hierarchy_options coarse_to_fine_defaults() {
+  Hierarchy_options h;
+  h.minimum_coarse_vertices = 500;
+  return h;
+}
+}  // namespace internal
+
 /// Settings of `match_meshes()`; every field has a working default.
 struct Matching_options {
   Matching_distance distance = Matching_distance::pseudo_hausdorff;
@@ -51,7 +66,10 @@ struct Matching_options {
   double all_pairs_limit = 4e6;
   double padding = 0.5;            ///< delta of the nearest neighbourhoods
   double curvature_weight = 0;     ///< gamma of the curvature-enhanced distance (0 = off)
-  int iterations_per_stage = 300;  ///< explicit steps per stage at most
+  int iterations_per_stage = 300;  ///< explicit steps per stage at most (on the coarsest level)
+  /// Explicit steps at most of the last stage on each finer level, which starts close to the
+  /// answer: on the armadillo pose pair 300 ended no closer to the ground truth than 100.
+  int refinement_iterations = 100;
   double relative_energy_tolerance = 1e-7;
   /// Implicit steps after the last stage, with the distance linearized: fast convergence near
   /// the minimum, with a step of 10 times the last explicit one.
@@ -62,6 +80,24 @@ struct Matching_options {
   std::vector<Landmark> landmarks;
   /// Translate and scale the template to the target's centroid and area before matching.
   bool prealign = false;
+  /// Coarse to fine (SPEC 4, text 3.5.2): template and target are simplified into this many
+  /// levels (the input included), the flow runs on the coarsest pair with every stage, and on
+  /// each finer pair, from the refined template, with the last stage. 1 matches the inputs
+  /// only; 0 chooses by size: levels are added while the template's coarsest keeps at least
+  /// `hierarchy.minimum_coarse_vertices` (here 500) vertices (none for a small template).
+  int levels = 0;
+  /// How the hierarchies are built (`level_ratio`, `minimum_coarse_vertices`,
+  /// `part_boundary_importance`); `coarse_levels`, `level_sizes` and `protected_vertices` are
+  /// set here: the landmarks are kept on every level, and the target's levels have the sizes of
+  /// the template's, scaled by the ratio of the vertex counts.
+  Hierarchy_options hierarchy = internal::coarse_to_fine_defaults();
+};
+
+/// What happened on one level of the coarse-to-fine matching, coarsest first.
+struct Matching_level {
+  Eigen::Index template_vertices = 0, target_vertices = 0;
+  int iterations = 0;
+  double seconds = 0;
 };
 
 /// Where a template vertex lands on the target: a face, barycentric coordinates with respect
@@ -74,47 +110,74 @@ struct Surface_location {
 
 struct Matching_result {
   SMF::Flow_status status = SMF::Flow_status::max_iterations;
-  std::vector<SMF::Flow_result> stages;  ///< one per stage, then the implicit refinement
-  int iterations = 0;                    ///< accepted steps over all stages
+  std::vector<SMF::Flow_result> stages;  ///< per level: one per stage, then the implicit refinement
+  std::vector<Matching_level> levels;    ///< coarsest first; the last one is the input pair
+  int iterations = 0;                    ///< accepted steps over all stages and levels
   double initial_distance = 0;           ///< the distance with the last stage's parameters, before
   double final_distance = 0;             ///< ... and after the flow
   std::vector<Surface_location> correspondence;  ///< closest target point per template vertex
-  bool ok() const {
-    return status != SMF::Flow_status::stalled && status != SMF::Flow_status::diverged &&
-           status != SMF::Flow_status::solver_failed;
+  bool ok() const { return status != SMF::Flow_status::stalled && !failed(); }
+  /// A flow diverged or a solve failed: the matching stops there.
+  bool failed() const {
+    return status == SMF::Flow_status::diverged || status == SMF::Flow_status::solver_failed;
   }
 };
 
 namespace internal {
 
-// Runs the continuation stages (explicit steps) and the implicit refinement for one distance
-// type; `make_distance(options)` builds the distance of a stage.
-template <class Make_distance, class Prior, class NamedParameters>
-void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& target, Prior& prior,
-                const Matching_options& options, const Make_distance& make_distance,
-                const NamedParameters& np, Matching_result& result) {
+// Calls `f(distance)` with the distance of `options` from a template level (masses frozen at
+// `reference`) to `target`, with the parameters of `stage`: all pairs while the level is small,
+// nearest neighbourhoods beyond.
+template <class F>
+auto with_distance(const Matching_options& options, const SMF::Discrete_geometry& target,
+                   const SMF::Discrete_geometry& reference, const Matching_stage& stage, F&& f) {
+  Distance_options d;
+  d.neighbourhood = double(reference.number_of_vertices()) * double(target.number_of_vertices()) <=
+                            options.all_pairs_limit
+                        ? Neighbourhood::all_pairs
+                        : Neighbourhood::nearest;
+  d.padding = options.padding;
+  d.curvature_weight = options.curvature_weight;
+  d.alpha = stage.alpha;
+  d.epsilon = stage.epsilon;
+  switch (options.distance) {
+    case Matching_distance::pseudo_hausdorff: return f(Pseudo_hausdorff_energy(target, reference, d));
+    case Matching_distance::pseudo_l2: return f(Pseudo_L2_energy(target, reference, d, L2_sides::symmetric));
+    case Matching_distance::pseudo_l2_one_sided:
+      return f(Pseudo_L2_energy(target, reference, d, L2_sides::template_to_target));
+    case Matching_distance::pseudo_l2_partial_target: break;
+  }
+  return f(Pseudo_L2_energy(target, reference, d, L2_sides::target_to_template));
+}
+
+// Runs `stages` (explicit steps) and the implicit refinement on one level: the template state
+// `g` (masses frozen at `reference`) onto `target`.
+template <class Prior, class NamedParameters>
+void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& reference,
+                const SMF::Discrete_geometry& target, Prior& prior, const Matching_options& options,
+                const std::vector<Matching_stage>& stages, int iterations,
+                const std::vector<Landmark>& landmarks, const NamedParameters& np, Matching_result& result) {
   const double s = target.bounding_box_diagonal();
   std::vector<SMF::Point_constraint_energy::Constraint> constraints;
-  for (const Landmark& l : options.landmarks)
-    constraints.push_back({l.vertex, l.target, options.landmark_weight / (double(options.landmarks.size()) * s)});
-  const SMF::Point_constraint_energy landmarks(constraints);
+  for (const Landmark& l : landmarks)
+    constraints.push_back({l.vertex, l.target, options.landmark_weight / (double(landmarks.size()) * s)});
+  const SMF::Point_constraint_energy landmark_energy(constraints);
 
-  result.initial_distance = make_distance(options.stages.back()).value(g);
   double last_explicit_step = 0;
   SMF::Flow_options flow;
   flow.relative_energy_tolerance = options.relative_energy_tolerance;
-  for (std::size_t k = 0; k < options.stages.size(); ++k) {
-    const auto distance = make_distance(options.stages[k]);
-    const SMF::Energy_sum<std::decay_t<decltype(distance)>, SMF::Point_constraint_energy> energy(distance, landmarks);
-    const bool last = k + 1 == options.stages.size();
-    SMF::Flow_result r = SMF::explicit_euler_flow(
-        g, energy, prior, flow, np.number_of_iterations(options.iterations_per_stage));
-    if (r.iterations > 0) last_explicit_step = r.time / r.iterations;
-    result.stages.push_back(r);
-    result.iterations += r.iterations;
-    result.status = r.status;
-    if (r.status == SMF::Flow_status::diverged || r.status == SMF::Flow_status::solver_failed) return;
-    if (last && options.implicit_iterations > 0 && last_explicit_step > 0) {
+  for (std::size_t k = 0; k < stages.size() && !result.failed(); ++k) {
+    with_distance(options, target, reference, stages[k], [&](const auto& distance) {
+      const SMF::Energy_sum<std::decay_t<decltype(distance)>, SMF::Point_constraint_energy> energy(
+          distance, landmark_energy);
+      SMF::Flow_result r = SMF::explicit_euler_flow(g, energy, prior, flow, np.number_of_iterations(iterations));
+      if (r.iterations > 0) last_explicit_step = r.time / r.iterations;
+      result.stages.push_back(r);
+      result.iterations += r.iterations;
+      result.status = r.status;
+      if (k + 1 < stages.size() || options.implicit_iterations == 0 || !(last_explicit_step > 0) ||
+          result.failed())
+        return;
       SMF::Flow_options implicit = flow;
       implicit.time_step = 10 * last_explicit_step;
       SMF::Flow_result ri = SMF::implicit_euler_flow(
@@ -122,33 +185,69 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& target,
       result.stages.push_back(ri);
       result.iterations += ri.iterations;
       result.status = ri.status;
-    }
-    if (last) {
-      distance.update(g);  // neighbourhoods of the final state
-      result.final_distance = distance.value(g);
-    }
+    });
   }
+}
+
+// The levels of the template and of the target: the template's by `options.levels`, the
+// target's of proportional sizes. Single-level matching gets one-level hierarchies.
+inline std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
+    const SMF::Discrete_geometry& tmpl, const SMF::Discrete_geometry& target, const Matching_options& options,
+    const std::vector<int>& labels) {
+  if (options.levels < 0) throw SMF::Invalid_input("match_meshes: the number of levels must be >= 0");
+  Hierarchy_options h = options.hierarchy;
+  h.level_sizes.clear();
+  h.protected_vertices.clear();
+  for (const Landmark& l : options.landmarks) h.protected_vertices.push_back(l.vertex);
+  if (options.levels == 1) {
+    h.level_sizes = {};
+    h.coarse_levels = 0;
+    h.minimum_coarse_vertices = std::numeric_limits<int>::max();  // no coarse level
+  } else {
+    h.coarse_levels = std::max(0, options.levels - 1);
+  }
+  auto build = [](const SMF::Discrete_geometry& g, const Hierarchy_options& o, const std::vector<int>& l,
+                  const char* which) {
+    try {
+      return build_mesh_hierarchy(g.positions(), g.faces(), o, l);
+    } catch (const SMF::Invalid_input& e) {
+      throw SMF::Invalid_input(std::string("match_meshes: the ") + which + "'s levels: " + e.what());
+    }
+  };
+  Mesh_hierarchy template_levels = build(tmpl, h, labels, "template");
+  Hierarchy_options t = options.hierarchy;
+  t.level_sizes.clear();
+  t.protected_vertices.clear();
+  const double ratio = double(target.number_of_vertices()) / double(tmpl.number_of_vertices());
+  for (std::size_t k = 1; k < template_levels.number_of_levels(); ++k)
+    t.level_sizes.push_back(std::max(4, int(std::lround(ratio * double(template_levels.number_of_vertices(k))))));
+  if (t.level_sizes.empty()) t.minimum_coarse_vertices = std::numeric_limits<int>::max();
+  return {std::move(template_levels), build(target, t, {}, "target")};
 }
 
 }  // namespace internal
 
 /// Deforms `template_mesh` onto `target` by the gradient flow of a soft distance in the inner
 /// product of `prior` (text chapter 3, SPEC 3): for each continuation stage (alpha, eps) an
-/// explicit flow with step control, then implicit steps with the distance linearized. The
-/// template keeps its connectivity; the result holds, for each template vertex, its closest
-/// point on the target (face and barycentric coordinates).
+/// explicit flow with step control, then implicit steps with the distance linearized; coarse
+/// to fine over simplified levels of both meshes (`Matching_options::levels`), the template
+/// reconstructed one level finer by pyramid coordinates after each level (`Mesh_hierarchy`).
+/// The template keeps its connectivity; the result holds, for each template vertex, its
+/// closest point on the target (face and barycentric coordinates).
 ///
 ///   E(X) = d(X, Y) + w mean_k |x_{v_k} - p_k|^2 / s       (d: pseudo-Hausdorff or pseudo-L2)
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` (triangles); the template also of
 ///         `MutableFaceGraph` for the positions
 /// \tparam Prior a model of `FlowPrior` (for the implicit refinement: with `metric_matrix`,
-///         `inverse_matrix` or `apply`)
+///         `inverse_matrix` or `apply`), carried to the coarse levels by `Prior_on_levels`
 /// \param np1 for the template: `vertex_point_map`, `vertex_index_map`, `visitor` (called at
-///        each accepted step of every stage), `do_self_intersection_tests` (false)
+///        each accepted step of every stage and level; on a coarse level `Flow_step::positions`
+///        has that level's rows), `do_self_intersection_tests` (false)
 /// \param np2 for the target: `vertex_point_map`, `vertex_index_map`
 /// \throws Surface_mesh_flows::Invalid_input on invalid meshes (see `extract_mesh_matrices()`),
-///         landmarks out of range, or an empty stage list
+///         landmarks out of range, an empty stage list, or levels the simplification cannot
+///         reach (see `build_mesh_hierarchy()`)
 /// On a failed flow (`diverged`, `solver_failed`) the template is left untouched.
 /// Cost per explicit step: one distance evaluation (O(PQ) all pairs, O((P+Q) log) nearest),
 /// one prior application, one distance evaluation per trial step.
@@ -169,34 +268,55 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     const double scale = std::sqrt(target_geometry.area() / g.area());
     g.set_positions((scale * (g.positions().rowwise() - g.centroid())).rowwise() + target_geometry.centroid());
   }
-  const SMF::Discrete_geometry reference = g;
+  const std::vector<int> labels = Prior_on_levels<Prior>::labels(prior);
+  const auto [template_levels, target_levels] =
+      internal::matching_hierarchies(g, target_geometry, options, labels);
 
-  Distance_options base;
-  base.neighbourhood = double(g.number_of_vertices()) * double(target_geometry.number_of_vertices()) <=
-                               options.all_pairs_limit
-                           ? Neighbourhood::all_pairs
-                           : Neighbourhood::nearest;
-  base.padding = options.padding;
-  base.curvature_weight = options.curvature_weight;
-  auto stage_options = [&](const Matching_stage& stage) {
-    Distance_options d = base;
-    d.alpha = stage.alpha;
-    d.epsilon = stage.epsilon;
-    return d;
+  auto distance_to_target = [&](const SMF::Discrete_geometry& state, const SMF::Discrete_geometry& reference) {
+    return internal::with_distance(options, target_geometry, reference, options.stages.back(),
+                                   [&](const auto& distance) { return distance.value(state); });
   };
+
   Matching_result result;
-  if (options.distance == Matching_distance::pseudo_hausdorff) {
-    internal::run_stages(g, target_geometry, prior, options, [&](const Matching_stage& stage) {
-      return Pseudo_hausdorff_energy(target_geometry, reference, stage_options(stage));
-    }, np1, result);
-  } else {
-    const L2_sides sides = options.distance == Matching_distance::pseudo_l2           ? L2_sides::symmetric
-                           : options.distance == Matching_distance::pseudo_l2_one_sided ? L2_sides::template_to_target
-                                                                                        : L2_sides::target_to_template;
-    internal::run_stages(g, target_geometry, prior, options, [&](const Matching_stage& stage) {
-      return Pseudo_L2_energy(target_geometry, reference, stage_options(stage), sides);
-    }, np1, result);
+  const SMF::Discrete_geometry rest = g;
+  result.initial_distance = distance_to_target(rest, rest);
+  const std::size_t coarsest = template_levels.coarsest_level();
+  SMF::Vertex_matrix X = template_levels.positions(coarsest);
+  for (std::size_t k = coarsest + 1; k-- > 0;) {
+    const auto start = std::chrono::steady_clock::now();
+    const int iterations_before = result.iterations;
+    const std::size_t kt = std::min(k, target_levels.coarsest_level());
+    const SMF::Discrete_geometry level_reference(template_levels.positions(k), template_levels.faces(k));
+    const SMF::Discrete_geometry level_target =
+        kt == 0 ? target_geometry : SMF::Discrete_geometry(target_levels.positions(kt), target_levels.faces(kt));
+    SMF::Discrete_geometry level(X, template_levels.faces(k));
+    std::vector<Landmark> landmarks;
+    for (const Landmark& l : options.landmarks) landmarks.push_back({template_levels.index_in_level(k, l.vertex), l.target});
+    // The sharpest eps follows the sampling: a level with n vertices of the same area is
+    // spaced sqrt(Q / n) times wider than the input target, and cannot resolve finer.
+    std::vector<Matching_stage> stages =
+        k == coarsest ? options.stages : std::vector<Matching_stage>{options.stages.back()};
+    const double spacing = std::sqrt(double(target_geometry.number_of_vertices()) /
+                                     double(level_target.number_of_vertices()));
+    for (Matching_stage& stage : stages)
+      stage.epsilon = std::max(stage.epsilon, spacing * options.stages.back().epsilon);
+    auto run = [&](auto& level_prior) {
+      internal::run_stages(level, level_reference, level_target, level_prior, options, stages,
+                           k == coarsest ? options.iterations_per_stage : options.refinement_iterations,
+                           landmarks, np1, result);
+    };
+    if (k == 0)
+      run(prior);
+    else
+      Prior_on_levels<Prior>::on_level(prior, template_levels, k, level_reference, run);
+    result.levels.push_back({level.number_of_vertices(), level_target.number_of_vertices(),
+                             result.iterations - iterations_before,
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+    if (result.failed()) return result;
+    X = k > 0 ? template_levels.refine(k, level.positions()) : level.positions();
   }
+  g.set_positions(X);
+  result.final_distance = distance_to_target(g, rest);
   if (!result.ok()) return result;
   SMF::write_positions(g.positions(), template_mesh, np1);
 

@@ -108,6 +108,8 @@ public:
       throw Surface_mesh_flows::Invalid_input("distance: epsilon must be positive");
     if (!(options.padding > 0 && options.padding <= 1))
       throw Surface_mesh_flows::Invalid_input("distance: padding must be in (0, 1]");
+    if (!(options.neighbourhood_refresh >= 0) || !std::isfinite(options.neighbourhood_refresh))
+      throw Surface_mesh_flows::Invalid_input("distance: neighbourhood_refresh must be >= 0");
     if (!(options.curvature_weight >= 0) || !(options.curvature_smoothing >= 0 && options.curvature_smoothing <= 1))
       throw Surface_mesh_flows::Invalid_input("distance: curvature weight >= 0, smoothing in [0, 1]");
     // Plain products stay within double range while eps^(4 alpha) does; beyond, logarithms.
@@ -145,8 +147,13 @@ public:
   void fix_neighbourhoods(const Discrete_geometry& g) {
     if (options_.neighbourhood != Neighbourhood::nearest) return;
     check_size(g);
-    X_ = g.positions() / scale_;
+    const Vertex_matrix X = g.positions() / scale_;
+    if (neighbourhoods_fixed_ &&
+        (X - built_at_).rowwise().norm().maxCoeff() <= options_.neighbourhood_refresh * options_.epsilon)
+      return;
+    X_ = X;
     build_neighbourhoods();
+    built_at_ = X_;
     neighbourhoods_fixed_ = true;
     evaluated_ = false;
   }
@@ -330,7 +337,7 @@ private:
   bool neighbourhoods_fixed_ = false;
   bool linear_ = true;
   double scale_ = 1;
-  Vertex_matrix Y_, X_;
+  Vertex_matrix Y_, X_, built_at_;  // built_at_: positions of the fixed neighbourhoods
   Vector my_, mx_, KY_, KX_;
   Vector log_f_, log_g_;
   Indexed_points target_points_;
