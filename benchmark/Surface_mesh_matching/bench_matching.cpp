@@ -161,6 +161,7 @@ public:
   void end_record() { os_ << "}"; }
   void field(const std::string& key, const std::string& value) { key_(key); os_ << '"' << value << '"'; }
   void field(const std::string& key, double value) { key_(key); os_ << std::setprecision(6) << value; }
+  void raw_field(const std::string& key, const std::string& json) { key_(key); os_ << json; }
   void begin_array(const std::string& name) { os_ << (arrays_++ ? "\n  ],\n  \"" : "{\n  \"") << name << "\": ["; records_ = 0; }
   std::string finish() const { return os_.str() + "\n  ]\n}\n"; }
 
@@ -184,7 +185,7 @@ void write_scores(Json_writer& json, const Scores& s) {
 struct Settings {
   std::vector<std::string> priors{"l2", "rigid", "articulated", "isometric", "rigid-h1"};
   std::set<std::string> distances;  // empty: each case's own list
-  int iterations_per_stage = SMM::Matching_options().iterations_per_stage;
+  std::vector<int> levels{0};        // Matching_options::levels: 0 by size, 1 single level
   bool peer = true;
 };
 
@@ -213,12 +214,13 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
 
   for (const std::string& distance : c.distances) {
     if (!settings.distances.empty() && !settings.distances.count(distance)) continue;
-    for (const std::string& prior : settings.priors) {
+    for (const std::string& prior : settings.priors)
+    for (int levels : settings.levels) {
       if (prior == "articulated" && c.labels.empty()) continue;
       Surface_mesh deformed = c.template_mesh;
       SMM::Matching_options options;
       options.distance = matching_choices::distance_named(distance);
-      options.iterations_per_stage = settings.iterations_per_stage;
+      options.levels = levels;
       if (c.use_landmarks)
         for (const auto& [a, b] : c.landmarks)
           options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
@@ -228,13 +230,19 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
           [&](auto& p) { return SMM::match_meshes(deformed, c.target, p, options); });
       const double seconds = clock.seconds();
       begin("match_meshes", prior, distance);
+      json.field("levels_requested", levels);
       json.field("status", SMF::to_string(result.status));
       json.field("iterations", double(result.iterations));
       json.field("seconds", seconds);
+      std::ostringstream per_level;  // coarsest first
+      for (const SMM::Matching_level& l : result.levels)
+        per_level << (per_level.tellp() > 0 ? ", " : "[") << "[" << l.template_vertices << ", "
+                  << l.target_vertices << ", " << l.iterations << ", " << l.seconds << "]";
+      json.raw_field("levels", per_level.str() + "]");
       write_scores(json, score(c, deformed, diagonal));
       json.end_record();
-      std::cerr << c.name << " " << prior << " " << distance << ": " << SMF::to_string(result.status) << ", "
-                << result.iterations << " iterations, " << seconds << " s\n";
+      std::cerr << c.name << " " << prior << " " << distance << " levels " << result.levels.size() << ": "
+                << SMF::to_string(result.status) << ", " << result.iterations << " iterations, " << seconds << " s\n";
     }
   }
   if (settings.peer) {
@@ -268,6 +276,7 @@ void run_scaling(Json_writer& json) {
     const Surface_mesh target = SMM::make_pose_pair(
         tmpl, {bend({-52, 65, -20}, {0, 0, -1}, 45), bend({52, 65, -15}, {0, 0, -1}, -45)}, pose).target;
     SMM::Matching_options options;
+    options.levels = 1;
     options.stages = {{4, 0.01}};
     options.iterations_per_stage = 10;
     options.implicit_iterations = 0;
@@ -307,7 +316,7 @@ int main(int argc, char** argv) {
         {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all)"},
          {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1"},
          {"distances", "LIST", "only these distances (default: each case's own)"},
-         {"iterations", "N", "explicit steps per continuation stage"},
+         {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
          {"no-peer", "", "skip the peer"},
          {"no-scaling", "", "skip the scaling run"}});
     args.parse(argc, argv);
@@ -322,7 +331,10 @@ int main(int argc, char** argv) {
       settings.priors.assign(p.begin(), p.end());
     }
     settings.distances = split(args.get("distances"));
-    settings.iterations_per_stage = int(args.get_int("iterations", settings.iterations_per_stage));
+    if (args.has("levels")) {
+      settings.levels.clear();
+      for (const std::string& l : split(args.get("levels"))) settings.levels.push_back(std::stoi(l));
+    }
     settings.peer = !args.has("no-peer");
     const std::set<std::string> wanted = split(args.get("cases"));
 

@@ -24,3 +24,8 @@ add_tool_test(match_meshes_malformed_labels match_meshes 1 "integer" ${good} ${g
 add_tool_test(match_meshes_far_apart match_meshes 1 "far apart" ${good} ${bad}/far_triangle.off -o ${out})
 add_tool_test(match_meshes_far_apart_prealigned match_meshes 0 "hausdorff_final" ${good}
               ${bad}/far_triangle.off -o ${out} --prealign --quiet)
+
+# A flow that diverges (a landmark term that overflows): reported, exit code 2.
+add_tool_test(match_meshes_diverging_flow match_meshes 2 "the flow failed .diverged."
+              ${CGAL_SAMPLE_MESH_DIR}/elephant.off ${CGAL_SAMPLE_MESH_DIR}/elephant.off -o ${out} --quiet
+              --landmarks ${PROJECT_SOURCE_DIR}/data/matching/one_landmark.txt --landmark-weight 1e306)

@@ -1,6 +1,8 @@
-// The matcher: recovery of known motions between differently sampled shapes, monotone stages,
-// correspondences on the target, bad input.
+// The matcher: recovery of known motions between differently sampled shapes, single level and
+// coarse to fine, monotone stages, correspondences on the target, priors on coarse levels, bad
+// input.
 #include <CGAL/Surface_mesh_flows/L2_prior.h>
+#include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
 #include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
 #include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
@@ -114,6 +116,65 @@ TEST(MatchMeshes, LandmarksResolveWhatTheDistanceCannotSee) {
   EXPECT_LT(with, 0.03 * SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal());
 }
 
+TEST(MatchMeshes, CoarseToFineRecoversARigidMotionAndKeepsLandmarks) {
+  // Two levels of each mesh: the coarse pair finds the motion, the fine pair refines it; the
+  // landmark vertices are kept on the coarse level and land on their targets.
+  const fixtures::Matrices rest = ellipsoid(4);
+  fixtures::Matrices moved = ellipsoid(5);
+  const Eigen::Matrix3d R = fixtures::rotation(25, {0.3, 1, 0.2});
+  const Eigen::RowVector3d t(0.3, -0.2, 0.15);
+  moved.V = fixtures::rigidly_moved(moved.V, R, t);
+  const Vertex_matrix truth = fixtures::rigidly_moved(rest.V, R, t);
+  fixtures::Mesh template_mesh = fixtures::to_mesh(rest), target = fixtures::to_mesh(moved);
+  SMM::Matching_options options;
+  options.levels = 2;
+  for (int v : {0, 3, 7, 11, 100}) options.landmarks.push_back({v, truth.row(v)});
+  int coarse_steps = 0;
+  auto np = CGAL::parameters::visitor([&](const SMF::Flow_step& s) {
+    coarse_steps += s.positions->rows() < rest.V.rows();
+    return true;
+  });
+  SMF::Quasi_rigid_prior prior;
+  const SMM::Matching_result r = SMM::match_meshes(template_mesh, target, prior, options, np);
+  ASSERT_TRUE(r.ok()) << SMF::to_string(r.status);
+  ASSERT_EQ(r.levels.size(), 2u);
+  EXPECT_EQ(r.levels[0].template_vertices, 256);  // 10% of 2562
+  EXPECT_EQ(r.levels[0].target_vertices, std::lround(256.0 * 10242 / 2562));  // the same share
+  EXPECT_EQ(r.levels[1].template_vertices, rest.V.rows());
+  EXPECT_EQ(coarse_steps, r.levels[0].iterations);
+  const Vertex_matrix result = SMF::Discrete_geometry::from_mesh(template_mesh).positions();
+  const double diagonal = SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal();
+  const Eigen::Matrix4d fit = Eigen::umeyama(rest.V.transpose(), result.transpose(), false);
+  EXPECT_LT(Eigen::AngleAxisd(fit.topLeftCorner<3, 3>() * R.transpose()).angle() * 180 / M_PI, 2.0);
+  EXPECT_LT((fit.topRightCorner<3, 1>().transpose() - t).norm(), 0.01 * diagonal);
+  for (const SMM::Landmark& l : options.landmarks)
+    EXPECT_LT((result.row(l.vertex) - l.target).norm(), 0.03 * diagonal) << l.vertex;
+  EXPECT_LT(r.final_distance, 0.5 * r.initial_distance);
+}
+
+TEST(MatchMeshes, ArticulatedPriorIsRestrictedToEachLevel) {
+  // Two parts (x < 0.2 and beyond): on a coarse level the prior's segmentation has the level's
+  // vertices, the restricted labels and the same part tree.
+  fixtures::Matrices m = ellipsoid(4);
+  std::vector<int> labels(std::size_t(m.V.rows()));
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i) labels[std::size_t(i)] = m.V(i, 0) > 0.2 ? 7 : 3;
+  const SMF::Discrete_geometry rest(m.V, m.F);
+  const SMF::Quasi_articulated_prior prior{SMF::Part_segmentation(rest, labels)};
+  EXPECT_EQ(SMM::Prior_on_levels<SMF::Quasi_articulated_prior>::labels(prior), labels);
+  const SMM::Mesh_hierarchy h = SMM::build_mesh_hierarchy(m.V, m.F, SMM::Hierarchy_options(), labels);
+  ASSERT_GE(h.number_of_levels(), 2u);
+  const SMF::Discrete_geometry coarse(h.positions(1), h.faces(1));
+  bool ran = false;
+  SMM::Prior_on_levels<SMF::Quasi_articulated_prior>::on_level(prior, h, 1, coarse, [&](auto& on_level) {
+    ran = true;
+    EXPECT_EQ(on_level.segmentation().number_of_vertices(), int(h.number_of_vertices(1)));
+    EXPECT_EQ(on_level.segmentation().vertex_labels(), h.restrict_to_level(1, labels));
+    EXPECT_EQ(on_level.segmentation().tree(), prior.segmentation().tree());
+    on_level.update(coarse);  // a valid prior on the coarse mesh
+  });
+  EXPECT_TRUE(ran);
+}
+
 TEST(BadInput, MatcherRejectsBadLandmarksAndEmptyStages) {
   fixtures::Mesh a = fixtures::to_mesh(ellipsoid(1)), b = fixtures::to_mesh(ellipsoid(2));
   SMF::L2_prior prior;
@@ -125,4 +186,9 @@ TEST(BadInput, MatcherRejectsBadLandmarksAndEmptyStages) {
   EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);
   fixtures::Mesh empty;
   EXPECT_THROW(SMM::match_meshes(a, empty, prior), SMF::Invalid_input);
+  SMM::Matching_options levels;
+  levels.levels = 3;  // 42 vertices cannot have levels of 4 and 0 vertices
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, levels), SMF::Invalid_input);
+  levels.levels = -1;
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, levels), SMF::Invalid_input);
 }

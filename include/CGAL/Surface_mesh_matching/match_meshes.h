@@ -61,9 +61,12 @@ inline Hierarchy_options coarse_to_fine_defaults() {
 struct Matching_options {
   Matching_distance distance = Matching_distance::pseudo_hausdorff;
   std::vector<Matching_stage> stages{{2, 0.05}, {4, 0.01}, {4, 0.002}};
-  /// Pairs summed over: all pairs while P * Q is at most this, padded nearest neighbourhoods
-  /// beyond (the all-pairs form also pulls limbs that are still far from their target).
-  double all_pairs_limit = 4e6;
+  /// Pairs summed over: all pairs while P * Q (of a level) is at most this, padded nearest
+  /// neighbourhoods beyond. All pairs pull limbs that are still far from their target, but the
+  /// all-pairs soft minimum averages over the whole target: on the man and camel pose pairs
+  /// their 1000-2000-vertex coarse levels matched with all pairs ended 2-3 times farther from
+  /// the ground truth than with nearest neighbourhoods, in 4 times the time.
+  double all_pairs_limit = 2.5e5;
   double padding = 0.5;            ///< delta of the nearest neighbourhoods
   double curvature_weight = 0;     ///< gamma of the curvature-enhanced distance (0 = off)
   int iterations_per_stage = 300;  ///< explicit steps per stage at most (on the coarsest level)
