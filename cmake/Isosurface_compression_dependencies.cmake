@@ -1,9 +1,9 @@
 # Libraries of the Isosurface_compression package beyond the common ones: zlib (stream
-# checksum), and for the isocodec tool and benchmark: nifti2 (NIfTI volumes), OpenVDB
-# (.vdb grids), liblzma (xz
-# baseline) and Draco (the mesh-compression peer). Included from the package's
-# subdirectories only (imported targets are directory-scoped, so each includes it).
-find_package(ZLIB REQUIRED)
+# checksum, compressed MetaImage volumes), and for the isocodec tool and benchmark: nifti2
+# (NIfTI volumes), OpenVDB (.vdb grids), liblzma (xz baseline) and Draco (the
+# mesh-compression peer). Included from the package's subdirectories only (imported targets
+# are directory-scoped, so each includes it).
+require_package(ZLIB "zlib1g-dev")
 find_path(NIFTI2_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti)
 find_library(NIFTI2_LIBRARY nifti2)
 if(NIFTI2_INCLUDE_DIR AND NIFTI2_LIBRARY AND NOT TARGET isocodec_nifti)

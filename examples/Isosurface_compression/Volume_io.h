@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // Volume readers of the isocodec tool: NIfTI-1/2 (.nii, .nii.gz; 3-D and 4-D) through
 // libnifti2, OpenVDB float grids (.vdb, e.g. level sets) through libopenvdb, MetaImage
-// (.mhd + raw data file) and raw files of given dimensions and type.
+// (.mhd with a data file, .mha with the data after the header; raw or zlib-compressed data,
+// inflated by zlib) and raw files of given dimensions and type.
 // MetaImage headers are a few "Key = Value" lines; Debian has no small library for them
 // (only ITK and VTK), so they are parsed here. Every size is checked before allocation.
 #ifndef ISOCODEC_VOLUME_IO_H
@@ -18,6 +19,10 @@
 #include <nifti2_io.h>
 #endif
 
+#include <zlib.h>
+
+#include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -108,6 +113,14 @@ inline std::vector<Scalar_grid> split_frames(std::vector<float> values,
   return out;
 }
 
+/// The volumes of `layout` held by `bytes`, their raw samples.
+inline std::vector<Scalar_grid> decode_samples(const std::vector<unsigned char>& bytes,
+                                               const Raw_layout& layout, std::size_t frames) {
+  return split_frames(to_floats(bytes.data(), bytes.size() / type_size(layout.type), layout.type,
+                                layout.big_endian),
+                      layout.dims, layout.spacing, frames);
+}
+
 /// Reads a raw file holding `frames` volumes of `layout`.
 inline std::vector<Scalar_grid> read_raw(const std::string& file, const Raw_layout& layout,
                                          std::size_t frames = 0) {
@@ -130,14 +143,73 @@ inline std::vector<Scalar_grid> read_raw(const std::string& file, const Raw_layo
   in.seekg(std::streamoff(layout.offset));
   in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
   if (!in) throw Bad_input(file + ": read error");
-  const std::size_t count = bytes.size() / s;
-  return split_frames(to_floats(bytes.data(), count, layout.type, layout.big_endian), layout.dims,
-                      layout.spacing, frames);
+  return decode_samples(bytes, layout, frames);
 }
 
-/// Reads a MetaImage header (.mhd) and its data file (uncompressed, 3-D or 4-D).
+/// The bytes of `file` from `offset` to its end.
+inline std::vector<unsigned char> read_tail(const std::string& file, std::size_t offset) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) throw Bad_input(file + ": cannot open");
+  const std::size_t size = std::size_t(in.tellg());
+  if (size < offset) throw Bad_input(file + ": ends before its data");
+  std::vector<unsigned char> bytes(size - offset);
+  in.seekg(std::streamoff(offset));
+  in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (!in) throw Bad_input(file + ": read error");
+  return bytes;
+}
+
+/// Inflates zlib (as MetaImage writers use) or gzip data that must expand to exactly
+/// `expected` bytes; `file` names the data in messages.
+inline std::vector<unsigned char> inflate_exactly(const std::vector<unsigned char>& packed,
+                                                  std::size_t expected, const std::string& file) {
+  // Deflate expands at most 1032:1 (258 bytes per 2-bit code), so a header claiming more
+  // cannot be right and is rejected before allocating.
+  constexpr std::size_t max_deflate_ratio = 1032;
+  if (expected / max_deflate_ratio > packed.size())
+    throw Bad_input(file + ": " + std::to_string(packed.size()) +
+                    " bytes of compressed data cannot expand to the " + std::to_string(expected) +
+                    " bytes of DimSize x element size");
+  std::vector<unsigned char> out(expected + 1);  // one byte more detects longer data
+  z_stream z{};
+  if (inflateInit2(&z, 15 + 32) != Z_OK)  // 15 + 32: a zlib or a gzip header
+    throw Bad_input(file + ": cannot start zlib");
+  constexpr std::size_t chunk = UINT_MAX;  // zlib counts bytes in unsigned int
+  std::size_t consumed = 0, produced = 0;
+  int status = Z_OK;
+  do {
+    z.next_in = const_cast<unsigned char*>(packed.data()) + consumed;
+    z.avail_in = uInt(std::min(packed.size() - consumed, chunk));
+    z.next_out = out.data() + produced;
+    z.avail_out = uInt(std::min(out.size() - produced, chunk));
+    const uInt available_in = z.avail_in, available_out = z.avail_out;
+    status = inflate(&z, Z_NO_FLUSH);
+    consumed += available_in - z.avail_in;
+    produced += available_out - z.avail_out;
+  } while (status == Z_OK && produced < out.size());
+  const std::string reason = z.msg ? z.msg : "";
+  inflateEnd(&z);
+  if (produced > expected)
+    throw Bad_input(file + ": the compressed data expands to more than the " +
+                    std::to_string(expected) + " bytes of DimSize x element size");
+  if (status == Z_DATA_ERROR || status == Z_NEED_DICT)
+    throw Bad_input(file + ": corrupt compressed data (zlib: " + reason + ")");
+  if (status == Z_MEM_ERROR) throw Bad_input(file + ": out of memory while inflating");
+  if (status != Z_STREAM_END)
+    throw Bad_input(file + ": the compressed data is truncated (" + std::to_string(produced) +
+                    " of " + std::to_string(expected) + " bytes inflated)");
+  if (produced != expected)
+    throw Bad_input(file + ": the compressed data expands to " + std::to_string(produced) +
+                    " bytes, DimSize x element size is " + std::to_string(expected));
+  out.resize(expected);
+  return out;
+}
+
+/// Reads a MetaImage volume, 3-D or 4-D: a header (.mhd) naming its data file, or a header
+/// followed by its data (.mha, or any header with ElementDataFile = LOCAL); the data raw or,
+/// with CompressedData = True, zlib-compressed (its CompressedDataSize checked when given).
 inline std::vector<Scalar_grid> read_metaimage(const std::string& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw Bad_input(file + ": cannot open");
   std::map<std::string, std::string> keys;
   std::string line;
@@ -156,8 +228,6 @@ inline std::vector<Scalar_grid> read_metaimage(const std::string& file) {
     if (it == keys.end()) throw Bad_input(file + ": MetaImage header lacks " + k);
     return it->second;
   };
-  if (keys.count("CompressedData") && keys["CompressedData"] == "True")
-    throw Bad_input(file + ": compressed MetaImage data is not supported");
   const int ndims = std::atoi(need("NDims").c_str());
   if (ndims != 3 && ndims != 4) throw Bad_input(file + ": NDims must be 3 or 4");
   std::istringstream ds(need("DimSize"));
@@ -181,6 +251,7 @@ inline std::vector<Scalar_grid> read_metaimage(const std::string& file) {
   for (const char* k : {"ElementByteOrderMSB", "BinaryDataByteOrderMSB"})
     if (keys.count(k) && keys[k] == "True") layout.big_endian = true;
   std::string data = need("ElementDataFile");
+  if (data.empty()) throw Bad_input(file + ": empty ElementDataFile");
   const std::size_t frames = d[3];
   if (data == "LOCAL") {  // the data follows the header line
     layout.offset = std::size_t(in.tellg());
@@ -188,8 +259,26 @@ inline std::vector<Scalar_grid> read_metaimage(const std::string& file) {
   } else {
     const auto slash = file.find_last_of('/');
     if (slash != std::string::npos && data.front() != '/') data = file.substr(0, slash + 1) + data;
+    if (!std::ifstream(data, std::ios::binary))
+      throw Bad_input(file + ": cannot open its data file " + data);
   }
-  return read_raw(data, layout, frames);
+  if (!(keys.count("CompressedData") && keys["CompressedData"] == "True"))
+    return read_raw(data, layout, frames);
+  check_dims(layout.dims, frames, file);
+  const std::vector<unsigned char> packed = read_tail(data, layout.offset);
+  if (keys.count("CompressedDataSize")) {
+    std::istringstream cs(keys["CompressedDataSize"]);
+    std::size_t declared = 0;
+    if (!(cs >> declared) || !(cs >> std::ws).eof())
+      throw Bad_input(file + ": bad CompressedDataSize");
+    if (declared != packed.size())
+      throw Bad_input(file + ": CompressedDataSize is " + std::to_string(declared) + " but " +
+                      data + " holds " + std::to_string(packed.size()) +
+                      " bytes of compressed data (truncated or a wrong header)");
+  }
+  const std::size_t expected =
+      frames * layout.dims[0] * layout.dims[1] * layout.dims[2] * type_size(layout.type);
+  return decode_samples(inflate_exactly(packed, expected, data), layout, frames);
 }
 
 #ifdef ISOCODEC_WITH_NIFTI
@@ -292,7 +381,7 @@ inline std::vector<Scalar_grid> read_volume(const std::string& file, const Raw_l
     throw Bad_input(file + ": this build reads no NIfTI (libnifti2-dev was missing)");
 #endif
   }
-  if (ends_with(file, ".mhd")) return read_metaimage(file);
+  if (ends_with(file, ".mhd") || ends_with(file, ".mha")) return read_metaimage(file);
   if (ends_with(file, ".vdb")) {
 #ifdef ISOCODEC_WITH_OPENVDB
     return read_openvdb({file});
@@ -301,7 +390,7 @@ inline std::vector<Scalar_grid> read_volume(const std::string& file, const Raw_l
 #endif
   }
   if (raw.type.empty())
-    throw Bad_input(file + ": unknown volume format (.nii, .nii.gz, .mhd, or raw with "
+    throw Bad_input(file + ": unknown volume format (.nii, .nii.gz, .mhd, .mha, .vdb, or raw with "
                            "--raw-dims and --raw-type)");
   return read_raw(file, raw);
 }

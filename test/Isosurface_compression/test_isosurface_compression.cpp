@@ -23,8 +23,12 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <random>
 
@@ -547,6 +551,140 @@ TEST(Stream, CorruptSectionsNeverCrashTheDecoder) {
     } catch (const ic::Corrupt_stream&) {
     }
   }
+}
+
+// ---------------------------------------------------------------- MetaImage volumes
+
+namespace fs = std::filesystem;
+
+// A fresh directory for the files of one test.
+fs::path scratch_directory(const std::string& test) {
+  const fs::path d = fs::temp_directory_path() / ("isocodec_" + test + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write_file(const fs::path& file, const std::string& bytes) {
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
+std::string zlib_compress(const std::string& bytes) {
+  uLongf size = compressBound(uLong(bytes.size()));
+  std::string out(size, '\0');
+  EXPECT_EQ(compress(reinterpret_cast<Bytef*>(out.data()), &size,
+                     reinterpret_cast<const Bytef*>(bytes.data()), uLong(bytes.size())),
+            Z_OK);
+  out.resize(size);
+  return out;
+}
+
+// Two frames of a 7x5x3 int16 volume, every sample distinct and exact in float.
+struct Metaimage_volume {
+  std::array<std::size_t, 3> dims{{7, 5, 3}};
+  std::size_t frames = 2;
+  std::vector<std::int16_t> samples;
+  Metaimage_volume() {
+    for (std::size_t i = 0; i < frames * dims[0] * dims[1] * dims[2]; ++i)
+      samples.push_back(std::int16_t(int(i) * 97 - 9000));
+  }
+  std::string bytes() const {  // little-endian, as the host writes them
+    return std::string(reinterpret_cast<const char*>(samples.data()), samples.size() * 2);
+  }
+  std::string header(const std::string& extra) const {
+    return "ObjectType = Image\nNDims = 4\nDimSize = 7 5 3 2\nElementSpacing = 0.5 1 2 1\n"
+           "ElementByteOrderMSB = False\nElementType = MET_SHORT\n" + extra;
+  }
+};
+
+void expect_voxels(const std::vector<ic::Scalar_grid>& frames, const Metaimage_volume& v) {
+  ASSERT_EQ(frames.size(), v.frames);
+  std::size_t i = 0;
+  for (const ic::Scalar_grid& f : frames) {
+    EXPECT_EQ(f.dims, v.dims);
+    EXPECT_EQ(f.spacing, (std::array<double, 3>{{0.5, 1, 2}}));
+    ASSERT_EQ(f.values.size(), v.dims[0] * v.dims[1] * v.dims[2]);
+    for (float x : f.values) ASSERT_EQ(x, float(v.samples[i++])) << "sample " << i - 1;
+  }
+}
+
+TEST(MetaImage, EveryLayoutRoundTripsTheVoxelsExactly) {
+  const fs::path d = scratch_directory("metaimage_layouts");
+  const Metaimage_volume v;
+  const std::string raw = v.bytes(), packed = zlib_compress(raw);
+  const std::string compressed = "CompressedData = True\n";
+  const std::string sized = compressed + "CompressedDataSize = " + std::to_string(packed.size()) + "\n";
+  write_file(d / "volume.raw", raw);
+  write_file(d / "volume.zraw", packed);
+  const std::map<std::string, std::string> files = {
+      {"raw.mhd", v.header("ElementDataFile = volume.raw\n")},
+      {"compressed.mhd", v.header(sized + "ElementDataFile = volume.zraw\n")},
+      {"compressed_unsized.mhd", v.header(compressed + "ElementDataFile = volume.zraw\n")},
+      {"local.mha", v.header("ElementDataFile = LOCAL\n") + raw},
+      {"compressed_local.mha", v.header(sized + "ElementDataFile = LOCAL\n") + packed},
+      {"compressed_local_unsized.mha", v.header(compressed + "ElementDataFile = LOCAL\n") + packed},
+      {"external.mha", v.header("ElementDataFile = volume.raw\n")},
+      {"compressed_external.mha", v.header(sized + "ElementDataFile = volume.zraw\n")}};
+  for (const auto& [name, contents] : files) {
+    SCOPED_TRACE(name);
+    write_file(d / name, contents);
+    expect_voxels(isocodec::read_volume((d / name).string(), {}), v);
+  }
+  fs::remove_all(d);
+}
+
+// Reading `contents`, written to `file`, fails with a message that contains `reason`.
+void expect_rejected(const fs::path& file, const std::string& contents, const std::string& reason) {
+  write_file(file, contents);
+  try {
+    isocodec::read_volume(file.string(), {});
+    ADD_FAILURE() << file << " was read";
+  } catch (const isocodec::Bad_input& e) {
+    EXPECT_NE(std::string(e.what()).find(reason), std::string::npos)
+        << file << ": '" << e.what() << "' does not say '" << reason << "'";
+  }
+}
+
+TEST(MetaImage, BadInputIsRejectedWithAClearMessage) {
+  const fs::path d = scratch_directory("metaimage_bad");
+  const Metaimage_volume v;
+  const std::string raw = v.bytes(), packed = zlib_compress(raw);
+  const std::string compressed = "CompressedData = True\n";
+  auto local = [&](const std::string& keys, const std::string& data) {
+    return v.header(compressed + keys + "ElementDataFile = LOCAL\n") + data;
+  };
+  auto size_key = [](std::size_t n) { return "CompressedDataSize = " + std::to_string(n) + "\n"; };
+  const std::string cut = packed.substr(0, packed.size() / 2);
+  expect_rejected(d / "truncated.mha", local("", cut), "truncated");
+  expect_rejected(d / "truncated_sized.mha", local(size_key(packed.size()), cut), "CompressedDataSize");
+  expect_rejected(d / "size_too_large.mha", local(size_key(packed.size() + 10), packed),
+                  "CompressedDataSize");
+  expect_rejected(d / "size_too_small.mha", local(size_key(packed.size() - 10), packed),
+                  "CompressedDataSize");
+  expect_rejected(d / "size_not_a_number.mha", local("CompressedDataSize = many\n", packed),
+                  "CompressedDataSize");
+  // Data of one frame where the header says two, and of three frames.
+  expect_rejected(d / "short_data.mha", local("", zlib_compress(raw.substr(0, raw.size() / 2))),
+                  "expands to " + std::to_string(raw.size() / 2) + " bytes");
+  expect_rejected(d / "long_data.mha", local("", zlib_compress(raw + raw.substr(0, raw.size() / 2))),
+                  "expands to more than");
+  std::string corrupt = packed;
+  for (std::size_t i = 2; i < corrupt.size(); i += 3) corrupt[i] = char(~corrupt[i]);
+  expect_rejected(d / "corrupt.mha", local("", corrupt), "corrupt compressed data");
+  expect_rejected(d / "not_zlib.mha", local("", raw), "corrupt compressed data");
+  // A header claiming far more samples than its few compressed bytes can hold.
+  expect_rejected(d / "hostile.mha",
+                  "NDims = 3\nDimSize = 511 511 511\nElementType = MET_DOUBLE\n" + compressed +
+                      "ElementDataFile = LOCAL\n" + zlib_compress("tiny"),
+                  "cannot expand");
+  std::string complex_type = v.header("ElementDataFile = LOCAL\n") + raw;
+  complex_type.replace(complex_type.find("MET_SHORT"), 9, "MET_COMPLEX");
+  expect_rejected(d / "complex.mha", complex_type, "ElementType");
+  expect_rejected(d / "missing.mhd", v.header(compressed + "ElementDataFile = absent.zraw\n"),
+                  "cannot open its data file");
+  expect_rejected(d / "missing_raw.mhd", v.header("ElementDataFile = absent.raw\n"),
+                  "cannot open its data file");
+  fs::remove_all(d);
 }
 
 // ---------------------------------------------------------------- real volumes

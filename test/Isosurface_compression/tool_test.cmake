@@ -92,6 +92,20 @@ expect(1 demo --size 3)
 # Frames of different grid sizes: the cube and a smaller MetaImage volume.
 file(WRITE ${DIR}/small.mhd "NDims = 3\nDimSize = 8 8 8\nElementType = MET_UCHAR\nElementDataFile = cube.raw\n")
 expect(1 encode cube.raw ${raw} small.mhd --isovalue 110 -o out.isoc)
+# MetaImage with the data after the header (.mha) gives the surface of the raw file; a
+# compressed one whose data is not zlib, or whose data file is missing, is refused.
+file(READ ${DIR}/cube.raw cube_samples)
+file(WRITE ${DIR}/cube.mha "NDims = 3\nDimSize = 16 16 16\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n${cube_samples}")
+expect(0 extract cube.mha --isovalue 110 -o cube_mha.off)
+execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/cube.off ${DIR}/cube_mha.off
+                RESULT_VARIABLE differ)
+if(differ)
+  message(SEND_ERROR "the .mha volume gives another surface than the same samples raw")
+endif()
+file(WRITE ${DIR}/not_zlib.mhd "NDims = 3\nDimSize = 16 16 16\nElementType = MET_UCHAR\nCompressedData = True\nElementDataFile = cube.raw\n")
+expect(1 extract not_zlib.mhd --isovalue 110 -o x.off)
+file(WRITE ${DIR}/no_data.mhd "NDims = 3\nDimSize = 16 16 16\nElementType = MET_UCHAR\nCompressedData = True\nElementDataFile = absent.zraw\n")
+expect(1 extract no_data.mhd --isovalue 110 -o x.off)
 # A stream cut inside its last P-frame.
 file(SIZE ${DIR}/mp.isoc mp_size)
 math(EXPR mp_cut "${mp_size} - 40")
