@@ -181,8 +181,10 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   }
   const double seconds = clock.seconds();
   bar.finish();
-  if (!result.ok())
+  if (result.failed())
     throw Failure("match_meshes: the flow failed (" + std::string(SMF::to_string(result.status)) + ")");
+  if (!result.ok())
+    std::cerr << "warning: the flow stalled (no shorter step decreased the distance); OUT is its last state\n";
 
   write_mesh(output, job.template_mesh);
   if (!correspondence_path.empty()) {

@@ -187,7 +187,10 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& referen
           g, energy, prior, implicit, np.number_of_iterations(options.implicit_iterations));
       result.stages.push_back(ri);
       result.iterations += ri.iterations;
-      result.status = ri.status;
+      // A refinement that cannot go on (its linear solve fails, or no shortened step decreases
+      // the energy) ends at its last accepted state; the explicit flow's outcome stands.
+      if (ri.status != SMF::Flow_status::solver_failed && ri.status != SMF::Flow_status::stalled)
+        result.status = ri.status;
     });
   }
 }
@@ -251,7 +254,10 @@ inline std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
 /// \throws Surface_mesh_flows::Invalid_input on invalid meshes (see `extract_mesh_matrices()`),
 ///         landmarks out of range, an empty stage list, or levels the simplification cannot
 ///         reach (see `build_mesh_hierarchy()`)
-/// On a failed flow (`diverged`, `solver_failed`) the template is left untouched.
+/// A flow that stalls (no shortened step decreases the energy) leaves the template at its last
+/// accepted state, with status `stalled`; a failed flow (`diverged`, or `solver_failed` in an
+/// explicit stage) leaves it untouched. An implicit refinement whose solve fails or stalls
+/// ends there without failing the match.
 /// Cost per explicit step: one distance evaluation (O(PQ) all pairs, O((P+Q) log) nearest),
 /// one prior application, one distance evaluation per trial step.
 template <class TriangleMesh, class Prior, class NamedParameters1 = parameters::Default_named_parameters,
@@ -320,7 +326,6 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   }
   g.set_positions(X);
   result.final_distance = distance_to_target(g, rest);
-  if (!result.ok()) return result;
   SMF::write_positions(g.positions(), template_mesh, np1);
 
   // Closest target points, through an AABB tree of the target.
