@@ -222,12 +222,16 @@ void write_points(std::ostream& os, const char* name, const std::vector<Rate_poi
   os << "\n      ]";
 }
 
-std::vector<Dataset> datasets(const std::string& shared, bool quick) {
+// The static datasets whose name contains `only` (all when it is empty); volumes of the others
+// are not read.
+std::vector<Dataset> datasets(const std::string& shared, bool quick, const std::string& only) {
   std::vector<Dataset> out;
   const std::string v = shared + "/volumes/";
+  auto selected = [&](const std::string& name) { return name.find(only) != std::string::npos; };
   auto add_file = [&](const std::string& name, const std::string& kind, const std::string& file,
                       std::vector<double> isovalues, const isocodec::Raw_layout& raw = {},
                       ic::Inside inside = ic::Inside::above) {
+    if (!selected(name)) return;
     if (!std::filesystem::exists(file)) {
       std::cerr << "benchmark: skipping " << name << " (" << file << " not found)\n";
       return;
@@ -250,12 +254,18 @@ std::vector<Dataset> datasets(const std::string& shared, bool quick) {
              v + "synthetic_enright/enright_" + frame + ".vdb", {0}, {}, ic::Inside::below);
 #endif
   const std::size_t n = quick ? 64 : 96;
-  out.push_back({"sphere", "analytic", {test_volumes::sphere(n, 0.37 * double(n))}, 0, ic::Inside::below});
-  out.push_back({"torus", "analytic", {test_volumes::torus(n, 0.3 * double(n), 0.11 * double(n))}, 0,
-                 ic::Inside::below});
-  out.push_back({"gyroid", "analytic", {test_volumes::gyroid(n, double(n) / 4)}, 0, ic::Inside::below});
-  if (!quick)
+  if (selected("sphere"))
+    out.push_back({"sphere", "analytic", {test_volumes::sphere(n, 0.37 * double(n))}, 0, ic::Inside::below});
+  if (selected("torus"))
+    out.push_back({"torus", "analytic", {test_volumes::torus(n, 0.3 * double(n), 0.11 * double(n))}, 0,
+                   ic::Inside::below});
+  if (selected("gyroid"))
+    out.push_back({"gyroid", "analytic", {test_volumes::gyroid(n, double(n) / 4)}, 0, ic::Inside::below});
+  if (!quick) {  // the large heads (0.4M and 1.3M vertices): one isovalue each, for time
     add_file("MNI152 2009 MRI head", "MRI head", v + "mri_static/MNI152_2009_template.nii.gz", {500});
+    // uint8 like HeadMRVolume and avg152T1: their lower isovalue.
+    add_file("chris_t1 MRI head", "MRI head", v + "mri_static/chris_t1.nii.gz", {40});
+  }
   return out;
 }
 
@@ -464,10 +474,11 @@ int run_sequences(const std::string& shared, bool quick, std::ostream& os) {
 
 int main(int argc, char** argv) {
   return command_line::run_tool("benchmark_isosurface_compression", [&] {
-    command_line::Arguments a("benchmark_isosurface_compression", "-o RESULTS.json [--quick]",
+    command_line::Arguments a("benchmark_isosurface_compression", "-o RESULTS.json [--quick] [--dataset TEXT]",
                               "Rate/distortion of the isosurface codec vs Draco and an xz baseline.",
                               {{"quick", "", "smaller analytic grids, no large head; sequences: 8 frames, 129^3"},
                                {"sequences", "", "benchmark time-varying coding (FF vs MP) instead"},
+                               {"dataset", "TEXT", "only the static datasets whose name contains TEXT"},
                                {"shared", "DIR", "shared data directory (default: the build's)"}});
     a.parse(argc, argv);
     if (a.help_requested()) {
@@ -476,10 +487,12 @@ int main(int argc, char** argv) {
     }
     if (!a.has("o")) throw command_line::Bad_input("benchmark: -o RESULTS.json is required");
     std::ofstream os(a.get("o"));
+    if (a.has("sequences") && a.has("dataset"))
+      throw command_line::Bad_input("benchmark: --dataset selects static datasets, not sequences");
     if (a.has("sequences")) return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), os);
     os << std::setprecision(6) << "{\n  \"datasets\": [";
     bool first = true;
-    for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"))) {
+    for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("dataset", ""))) {
       std::cerr << "benchmark: " << d.name << "\n";
       const ic::Scalar_grid& vol = d.volumes[0];
       const ic::Signed_field field(vol, d.isovalue, d.inside);
