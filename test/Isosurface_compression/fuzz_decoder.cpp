@@ -27,19 +27,20 @@ namespace {
 
 namespace ic = CGAL::Isosurface_compression;
 
-void expect(bool condition, const char* what) {
+// Aborts on a violation (unlike assert(), never compiled out); libFuzzer reports it as a crash.
+void assert_invariant(bool condition, const char* what) {
   if (condition) return;
   std::fprintf(stderr, "decoder invariant violated: %s\n", what);
   std::abort();
 }
 
-void expect_valid_mesh(const ic::Triangle_soup& mesh, int exponent) {
+void assert_valid_mesh(const ic::Triangle_soup& mesh, int exponent) {
   const double extent = double(1u << exponent) + 1;  // grid box [0, 2^n] plus a margin
   for (const auto& p : mesh.points)
-    for (double x : p) expect(std::isfinite(x) && x >= -1 && x <= extent, "a point outside the grid box");
+    for (double x : p) assert_invariant(std::isfinite(x) && x >= -1 && x <= extent, "a point outside the grid box");
   for (const auto& t : mesh.triangles) {
-    for (std::uint32_t v : t) expect(v < mesh.points.size(), "a dangling vertex index");
-    expect(t[0] != t[1] && t[1] != t[2] && t[2] != t[0], "a triangle repeating a vertex");
+    for (std::uint32_t v : t) assert_invariant(v < mesh.points.size(), "a dangling vertex index");
+    assert_invariant(t[0] != t[1] && t[1] != t[2] && t[2] != t[0], "a triangle repeating a vertex");
   }
 }
 
@@ -53,21 +54,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     const ic::Stream_contents s = ic::read_stream(bytes.data(), bytes.size());
-    expect(ic::write_stream(s) == bytes, "re-serializing the stream changes its bytes");
+    assert_invariant(ic::write_stream(s) == bytes, "re-serializing the stream changes its bytes");
     if (s.header.exponent > 6) return 0;
     ic::Sequence_decoder decoder(s.header), again(s.header);
     bool resynchronizing = false;
     for (const ic::Frame_record& f : s.frames) {
       try {
         const ic::Decoded_frame progressive = ic::decode_frame(s.header, f, 2);
-        expect_valid_mesh(progressive.mesh, s.header.exponent);
+        assert_valid_mesh(progressive.mesh, s.header.exponent);
         const ic::Decoded_frame full = decoder.decode(f);
-        expect(!resynchronizing || f.type == ic::Frame_type::intra, "a P-frame decoded after a refused frame");
+        assert_invariant(!resynchronizing || f.type == ic::Frame_type::intra, "a P-frame decoded after a refused frame");
         resynchronizing = false;
-        expect_valid_mesh(full.mesh, s.header.exponent);
-        expect(full.mesh.points.size() == f.vertex_count, "the vertex count differs from the declared one");
+        assert_valid_mesh(full.mesh, s.header.exponent);
+        assert_invariant(full.mesh.points.size() == f.vertex_count, "the vertex count differs from the declared one");
         const ic::Decoded_frame repeated = again.decode(f);
-        expect(repeated.mesh.points == full.mesh.points && repeated.mesh.triangles == full.mesh.triangles,
+        assert_invariant(repeated.mesh.points == full.mesh.points && repeated.mesh.triangles == full.mesh.triangles,
                "decoding the same frame twice differs");
       } catch (const ic::Corrupt_stream&) {
         resynchronizing = true;
