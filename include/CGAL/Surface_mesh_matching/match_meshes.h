@@ -20,6 +20,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace CGAL {
@@ -204,14 +205,10 @@ inline std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
   Hierarchy_options h = options.hierarchy;
   h.level_sizes.clear();
   h.protected_vertices.clear();
+  Hierarchy_options t = h;  // the target's: sizes below, nothing protected
   for (const Landmark& l : options.landmarks) h.protected_vertices.push_back(l.vertex);
-  if (options.levels == 1) {
-    h.level_sizes = {};
-    h.coarse_levels = 0;
-    h.minimum_coarse_vertices = std::numeric_limits<int>::max();  // no coarse level
-  } else {
-    h.coarse_levels = std::max(0, options.levels - 1);
-  }
+  h.coarse_levels = std::max(0, options.levels - 1);  // 0: automatic
+  if (options.levels == 1) h.minimum_coarse_vertices = std::numeric_limits<int>::max();  // none
   auto build = [](const SMF::Discrete_geometry& g, const Hierarchy_options& o, const std::vector<int>& l,
                   const char* which) {
     try {
@@ -221,9 +218,6 @@ inline std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
     }
   };
   Mesh_hierarchy template_levels = build(tmpl, h, labels, "template");
-  Hierarchy_options t = options.hierarchy;
-  t.level_sizes.clear();
-  t.protected_vertices.clear();
   const double ratio = double(target.number_of_vertices()) / double(tmpl.number_of_vertices());
   for (std::size_t k = 1; k < template_levels.number_of_levels(); ++k)
     t.level_sizes.push_back(std::max(4, int(std::lround(ratio * double(template_levels.number_of_vertices(k))))));
@@ -295,9 +289,12 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     const auto start = std::chrono::steady_clock::now();
     const int iterations_before = result.iterations;
     const std::size_t kt = std::min(k, target_levels.coarsest_level());
-    const SMF::Discrete_geometry level_reference(template_levels.positions(k), template_levels.faces(k));
-    const SMF::Discrete_geometry level_target =
-        kt == 0 ? target_geometry : SMF::Discrete_geometry(target_levels.positions(kt), target_levels.faces(kt));
+    // the inputs themselves on level 0, the simplified meshes above
+    std::optional<SMF::Discrete_geometry> coarse_reference, coarse_target;
+    if (k > 0) coarse_reference.emplace(template_levels.positions(k), template_levels.faces(k));
+    if (kt > 0) coarse_target.emplace(target_levels.positions(kt), target_levels.faces(kt));
+    const SMF::Discrete_geometry& level_reference = k > 0 ? *coarse_reference : rest;
+    const SMF::Discrete_geometry& level_target = kt > 0 ? *coarse_target : target_geometry;
     SMF::Discrete_geometry level(X, template_levels.faces(k));
     std::vector<Landmark> landmarks;
     for (const Landmark& l : options.landmarks) landmarks.push_back({template_levels.index_in_level(k, l.vertex), l.target});
