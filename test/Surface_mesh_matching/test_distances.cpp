@@ -126,6 +126,40 @@ TEST(PseudoHausdorff, FixedNeighbourhoodsMakeTheEnergySmoothAlongLongSteps) {
   EXPECT_GT(following, 1e-3);
 }
 
+TEST(PseudoHausdorff, CandidateMarginNeverChangesTheNeighbourhoods) {
+  // The margin only decides how often the kd-tree is searched: along a path of updates with
+  // moves below and beyond it (a drifting, rotating, noisy template), the energy and its
+  // differential equal, bit for bit, those of neighbourhoods searched afresh at every update
+  // (margin 0).
+  const Discrete_geometry X0 = perturbed_sphere(2, 0.03, 11);
+  const Discrete_geometry Y = perturbed_sphere(3, 0.02, 12);
+  SMM::Distance_options fresh;
+  fresh.neighbourhood = SMM::Neighbourhood::nearest;
+  fresh.neighbourhood_margin = 0;
+  SMM::Distance_options reused = fresh;
+  reused.neighbourhood_margin = 2;
+  const SMM::Pseudo_hausdorff_energy searched_each_time(Y, X0, fresh), with_margin(Y, X0, reused);
+  Vertex_matrix X = X0.positions();
+  int compared = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double angle = 0.01 * k;  // small steps early, a large jump every tenth update
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+    const double jump = k % 10 == 9 ? 0.2 : 0.004 * k;
+    X = (X0.positions() * R.transpose()).rowwise() + Eigen::RowVector3d(jump, 0.5 * jump, 0);
+    X += fixtures::random_field(X.rows(), 0.002, unsigned(100 + k));
+    const Discrete_geometry g(X, X0.faces());
+    searched_each_time.update(g);
+    with_margin.update(g);
+    Vertex_matrix d_fresh, d_reused;
+    searched_each_time.differential(g, d_fresh);
+    with_margin.differential(g, d_reused);
+    EXPECT_EQ(searched_each_time.value(g), with_margin.value(g)) << "update " << k;
+    EXPECT_EQ((d_fresh - d_reused).cwiseAbs().maxCoeff(), 0.0) << "update " << k;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 40);
+}
+
 TEST(PseudoHausdorff, NearestNeighbourhoodAgreesWithExactFormOnAlignedShapes) {
   // Stated tolerance: the differentials point the same way (cosine > 0.97) at every alpha; the
   // values differ by the normalization (the all-pairs sums are averages over the whole target,
@@ -252,6 +286,9 @@ TEST(BadInput, DistanceOptionsAreChecked) {
   EXPECT_THROW(make(o), SMF::Invalid_input);
   o = {};
   o.padding = 2;
+  EXPECT_THROW(make(o), SMF::Invalid_input);
+  o = {};
+  o.neighbourhood_margin = -1;
   EXPECT_THROW(make(o), SMF::Invalid_input);
   const SMM::Pseudo_hausdorff_energy energy(Y, Y);
   EXPECT_THROW(energy.value(perturbed_sphere(2, 0, 1)), SMF::Invalid_input);  // wrong vertex count

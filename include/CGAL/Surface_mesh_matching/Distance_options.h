@@ -23,12 +23,12 @@ struct Distance_options {
   Neighbourhood neighbourhood = Neighbourhood::all_pairs;
   /// delta in (0, 1] of the nearest neighbourhoods.
   double padding = 0.5;
-  /// Fixed neighbourhoods (`update()` of the energies) are rebuilt only once some template
-  /// vertex has moved farther than this times epsilon since they were built; the kd-tree
-  /// searches are most of the cost of a step. 0 rebuilds at every update. Measured on the
-  /// armadillo pose pair: 0.02 matched as well as 0 in 70% of the time; 0.1 and 0.5 were
-  /// faster but ended 1.7 and 2.6 times farther from the ground truth.
-  double neighbourhood_refresh = 0.02;
+  /// Margin m >= 0 of the nearest form's candidate sets, in units of the target's vertex
+  /// spacing sqrt(area / vertices): each neighbourhood is filtered from points gathered by a
+  /// kd-tree search of radius (1 + delta) d_min + (2 + delta) m, searched again only after a
+  /// move beyond m. It trades the searches (most of the cost of a step) for longer lists to
+  /// filter, and never changes the neighbourhoods.
+  double neighbourhood_margin = 0.5;
   /// gamma >= 0 of the curvature-enhanced distance (SPEC 3.2):
   /// d_ij = |x_i - y_j|^2 [1 + gamma (K_G(x_i) - K_G(y_j))^2] + eps^2, with the Gaussian
   /// curvatures made dimensionless by the squared target diagonal. 0 disables it.

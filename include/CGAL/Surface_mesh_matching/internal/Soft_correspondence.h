@@ -17,6 +17,7 @@
 #include <CGAL/Search_traits_adapter.h>
 #include <CGAL/property_map.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -108,8 +109,8 @@ public:
       throw Surface_mesh_flows::Invalid_input("distance: epsilon must be positive");
     if (!(options.padding > 0 && options.padding <= 1))
       throw Surface_mesh_flows::Invalid_input("distance: padding must be in (0, 1]");
-    if (!(options.neighbourhood_refresh >= 0) || !std::isfinite(options.neighbourhood_refresh))
-      throw Surface_mesh_flows::Invalid_input("distance: neighbourhood_refresh must be >= 0");
+    if (!(options.neighbourhood_margin >= 0) || !std::isfinite(options.neighbourhood_margin))
+      throw Surface_mesh_flows::Invalid_input("distance: neighbourhood_margin must be >= 0");
     if (!(options.curvature_weight >= 0) || !(options.curvature_smoothing >= 0 && options.curvature_smoothing <= 1))
       throw Surface_mesh_flows::Invalid_input("distance: curvature weight >= 0, smoothing in [0, 1]");
     // Plain products stay within double range while eps^(4 alpha) does; beyond, logarithms.
@@ -118,6 +119,7 @@ public:
     if (!(scale_ > 0)) throw Surface_mesh_flows::Invalid_input("distance: the target is a single point");
     Y_ = target.positions() / scale_;
     my_ = target.mass() / target.area();
+    margin_ = options.neighbourhood_margin * std::sqrt(target.area() / double(target.number_of_vertices())) / scale_;
     if (uses_curvature()) KY_ = dimensionless_curvature(target, options.curvature_smoothing, scale_);
     target_points_.reset(Y_, options.neighbourhood == Neighbourhood::nearest);
     set_template_reference(template_reference);
@@ -147,13 +149,8 @@ public:
   void fix_neighbourhoods(const Discrete_geometry& g) {
     if (options_.neighbourhood != Neighbourhood::nearest) return;
     check_size(g);
-    const Vertex_matrix X = g.positions() / scale_;
-    if (neighbourhoods_fixed_ &&
-        (X - built_at_).rowwise().norm().maxCoeff() <= options_.neighbourhood_refresh * options_.epsilon)
-      return;
-    X_ = X;
+    X_ = g.positions() / scale_;
     build_neighbourhoods();
-    built_at_ = X_;
     neighbourhoods_fixed_ = true;
     evaluated_ = false;
   }
@@ -281,43 +278,92 @@ private:
       throw Surface_mesh_flows::Invalid_input("distance: the template's vertex count changed");
   }
 
-  // N(q) = { p : |q - p| <= (1 + delta) min |q - p'| } in `points`, with weights mass / mass sum.
-  void padded_neighbourhoods(const Vertex_matrix& queries, const Indexed_points& points,
-                             const Vector& masses, Neighbour_lists& lists) const {
-    const std::size_t n = static_cast<std::size_t>(queries.rows());
-    std::vector<std::vector<int>> found(n);
-    parallel_for(n, [&](std::size_t q) {
+  // Candidates of radius (1 + delta) d_b + (2 + delta) m around each query, d_b its nearest
+  // distance then: after the query or the points moved by at most the margin m, its padded
+  // neighbourhood N(q) = { p : |q - p| <= (1 + delta) min |q - p'| } lies among them (the
+  // nearest point is at most d_b + m away, a member at most (1 + delta)(d_b + m), and was at
+  // most m nearer to the old position). Sorted, so the lists filtered from them are the ones a
+  // fresh search gives, in one order.
+  void gather_candidates(const Vertex_matrix& queries, const Indexed_points& points,
+                         const std::vector<std::size_t>& which,
+                         std::vector<std::vector<int>>& candidates) const {
+    const double slack = (2 + options_.padding) * margin_;
+    parallel_for(which.size(), [&](std::size_t k) {
+      const std::size_t q = which[k];
       const Point query(queries(q, 0), queries(q, 1), queries(q, 2));
       Nearest nearest(*points.tree, query, 1, 0, true, points.tree->traits().point_property_map());
-      const double d_min = std::sqrt(nearest.begin()->second);
-      const double radius = (1 + options_.padding) * d_min + 1e-12;
+      const double radius = (1 + options_.padding) * std::sqrt(nearest.begin()->second) + slack + 1e-12;
       std::vector<std::size_t> ids;
       points.tree->search(std::back_inserter(ids), Sphere(query, radius, 0, points.tree->traits()));
-      found[q].assign(ids.begin(), ids.end());
-      if (found[q].empty()) found[q].push_back(int(nearest.begin()->first));
-    });
-    lists.offsets.assign(n + 1, 0);
-    for (std::size_t q = 0; q < n; ++q) lists.offsets[q + 1] = lists.offsets[q] + found[q].size();
-    lists.index.resize(lists.offsets[n]);
-    lists.weight.resize(lists.offsets[n]);
-    parallel_for(n, [&](std::size_t q) {
-      double area = 0;
-      for (int p : found[q]) area += masses(p);
-      std::size_t k = lists.offsets[q];
-      for (int p : found[q]) {
-        lists.index[k] = p;
-        lists.weight[k++] = masses(p) / area;
-      }
+      candidates[q].assign(ids.begin(), ids.end());
+      if (candidates[q].empty()) candidates[q].push_back(int(nearest.begin()->first));
+      std::sort(candidates[q].begin(), candidates[q].end());
     });
   }
 
+  // N(q) among the candidates of q, with the weights mass / mass sum of N(q).
+  static void filter_neighbourhoods(const Vertex_matrix& queries, const Vertex_matrix& points,
+                                    const Vector& masses, double padding,
+                                    const std::vector<std::vector<int>>& candidates, Neighbour_lists& lists) {
+    const std::size_t n = static_cast<std::size_t>(queries.rows());
+    std::vector<double> radius2(n), area(n);
+    lists.offsets.assign(n + 1, 0);
+    auto squared_distance = [&](std::size_t q, int p) { return (queries.row(q) - points.row(p)).squaredNorm(); };
+    parallel_for(n, [&](std::size_t q) {
+      double d2_min = std::numeric_limits<double>::infinity();
+      for (int p : candidates[q]) d2_min = std::min(d2_min, squared_distance(q, p));
+      const double radius = (1 + padding) * std::sqrt(d2_min) + 1e-12;
+      radius2[q] = radius * radius;
+      std::size_t count = 0;
+      for (int p : candidates[q])
+        if (squared_distance(q, p) <= radius2[q]) {
+          ++count;
+          area[q] += masses(p);
+        }
+      lists.offsets[q + 1] = count;
+    });
+    for (std::size_t q = 0; q < n; ++q) lists.offsets[q + 1] += lists.offsets[q];
+    lists.index.resize(lists.offsets[n]);
+    lists.weight.resize(lists.offsets[n]);
+    parallel_for(n, [&](std::size_t q) {
+      std::size_t k = lists.offsets[q];
+      for (int p : candidates[q])
+        if (squared_distance(q, p) <= radius2[q]) {
+          lists.index[k] = p;
+          lists.weight[k++] = masses(p) / area[q];
+        }
+    });
+  }
+
+  // The neighbourhoods at X_: candidates are searched again only where the margin is used up
+  // (per template vertex forward; for all target vertices backward once any template vertex
+  // has moved farther), then filtered; the kd-tree searches are most of the cost of a step.
   void build_neighbourhoods() {
-    padded_neighbourhoods(X_, target_points_, my_, forward_);
-    Indexed_points template_points;
-    template_points.reset(X_, true);
-    padded_neighbourhoods(Y_, template_points, mx_, backward_);
-    // transpose backward (j -> i) into affecting (i -> j)
     const std::size_t P = std::size_t(X_.rows()), Q = std::size_t(Y_.rows());
+    const bool first = forward_candidates_.size() != P;
+    if (first) {
+      forward_candidates_.assign(P, {});
+      forward_gathered_at_ = X_;
+    }
+    std::vector<std::size_t> stale;
+    for (std::size_t i = 0; i < P; ++i)
+      if (first || (X_.row(i) - forward_gathered_at_.row(i)).norm() > margin_) {
+        stale.push_back(i);
+        forward_gathered_at_.row(i) = X_.row(i);
+      }
+    gather_candidates(X_, target_points_, stale, forward_candidates_);
+    if (first || (X_ - backward_gathered_at_).rowwise().norm().maxCoeff() > margin_) {
+      Indexed_points template_points;
+      template_points.reset(X_, true);
+      std::vector<std::size_t> all(Q);
+      for (std::size_t j = 0; j < Q; ++j) all[j] = j;
+      backward_candidates_.assign(Q, {});
+      gather_candidates(Y_, template_points, all, backward_candidates_);
+      backward_gathered_at_ = X_;
+    }
+    filter_neighbourhoods(X_, Y_, my_, options_.padding, forward_candidates_, forward_);
+    filter_neighbourhoods(Y_, X_, mx_, options_.padding, backward_candidates_, backward_);
+    // transpose backward (j -> i) into affecting (i -> j)
     affecting_.offsets.assign(P + 1, 0);
     for (int i : backward_.index) ++affecting_.offsets[std::size_t(i) + 1];
     for (std::size_t i = 0; i < P; ++i) affecting_.offsets[i + 1] += affecting_.offsets[i];
@@ -337,10 +383,13 @@ private:
   bool neighbourhoods_fixed_ = false;
   bool linear_ = true;
   double scale_ = 1;
-  Vertex_matrix Y_, X_, built_at_;  // built_at_: positions of the fixed neighbourhoods
+  double margin_ = 0;  // of the candidates, in units of the scale
+  Vertex_matrix Y_, X_;
+  Vertex_matrix forward_gathered_at_, backward_gathered_at_;  // template positions at the searches
   Vector my_, mx_, KY_, KX_;
   Vector log_f_, log_g_;
   Indexed_points target_points_;
+  std::vector<std::vector<int>> forward_candidates_, backward_candidates_;
   Neighbour_lists forward_, backward_, affecting_;
 };
 

@@ -29,10 +29,8 @@ public:
   }
 
   /// Fixes the nearest neighbourhoods at `g` until the next update (the flows update at each
-  /// accepted state; the sets are rebuilt only once a vertex has moved farther than
-  /// `neighbourhood_refresh` times eps): between updates the energy is a smooth function of
-  /// the positions, so a step search is not defeated by neighbourhoods that change under it.
-  /// Without updates they
+  /// accepted state): between updates the energy is a smooth function of the positions, so a
+  /// step search is not defeated by neighbourhoods that change under it. Without updates they
   /// follow every evaluated state. No effect on the all-pairs form.
   void update(const Discrete_geometry& g) const { kernel_.fix_neighbourhoods(g); }
 
