@@ -52,13 +52,17 @@ SMM::Joint_bend bend(Eigen::Vector3d point, Eigen::Vector3d normal, double degre
 }
 
 // A pose pair of one of CGAL's sample meshes: 2-3 bends of 30-60 degrees on limbs, the target
-// remeshed (edge length relative to the diagonal) so that its vertices are not the template's.
+// remeshed (edge length relative to the diagonal) so that its vertices are not the template's;
+// the template itself resampled first when `template_edge` > 0.
 Case pose_case(const std::string& name, const std::string& file, const std::vector<SMM::Joint_bend>& bends,
                double remesh, std::vector<std::string> distances,
-               const SMM::Crop_region& crop = SMM::Crop_region()) {
+               const SMM::Crop_region& crop = SMM::Crop_region(), double template_edge = 0) {
   Case c;
   c.name = name;
   c.template_mesh = command_line::read_mesh(std::string(CGAL_SAMPLE_MESH_DIR) + "/" + file);
+  if (template_edge > 0)
+    SMM::resample(c.template_mesh,
+                  template_edge * SMF::Discrete_geometry::from_mesh(c.template_mesh).bounding_box_diagonal());
   SMM::Pose_pair_options options;
   options.remesh_edge_length = remesh;
   options.crop = crop;
@@ -92,11 +96,15 @@ std::vector<Case> pose_cases(const std::set<std::string>& wanted) {
                               {bend(V(-52, 65, -20), down_z, 45), bend(V(52, 65, -15), down_z, -45),
                                bend(V(-32, -25, 11), down_y, 40, x)},
                               0.008, both));
+  const std::vector<SMM::Joint_bend> man_bends{bend(V(-0.185, 0.04, 0.1), down_z, 50, x),
+                                               bend(V(0.128, -0.09, 0.1), down_z, -40, x),
+                                               bend(V(-0.123, 0.076, -0.25), down_z, 35, x)};
   if (want("man"))  // both elbows and a knee
-    cases.push_back(pose_case("man", "man.off",
-                              {bend(V(-0.185, 0.04, 0.1), down_z, 50, x), bend(V(0.128, -0.09, 0.1), down_z, -40, x),
-                               bend(V(-0.123, 0.076, -0.25), down_z, 35, x)},
-                              0.008, both));
+    cases.push_back(pose_case("man", "man.off", man_bends, 0.008, both));
+  // The full-body class of the text's multiresolution figure (about 28K vertices on both sides,
+  // sampled differently); only when asked for by name.
+  if (wanted.count("man-28k"))
+    cases.push_back(pose_case("man-28k", "man.off", man_bends, 0.0049, both, SMM::Crop_region(), 0.0048));
   if (want("camel"))  // a front and a hind knee, and the neck
     cases.push_back(pose_case("camel", "camel.off",
                               {bend(V(0.035, -0.3, 0.02), down_y, 40, x), bend(V(-0.041, -0.3, -0.45), down_y, -35, x),
@@ -186,6 +194,7 @@ struct Settings {
   std::vector<std::string> priors{"l2", "rigid", "articulated", "isometric", "rigid-h1"};
   std::set<std::string> distances;  // empty: each case's own list
   std::vector<int> levels{0};        // Matching_options::levels: 0 by size, 1 single level
+  std::vector<int> budgets{0};       // Matching_options::iterations_per_stage; 0 its default
   bool peer = true;
 };
 
@@ -215,12 +224,14 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
   for (const std::string& distance : c.distances) {
     if (!settings.distances.empty() && !settings.distances.count(distance)) continue;
     for (const std::string& prior : settings.priors)
-    for (int levels : settings.levels) {
+    for (int levels : settings.levels)
+    for (int budget : settings.budgets) {
       if (prior == "articulated" && c.labels.empty()) continue;
       Surface_mesh deformed = c.template_mesh;
       SMM::Matching_options options;
       options.distance = matching_choices::distance_named(distance);
       options.levels = levels;
+      if (budget > 0) options.iterations_per_stage = budget;
       if (c.use_landmarks)
         for (const auto& [a, b] : c.landmarks)
           options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
@@ -231,6 +242,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       const double seconds = clock.seconds();
       begin("match_meshes", prior, distance);
       json.field("levels_requested", levels);
+      json.field("iterations_per_stage", double(options.iterations_per_stage));
       json.field("status", SMF::to_string(result.status));
       json.field("iterations", double(result.iterations));
       json.field("seconds", seconds);
@@ -313,10 +325,11 @@ int main(int argc, char** argv) {
         "bench_matching", "-o RESULTS.json [options]",
         "Matches pose pairs with known correspondence and the bear pair with every prior and\n"
         "distance, and the peer (non-rigid ICP with an ARAP term); writes JSON.",
-        {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all)"},
+        {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all), man-28k"},
          {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1"},
          {"distances", "LIST", "only these distances (default: each case's own)"},
          {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
+         {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},
          {"no-peer", "", "skip the peer"},
          {"no-scaling", "", "skip the scaling run"}});
     args.parse(argc, argv);
@@ -334,6 +347,10 @@ int main(int argc, char** argv) {
     if (args.has("levels")) {
       settings.levels.clear();
       for (const std::string& l : split(args.get("levels"))) settings.levels.push_back(std::stoi(l));
+    }
+    if (args.has("budgets")) {
+      settings.budgets.clear();
+      for (const std::string& b : split(args.get("budgets"))) settings.budgets.push_back(std::stoi(b));
     }
     settings.peer = !args.has("no-peer");
     const std::set<std::string> wanted = split(args.get("cases"));

@@ -28,13 +28,42 @@ def prior_table(runs):
     return "\n".join(out) + "\n"
 
 
+DEFAULT_BUDGET = 300  # Matching_options::iterations_per_stage
+
+
 def level_pairs(runs):
-    """(single, multi) match_meshes runs of each case."""
+    """(single, multi) match_meshes runs of each case at the default iteration budget."""
+    by_case = {}
+    for r in runs:
+        if r["method"] == "match_meshes" and int(r.get("iterations_per_stage", DEFAULT_BUDGET)) == DEFAULT_BUDGET:
+            by_case.setdefault(r["case"], {})[int(r["levels_requested"])] = r
+    return [(c, d.get(1), d.get(0)) for c, d in by_case.items()]
+
+
+def budget_table(runs):
+    """Every budget of both modes, and the speed-up at equal accuracy: the time of the fastest
+    single-level run at least as close to the ground truth as a coarse-to-fine run, over it."""
     by_case = {}
     for r in runs:
         if r["method"] == "match_meshes":
-            by_case.setdefault(r["case"], {})[int(r["levels_requested"])] = r
-    return [(c, d.get(1), d.get(0)) for c, d in by_case.items()]
+            by_case.setdefault(r["case"], []).append(r)
+    out = ["| case | mode | steps per stage | iterations | seconds | corr. RMS % | Hausdorff % | speed-up at equal or better RMS |",
+           "|---|---|---:|---:|---:|---:|---:|---:|"]
+    for case, rs in by_case.items():
+        for r in rs:
+            r.setdefault("iterations_per_stage", DEFAULT_BUDGET)
+        single = [r for r in rs if int(r["levels_requested"]) == 1]
+        for r in sorted(rs, key=lambda r: (-int(r["levels_requested"] == 1), r["iterations_per_stage"])):
+            multi = int(r["levels_requested"]) != 1
+            speedup = "-"
+            if multi:
+                as_good = [x["seconds"] for x in single
+                           if x["correspondence_rms_percent"] <= r["correspondence_rms_percent"]]
+                speedup = f'{min(as_good) / r["seconds"]:.1f}x' if as_good else "no single-level run as close"
+            out.append(f'| {case} | {"coarse to fine" if multi else "single level"} | {r["iterations_per_stage"]:.0f} | '
+                       f'{r["iterations"]:.0f} | {num(r["seconds"], 1)} | {num(r["correspondence_rms_percent"])} | '
+                       f'{num(r["hausdorff_percent"])} | {speedup} |')
+    return "\n".join(out) + "\n"
 
 
 def levels_table(runs):
@@ -109,6 +138,7 @@ def main():
     text = ("## Priors and distances (levels chosen by size)\n\n" + prior_table(priors["runs"]) +
             "\n## Single level against coarse to fine (articulated prior, pseudo-Hausdorff)\n\n" +
             levels_table(levels["runs"]) +
+            "\n## Time against accuracy (iteration budgets of both modes)\n\n" + budget_table(levels["runs"]) +
             "\n## Scaling: one explicit iteration against P + Q\n\n" + scaling_table(scaling))
     open(sys.argv[3], "w").write(text)
     open(sys.argv[4], "w").write(svg(levels["runs"], scaling))

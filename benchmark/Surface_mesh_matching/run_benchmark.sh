@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs the matching benchmark: every case, prior and distance with the levels chosen
 # by size, plus the scaling run (results/priors.json); single level against coarse to fine with
-# the articulated prior (results/levels.json); then the tables and the plot in
+# the articulated prior at three iteration budgets, with the 28K-vertex man pair
+# (results/levels.json); then the tables and the plot in
 # doc/Surface_mesh_matching/.
 # Usage: run_benchmark.sh [BUILD_DIR]
 set -euo pipefail
@@ -11,8 +12,8 @@ build="${1:-$root/build}"
 cmake --build "$build" --target bench_matching -j "${JOBS:-2}"
 mkdir -p "$here/results" "$root/doc/Surface_mesh_matching"
 "$build/bin/bench_matching" -o "$here/results/priors.json"
-"$build/bin/bench_matching" -o "$here/results/levels.json" --cases armadillo,man,camel \
-  --priors articulated --distances hausdorff --levels 1,0 --no-peer --no-scaling
+"$build/bin/bench_matching" -o "$here/results/levels.json" --cases armadillo,man,camel,man-28k \
+  --priors articulated --distances hausdorff --levels 1,0 --budgets 50,100,300 --no-peer --no-scaling
 python3 "$here/make_report.py" "$here/results/priors.json" "$here/results/levels.json" \
   "$root/doc/Surface_mesh_matching/benchmark_tables.md" "$root/doc/Surface_mesh_matching/time_vs_vertices.svg"
 echo "wrote $here/results/{priors,levels}.json and doc/Surface_mesh_matching/benchmark_tables.md, time_vs_vertices.svg"

@@ -75,8 +75,10 @@ struct Matching_options {
   /// answer: on the armadillo pose pair 300 ended no closer to the ground truth than 100.
   int refinement_iterations = 100;
   double relative_energy_tolerance = 1e-7;
-  /// Implicit steps after the last stage, with the distance linearized: fast convergence near
-  /// the minimum, with a step of 10 times the last explicit one.
+  /// Implicit steps after the last stage on the coarsest level (the only one of a single-level
+  /// match), with the distance linearized: fast convergence near the minimum, with a step of
+  /// 10 times the last explicit one. Finer levels have none: on the armadillo, man and camel
+  /// pose pairs they cost 25-50% of those levels' time and ended no closer to the ground truth.
   int implicit_iterations = 20;
   /// Weight of the landmark term, which is weight * mean_k |x_k - p_k|^2 / s (s the target
   /// diagonal), comparable to the distance for weight ~ 1.
@@ -114,7 +116,7 @@ struct Surface_location {
 
 struct Matching_result {
   SMF::Flow_status status = SMF::Flow_status::max_iterations;
-  std::vector<SMF::Flow_result> stages;  ///< per level: one per stage, then the implicit refinement
+  std::vector<SMF::Flow_result> stages;  ///< per level: one per stage (then the coarsest level's implicit refinement)
   std::vector<Matching_level> levels;    ///< coarsest first; the last one is the input pair
   int iterations = 0;                    ///< accepted steps over all stages and levels
   double initial_distance = 0;           ///< the distance with the last stage's parameters, before
@@ -154,12 +156,12 @@ auto with_distance(const Matching_options& options, const SMF::Discrete_geometry
   return f(Pseudo_L2_energy(target, reference, d, L2_sides::target_to_template));
 }
 
-// Runs `stages` (explicit steps) and the implicit refinement on one level: the template state
-// `g` (masses frozen at `reference`) onto `target`.
+// Runs `stages` (at most `iterations` explicit steps each), then `implicit_iterations` implicit
+// steps, on one level: the template state `g` (masses frozen at `reference`) onto `target`.
 template <class Prior, class NamedParameters>
 void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& reference,
                 const SMF::Discrete_geometry& target, Prior& prior, const Matching_options& options,
-                const std::vector<Matching_stage>& stages, int iterations,
+                const std::vector<Matching_stage>& stages, int iterations, int implicit_iterations,
                 const std::vector<Landmark>& landmarks, const NamedParameters& np, Matching_result& result) {
   const double s = target.bounding_box_diagonal();
   std::vector<SMF::Point_constraint_energy::Constraint> constraints;
@@ -179,13 +181,13 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& referen
       result.stages.push_back(r);
       result.iterations += r.iterations;
       result.status = r.status;
-      if (k + 1 < stages.size() || options.implicit_iterations == 0 || !(last_explicit_step > 0) ||
+      if (k + 1 < stages.size() || implicit_iterations == 0 || !(last_explicit_step > 0) ||
           result.failed())
         return;
       SMF::Flow_options implicit = flow;
       implicit.time_step = 10 * last_explicit_step;
       SMF::Flow_result ri = SMF::implicit_euler_flow(
-          g, energy, prior, implicit, np.number_of_iterations(options.implicit_iterations));
+          g, energy, prior, implicit, np.number_of_iterations(implicit_iterations));
       result.stages.push_back(ri);
       result.iterations += ri.iterations;
       // A refinement that cannot go on (its linear solve fails, or no shortened step decreases
@@ -309,7 +311,7 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     auto run = [&](auto& level_prior) {
       internal::run_stages(level, level_reference, level_target, level_prior, options, stages,
                            k == coarsest ? options.iterations_per_stage : options.refinement_iterations,
-                           landmarks, np1, result);
+                           k == coarsest ? options.implicit_iterations : 0, landmarks, np1, result);
     };
     if (k == 0)
       run(prior);
