@@ -41,16 +41,6 @@ struct Case {
   std::vector<std::string> distances;
 };
 
-SMM::Joint_bend bend(Eigen::Vector3d point, Eigen::Vector3d normal, double degrees,
-                     std::optional<Eigen::Vector3d> axis = std::nullopt) {
-  SMM::Joint_bend b;
-  b.point = point;
-  b.normal = normal;
-  b.degrees = degrees;
-  b.axis = axis;
-  return b;
-}
-
 // A pose pair of one of CGAL's sample meshes: 2-3 bends of 30-60 degrees on limbs, the target
 // remeshed (edge length relative to the diagonal) so that its vertices are not the template's;
 // the template itself resampled first when `template_edge` > 0.
@@ -82,23 +72,23 @@ std::vector<Case> pose_cases(const std::set<std::string>& wanted) {
   auto want = [&](const std::string& n) { return wanted.empty() || wanted.count(n) > 0; };
   if (want("hand"))  // two thumb joints and the wrist (the demo's pair)
     cases.push_back(pose_case("hand", "hand.off",
-                              {bend(V(0.2, -0.21, 0.25), down_y, 30), bend(V(0.2, -0.32, 0.2), down_y, 45),
-                               bend(V(0, 0, -0.35), V(0, 0, 1), 30)},
+                              {SMM::Joint_bend{V(0.2, -0.21, 0.25), down_y, 30}, SMM::Joint_bend{V(0.2, -0.32, 0.2), down_y, 45},
+                               SMM::Joint_bend{V(0, 0, -0.35), V(0, 0, 1), 30}},
                               0.03, both));
   if (want("hand-cropped"))  // the same pair, the target's forearm stub cut off (a partial scan)
     cases.push_back(pose_case("hand-cropped", "hand.off",
-                              {bend(V(0.2, -0.21, 0.25), down_y, 30), bend(V(0.2, -0.32, 0.2), down_y, 45),
-                               bend(V(0, 0, -0.35), V(0, 0, 1), 30)},
+                              {SMM::Joint_bend{V(0.2, -0.21, 0.25), down_y, 30}, SMM::Joint_bend{V(0.2, -0.32, 0.2), down_y, 45},
+                               SMM::Joint_bend{V(0, 0, -0.35), V(0, 0, 1), 30}},
                               0.03, {"l2-partial-target", "hausdorff"},
                               SMM::Crop_region::half_space(V(0, 0, -0.38), down_z)));
   if (want("armadillo"))  // both elbows and a knee
     cases.push_back(pose_case("armadillo", "armadillo.off",
-                              {bend(V(-52, 65, -20), down_z, 45), bend(V(52, 65, -15), down_z, -45),
-                               bend(V(-32, -25, 11), down_y, 40, x)},
+                              {SMM::Joint_bend{V(-52, 65, -20), down_z, 45}, SMM::Joint_bend{V(52, 65, -15), down_z, -45},
+                               SMM::Joint_bend{V(-32, -25, 11), down_y, 40, x}},
                               0.008, both));
-  const std::vector<SMM::Joint_bend> man_bends{bend(V(-0.185, 0.04, 0.1), down_z, 50, x),
-                                               bend(V(0.128, -0.09, 0.1), down_z, -40, x),
-                                               bend(V(-0.123, 0.076, -0.25), down_z, 35, x)};
+  const std::vector<SMM::Joint_bend> man_bends{SMM::Joint_bend{V(-0.185, 0.04, 0.1), down_z, 50, x},
+                                               SMM::Joint_bend{V(0.128, -0.09, 0.1), down_z, -40, x},
+                                               SMM::Joint_bend{V(-0.123, 0.076, -0.25), down_z, 35, x}};
   if (want("man"))  // both elbows and a knee
     cases.push_back(pose_case("man", "man.off", man_bends, 0.008, both));
   // The full-body class of the text's multiresolution figure (about 28K vertices on both sides,
@@ -107,8 +97,8 @@ std::vector<Case> pose_cases(const std::set<std::string>& wanted) {
     cases.push_back(pose_case("man-28k", "man.off", man_bends, 0.0049, both, SMM::Crop_region(), 0.0048));
   if (want("camel"))  // a front and a hind knee, and the neck
     cases.push_back(pose_case("camel", "camel.off",
-                              {bend(V(0.035, -0.3, 0.02), down_y, 40, x), bend(V(-0.041, -0.3, -0.45), down_y, -35, x),
-                               bend(V(0, 0.42, 0.33), V(0, 0, 1), 30, x)},
+                              {SMM::Joint_bend{V(0.035, -0.3, 0.02), down_y, 40, x}, SMM::Joint_bend{V(-0.041, -0.3, -0.45), down_y, -35, x},
+                               SMM::Joint_bend{V(0, 0.42, 0.33), V(0, 0, 1), 30, x}},
                               0.01, both));
   return cases;
 }
@@ -286,7 +276,7 @@ void run_scaling(Json_writer& json) {
     SMM::Pose_pair_options pose;
     pose.remesh_edge_length = 1.1 * edge;
     const Surface_mesh target = SMM::make_pose_pair(
-        tmpl, {bend({-52, 65, -20}, {0, 0, -1}, 45), bend({52, 65, -15}, {0, 0, -1}, -45)}, pose).target;
+        tmpl, {SMM::Joint_bend{{-52, 65, -20}, {0, 0, -1}, 45}, SMM::Joint_bend{{52, 65, -15}, {0, 0, -1}, -45}}, pose).target;
     SMM::Matching_options options;
     options.levels = 1;
     options.stages = {{4, 0.01}};

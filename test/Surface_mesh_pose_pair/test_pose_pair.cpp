@@ -114,16 +114,6 @@ Eigen::Isometry3d rotation_about(const Vector3d& point, const Vector3d& axis, do
          Eigen::Translation3d(-point);
 }
 
-SMM::Joint_bend bend_at(const Vector3d& p, const Vector3d& n, double degrees,
-                        std::optional<Vector3d> axis = std::nullopt) {
-  SMM::Joint_bend b;
-  b.point = p;
-  b.normal = n;
-  b.degrees = degrees;
-  b.axis = axis;
-  return b;
-}
-
 /// Mean and maximum over the edges with a vertex in `selected` of |l' - l| / l.
 std::pair<double, double> relative_edge_change(const Mesh& before, const std::vector<Vector3d>& after,
                                                const std::function<bool(std::size_t)>& selected) {
@@ -160,7 +150,7 @@ TEST(PosePair, BendRotatesTheHandleRigidlyAndKeepsTheRestFixed) {
   SMM::Pose_pair_options options;
   options.band_width = 0.1;
   const double half = options.band_width * diag / 2;
-  const SMM::Joint_bend bend = bend_at({1, 0, 0}, {2, 0, 0}, 40, Vector3d::UnitZ());
+  const SMM::Joint_bend bend = SMM::Joint_bend{{1, 0, 0}, {2, 0, 0}, 40, Vector3d::UnitZ()};
   const Mesh posed = SMM::bend_mesh(mesh, {bend}, options);
 
   ASSERT_EQ(posed.number_of_vertices(), mesh.number_of_vertices());
@@ -198,7 +188,7 @@ TEST(PosePair, ArapSpreadsTheBendOverTheBand) {
   SMM::Pose_pair_options options;
   options.band_width = 0.2;
   const double half = options.band_width * diagonal(mesh) / 2;
-  const SMM::Joint_bend bend = bend_at({0, 0, 0}, {1, 0, 0}, 30, Vector3d::UnitZ());
+  const SMM::Joint_bend bend = SMM::Joint_bend{{0, 0, 0}, {1, 0, 0}, 30, Vector3d::UnitZ()};
   const std::vector<Vector3d> x = positions(mesh), arap = positions(SMM::bend_mesh(mesh, {bend}, options));
   // The same handle rotation with the band left in place.
   std::vector<Vector3d> rigid_handle = x;
@@ -218,8 +208,8 @@ TEST(PosePair, ChainedBendsComposeAndLabelAChain) {
   SMM::Pose_pair_options options;
   options.band_width = 0.1;
   const double diag = diagonal(mesh), half = options.band_width * diag / 2;
-  const SMM::Joint_bend base = bend_at({-1, 0, 0}, {1, 0, 0}, 30, Vector3d::UnitZ());
-  const SMM::Joint_bend tip = bend_at({2, 0, 0}, {1, 0, 0}, -50, Vector3d::UnitY());
+  const SMM::Joint_bend base = SMM::Joint_bend{{-1, 0, 0}, {1, 0, 0}, 30, Vector3d::UnitZ()};
+  const SMM::Joint_bend tip = SMM::Joint_bend{{2, 0, 0}, {1, 0, 0}, -50, Vector3d::UnitY()};
   const std::vector<Vector3d> x = positions(mesh), y = positions(SMM::bend_mesh(mesh, {base, tip}, options));
   // The tip's joint moves with the base's handle: its axis too.
   const Eigen::Isometry3d first = rotation_about(base.point, *base.axis, base.degrees);
@@ -242,7 +232,7 @@ TEST(PosePair, ChainedBendsComposeAndLabelAChain) {
 
 TEST(PosePair, DefaultAxisIsTheWidestDirectionOfTheCrossSection) {
   const Mesh flat = capsule(0.5);  // cross-section 2 wide along y, 1 along z
-  const SMM::Joint_bend bend = bend_at({1, 0, 0}, {1, 0.2, 0}, 45);
+  const SMM::Joint_bend bend = SMM::Joint_bend{{1, 0, 0}, {1, 0.2, 0}, 45};
   const std::vector<SMM::Joint_bend> resolved = SMM::resolve_bends(flat, {bend});
   ASSERT_EQ(resolved.size(), 1u);
   ASSERT_TRUE(resolved[0].axis.has_value());
@@ -260,7 +250,7 @@ TEST(PosePair, DefaultAxisIsTheWidestDirectionOfTheCrossSection) {
 
 TEST(PosePair, ThePlaneMovesOnlyThePartNearItsPoint) {
   const Mesh mesh = horseshoe();  // the plane x = 1.5 cuts both legs
-  const SMM::Joint_bend bend = bend_at({1.5, 2, 0}, {1, 0, 0}, 60, Vector3d::UnitZ());
+  const SMM::Joint_bend bend = SMM::Joint_bend{{1.5, 2, 0}, {1, 0, 0}, 60, Vector3d::UnitZ()};
   const std::vector<Vector3d> x = positions(mesh), y = positions(SMM::bend_mesh(mesh, {bend}));
   const std::vector<int> labels = SMM::part_labels(mesh, {bend});
   int near_leg = 0, far_leg = 0;
@@ -313,7 +303,7 @@ TEST(PosePair, CropRemovesTheRegionAndOpensTheMesh) {
 
 TEST(PosePair, TheTargetIsReorderedResampledAndCropped) {
   const Mesh mesh = capsule();
-  const std::vector<SMM::Joint_bend> bends = {bend_at({1, 0, 0}, {1, 0, 0}, 30)};
+  const std::vector<SMM::Joint_bend> bends = {SMM::Joint_bend{{1, 0, 0}, {1, 0, 0}, 30}};
   SMM::Pose_pair_options options;
   std::vector<std::string> stages;
   const SMM::Pose_pair<Mesh> pair =
@@ -357,7 +347,7 @@ TEST(PosePair, PolyhedronGivesTheSameGroundTruth) {
   const Mesh mesh = capsule();
   fixtures::Polyhedron polyhedron;
   CGAL::copy_face_graph(mesh, polyhedron);
-  const std::vector<SMM::Joint_bend> bends = {bend_at({1, 0, 0}, {1, 0, 0}, 30)};
+  const std::vector<SMM::Joint_bend> bends = {SMM::Joint_bend{{1, 0, 0}, {1, 0, 0}, 30}};
   const Mesh expected = SMM::bend_mesh(mesh, bends);
   const fixtures::Polyhedron posed = SMM::bend_mesh(polyhedron, bends);
   std::map<std::array<double, 3>, Point> expected_of;  // rest position -> expected position
@@ -379,7 +369,7 @@ TEST(PosePair, HandThumbBendWhenCgalDataIsPresent) {
   ASSERT_TRUE(CGAL::IO::read_polygon_mesh(path, hand));
   SMM::Pose_pair_options options;
   options.band_width = 0.08;
-  const std::vector<SMM::Joint_bend> bends = {bend_at({0.2, -0.25, 0.25}, {0, -1, 0}, 40)};
+  const std::vector<SMM::Joint_bend> bends = {SMM::Joint_bend{{0.2, -0.25, 0.25}, {0, -1, 0}, 40}};
   const std::vector<int> labels = SMM::part_labels(hand, bends, options);
   const long thumb = std::count(labels.begin(), labels.end(), 1);
   EXPECT_GT(thumb, 50);
@@ -406,13 +396,13 @@ TEST(PosePair, ManualExamplesGiveCleanPosesWhenCgalDataIsPresent) {
   };
   const std::vector<Example> examples = {
       {"hand.off",
-       {bend_at({0.2, -0.21, 0.25}, {0, -1, 0}, 30), bend_at({0.2, -0.32, 0.2}, {0, -1, 0}, 45),
-        bend_at({0, 0, -0.35}, {0, 0, 1}, 30)},
+       {SMM::Joint_bend{{0.2, -0.21, 0.25}, {0, -1, 0}, 30}, SMM::Joint_bend{{0.2, -0.32, 0.2}, {0, -1, 0}, 45},
+        SMM::Joint_bend{{0, 0, -0.35}, {0, 0, 1}, 30}},
        0.015,
        {83, 58, 947}},
       {"armadillo.off",
-       {bend_at({-52, 65, -20}, {0, 0, -1}, 45), bend_at({52, 65, -15}, {0, 0, -1}, -45),
-        bend_at({-32, -25, 11}, {0, -1, 0}, 40, Vector3d::UnitX())},
+       {SMM::Joint_bend{{-52, 65, -20}, {0, 0, -1}, 45}, SMM::Joint_bend{{52, 65, -15}, {0, 0, -1}, -45},
+        SMM::Joint_bend{{-32, -25, 11}, {0, -1, 0}, 40, Vector3d::UnitX()}},
        0.008,
        {1846, 1586, 1935}}};
   for (const Example& example : examples) {
@@ -437,27 +427,27 @@ TEST(PosePair, InvalidInputIsRejectedWithAMessage) {
   const double nan = std::nan("");
   auto bend = [&](const SMM::Joint_bend& b) { return [&mesh, b] { SMM::bend_mesh(mesh, {b}); }; };
   expect_invalid([&] { SMM::bend_mesh(mesh, {}); }, "no bend");
-  expect_invalid(bend(bend_at({3.9, 0, 0}, {1, 0, 0}, 30)), "empty handle");
-  expect_invalid(bend(bend_at({9, 0, 0}, {1, 0, 0}, 30)), "outside the mesh's bounding box");
-  expect_invalid(bend(bend_at({1, 0, 0}, {1, 0, 0}, nan)), "non-finite");
-  expect_invalid(bend(bend_at({1, nan, 0}, {1, 0, 0}, 30)), "non-finite");
-  expect_invalid(bend(bend_at({1, 0, 0}, {0, 0, 0}, 30)), "normal is zero");
-  expect_invalid(bend(bend_at({1, 0, 0}, {1, 0, 0}, 30, Vector3d(2, 0, 0))), "parallel");
+  expect_invalid(bend(SMM::Joint_bend{{3.9, 0, 0}, {1, 0, 0}, 30}), "empty handle");
+  expect_invalid(bend(SMM::Joint_bend{{9, 0, 0}, {1, 0, 0}, 30}), "outside the mesh's bounding box");
+  expect_invalid(bend(SMM::Joint_bend{{1, 0, 0}, {1, 0, 0}, nan}), "non-finite");
+  expect_invalid(bend(SMM::Joint_bend{{1, nan, 0}, {1, 0, 0}, 30}), "non-finite");
+  expect_invalid(bend(SMM::Joint_bend{{1, 0, 0}, {0, 0, 0}, 30}), "normal is zero");
+  expect_invalid(bend(SMM::Joint_bend{{1, 0, 0}, {1, 0, 0}, 30, Vector3d(2, 0, 0)}), "parallel");
   expect_invalid([&] {
     SMM::Pose_pair_options narrow;
     narrow.band_width = 0.005;
-    SMM::bend_mesh(mesh, {bend_at({1.1, 0, 0}, {1, 0, 0}, 30)}, narrow);
+    SMM::bend_mesh(mesh, {SMM::Joint_bend{{1.1, 0, 0}, {1, 0, 0}, 30}}, narrow);
   }, "band");
   expect_invalid([&] {
-    SMM::bend_mesh(mesh, {bend_at({0, 0, 0}, {1, 0, 0}, 30), bend_at({0.3, 0, 0}, {1, 0, 0}, 30)});
+    SMM::bend_mesh(mesh, {SMM::Joint_bend{{0, 0, 0}, {1, 0, 0}, 30}, SMM::Joint_bend{{0.3, 0, 0}, {1, 0, 0}, 30}});
   }, "overlap without nesting");
 
   Mesh quad;
   auto a = quad.add_vertex(Point(0, 0, 0)), b = quad.add_vertex(Point(1, 0, 0)),
        c = quad.add_vertex(Point(1, 1, 0)), d = quad.add_vertex(Point(0, 1, 0));
   quad.add_face(a, b, c, d);
-  expect_invalid([&] { SMM::bend_mesh(quad, {bend_at({0.5, 0.5, 0}, {1, 0, 0}, 30)}); }, "triangle");
-  expect_invalid([&] { SMM::bend_mesh(Mesh(), {bend_at({0, 0, 0}, {1, 0, 0}, 30)}); }, "empty");
+  expect_invalid([&] { SMM::bend_mesh(quad, {SMM::Joint_bend{{0.5, 0.5, 0}, {1, 0, 0}, 30}}); }, "triangle");
+  expect_invalid([&] { SMM::bend_mesh(Mesh(), {SMM::Joint_bend{{0, 0, 0}, {1, 0, 0}, 30}}); }, "empty");
 
   Mesh copy = mesh;
   expect_invalid([&] { SMM::resample(copy, 0); }, "edge length");
