@@ -70,7 +70,11 @@ struct Matching_options {
   double all_pairs_limit = 2.5e5;
   double padding = 0.5;            ///< delta of the nearest neighbourhoods
   double curvature_weight = 0;     ///< gamma of the curvature-enhanced distance (0 = off)
-  int iterations_per_stage = 300;  ///< explicit steps per stage at most (on the coarsest level)
+  /// Explicit steps per stage at most (on the coarsest level). On the armadillo, man (17K and
+  /// 28K) and camel pose pairs, 100 ended closer to the ground truth than 300 coarse to fine
+  /// (a long flow on a coarse level settles on the coarse target's sampling), and as close in
+  /// a single level.
+  int iterations_per_stage = 100;
   /// Explicit steps at most of the last stage on each finer level, which starts close to the
   /// answer: on the armadillo pose pair 300 ended no closer to the ground truth than 100.
   int refinement_iterations = 100;
