@@ -380,7 +380,6 @@ TEST(ConnectivityCoder, SmoothSurfacesCostUnderOneBitPerVertex) {
 // ---------------------------------------------------------------- geometry
 
 TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
-  const ic::internal::Cell_tables& t = ic::internal::cell_tables();
   for (const Shape& s : analytic_shapes())
     for (double step : {1.0 / 256, 1.0 / 32, 1.0 / 8, 0.25}) {
       SCOPED_TRACE(s.name + " step " + std::to_string(step));
@@ -397,14 +396,13 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       // Per-component bound in each vertex's local frame.
       std::size_t i = 0;
       double worst_n = 0, worst_t = 0;
-      ic::internal::for_each_cell_vertex(
-          f.signs, ic::heterogeneous_grid_cells(f.signs), 1,
-          [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned, unsigned) {});
       const auto cells = d.connectivity.cells;
+      const auto normals =
+          ic::internal::vertex_normals(f.signs, cells, ic::internal::Cell_vertex_index(f.signs, cells, 1));
       ic::internal::for_each_cell_vertex(
           f.signs, cells, 1,
           [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
-            const auto& fr = t.frames[config][p];
+            const auto fr = ic::internal::vertex_frame(config, p, normals[i]);
             const auto& a = f.exact_positions[i];
             const auto& b = d.mesh.points[i];
             ++i;

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -186,7 +187,6 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
 // ---------------------------------------------------------------- P-frames
 
 TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
-  const ic::internal::Cell_tables& t = ic::internal::cell_tables();
   for (const std::string name : {"merging", "advected"}) {
     SCOPED_TRACE(name);
     const auto seq = isocodec::generate_sequence(name, 65, 5);
@@ -207,9 +207,11 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
       const double ns = s.frames[i].normal_step, ts = s.frames[i].tangential_step;
       double worst_n = 0, worst_t = 0;
       std::size_t v = 0;
+      const auto normals =
+          ic::internal::vertex_normals(e.signs, cells, ic::internal::Cell_vertex_index(e.signs, cells, 1));
       ic::internal::for_each_cell_vertex(
           e.signs, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
-            const auto& fr = t.frames[config][p];
+            const auto fr = ic::internal::vertex_frame(config, p, normals[v]);
             const auto d = ic::internal::minus(exact[v], decoded[i].mesh.points[v]);
             ++v;
             worst_n = std::max(worst_n, std::abs(ic::internal::dot(d, fr.normal)));
@@ -344,16 +346,20 @@ TEST(TimeVarying, HostilePFramesNeverCrashTheDecoder) {
   const auto seq = isocodec::generate_sequence("splitting", 49, 3);
   const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction));
   const ic::Stream_contents good = ic::read_stream(s.bytes.data(), s.bytes.size());
+  const auto p_frame = std::find_if(s.frames.begin(), s.frames.end(),
+                                    [](const ic::Frame_statistics& f) { return f.type == ic::Frame_type::predicted; });
+  ASSERT_NE(p_frame, s.frames.end()) << "the splitting blobs are predicted";
+  const std::size_t index = std::size_t(p_frame - s.frames.begin());
   std::mt19937 rng(17);
   std::size_t refused = 0;
   for (int trial = 0; trial < 300; ++trial) {
     ic::Stream_contents bad = good;
-    auto& section = bad.frames[2].sections[2 + std::size_t(trial) % 5];
+    auto& section = bad.frames[index].sections[2 + std::size_t(trial) % 5];
     if (section.empty()) continue;
     for (int k = 0; k < 3; ++k) section[rng() % section.size()] ^= std::uint8_t(1u << (rng() % 8));
     try {
       const auto meshes = ic::decode_isosurfaces(ic::write_stream(bad));
-      for (const auto& p : meshes[2].points)
+      for (const auto& p : meshes[index].points)
         for (double x : p) ASSERT_TRUE(std::isfinite(x));
     } catch (const ic::Corrupt_stream&) {
       ++refused;

@@ -61,11 +61,94 @@ struct No_prediction {
   double normal_coordinate(const Vertex_prediction&, const Vec3&, const Vec3&) const { return 0; }
 };
 
-/// Context sets of the residual components, per configuration.
+/// Calls visit(j, config, patch) for every vertex j of the listed cells among the 26
+/// neighbours of the cell with lowest corner o.
+template <class Visit>
+void for_each_neighbour_vertex(const Cell_vertex_index& index, const std::array<std::uint32_t, 3>& o,
+                               Visit&& visit) {
+  const Cell_tables& t = cell_tables();
+  for (std::int64_t dz = -1; dz <= 1; ++dz)
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const Cell_vertex_index::Entry* e = index.find({{o[0] + dx, o[1] + dy, o[2] + dz}});
+        if (!e) continue;
+        for (unsigned p = 0; p < t.patch_count[e->config]; ++p) visit(e->first_vertex + p, e->config, p);
+      }
+}
+
+/// Patches of neighbouring cells whose normals make less than about 73 degrees are taken to
+/// be the same sheet of the surface.
+constexpr double same_sheet_cosine = 0.3;
+
+/// The frame normal of every vertex (for_each_cell_vertex order), from the signs alone:
+///   n = normalize(n0 + sum of the table normals m of the neighbouring cells' patches with m . n0 > 0.3),
+/// n0 the table normal of the vertex's patch, over the 26 neighbouring cells. A table normal
+/// is one of a few directions (median 17 degrees from the true normal of a sphere, 90th
+/// percentile 30); the average is within 4 (9) degrees, so that tangential quantization error
+/// moves the vertex mostly along the surface.
+inline std::vector<Vec3> vertex_normals(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                                        const Cell_vertex_index& index) {
+  const Cell_tables& t = cell_tables();
+  std::vector<Vec3> normals;
+  normals.reserve(vertex_count(g, cells, 1));
+  for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o, unsigned config,
+                                        unsigned patch) {
+    const Vec3& own = t.frames[config][patch].normal;
+    Vec3 sum = own;
+    for_each_neighbour_vertex(index, o, [&](std::uint32_t, unsigned c, unsigned p) {
+      const Vec3& m = t.frames[c][p].normal;
+      if (dot(m, own) > same_sheet_cosine)
+        for (int k = 0; k < 3; ++k) sum[k] += m[k];
+    });
+    const double length = std::sqrt(dot(sum, sum));  // >= 1: every term has a positive own component
+    normals.push_back({{sum[0] / length, sum[1] / length, sum[2] / length}});
+  });
+  return normals;
+}
+
+/// The local frame of a vertex of patch `patch` in a cell of configuration `config`: the
+/// table origin, the vertex normal and tangents from it.
+inline Patch_frame vertex_frame(unsigned config, unsigned patch, const Vec3& normal) {
+  Patch_frame f;
+  f.origin = cell_tables().frames[config][patch].origin;
+  f.normal = normal;
+  set_tangents(f);
+  return f;
+}
+
+/// Number of contexts of an unpredicted normal residual (see normal_context()).
+constexpr unsigned normal_contexts = 14;
+
+/// Context of the unpredicted normal residual of vertex i with decoded tangential position b:
+/// over its decoded neighbours j < i on the same sheet, the offset of their plane along the
+/// normal, s = mean (p_j - b) . n, bucketed as the signed floor(log2(1 + |s| / normal_step))
+/// clamped to 6 (13 contexts); 0 when no neighbour is decoded yet. The residual itself is not
+/// shifted by s: where neighbours predict badly (noisy scans) the adaptive models of that
+/// bucket learn it instead of paying for a wrong shift.
+inline unsigned normal_context(const Cell_vertex_index& index, const std::array<std::uint32_t, 3>& o,
+                               std::size_t i, const std::vector<Vec3>& normals,
+                               const std::vector<Vec3>& positions, const Vec3& b, double normal_step) {
+  const Vec3& n = normals[i];
+  double sum = 0;
+  unsigned count = 0;
+  for_each_neighbour_vertex(index, o, [&](std::uint32_t j, unsigned, unsigned) {
+    if (j >= i || dot(normals[j], n) <= same_sheet_cosine) return;
+    sum += dot(minus(positions[j], b), n);
+    ++count;
+  });
+  if (count == 0) return 0;
+  const double s = sum / count, a = std::abs(s) / normal_step;
+  int k = 0;
+  while (k < 6 && a + 1 >= double(2 << k)) ++k;
+  return unsigned(7 + (s < 0 ? -k : k));
+}
+
+/// Context sets of the residual components.
 struct Geometry_models {
-  std::vector<Integer_models> normal = std::vector<Integer_models>(256);
+  std::vector<Integer_models> normal = std::vector<Integer_models>(normal_contexts);
   std::vector<Integer_models> tangential = std::vector<Integer_models>(512);  // [config][component]
-  std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(256);
+  std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(256);  // [config]
 };
 
 /// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
@@ -80,14 +163,15 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
                    const std::vector<Cell_key>& cells, const Quantization& q,
                    const Lloyd_quantizer& lloyd, Predict&& predict, std::vector<Vec3>& positions,
                    std::vector<double>* predicted_residuals = nullptr) {
-  const Cell_tables& t = cell_tables();
+  const Cell_vertex_index index(g, cells, 1);
+  const std::vector<Vec3> normals = vertex_normals(g, cells, index);
   Geometry_models models;
   std::size_t i = 0;
   for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
                                         unsigned config, unsigned patch) {
-    const Patch_frame& f = t.frames[config][patch];
+    const Patch_frame f = vertex_frame(config, patch, normals[i]);
     const Vec3 base{{o[0] + f.origin[0], o[1] + f.origin[1], o[2] + f.origin[2]}};
-    Vec3& x = positions[i++];
+    Vec3& x = positions[i];
     const Vec3 r{{x[0] - base[0], x[1] - base[1], x[2] - base[2]}};
     const std::optional<Vertex_prediction> prediction = predict(o, config, patch);
     Coder& coder = prediction ? predicted : unpredicted;
@@ -107,11 +191,13 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
           code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)), models.predicted_normal[config]);
       normal_coordinate = s + lloyd.reconstruct(qn) * q.normal_step;
     } else {
+      const unsigned context = normal_context(index, o, i, normals, positions, b, q.normal_step);
       const std::int32_t qn =
-          code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[config]);
+          code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[context]);
       normal_coordinate = qn * q.normal_step;
     }
     for (int k = 0; k < 3; ++k) x[k] = b[k] + normal_coordinate * f.normal[k];
+    ++i;
   });
 }
 

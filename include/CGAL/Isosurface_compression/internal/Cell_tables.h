@@ -34,6 +34,23 @@ struct Patch_frame {
   Vec3 origin, normal, tangent1, tangent2;
 };
 
+/// Sets the tangent axes of a frame from its unit normal: tangent1 = normal x (the axis
+/// least aligned with the normal), normalized; tangent2 = normal x tangent1.
+inline void set_tangents(Patch_frame& f) {
+  auto cross = [](const Vec3& a, const Vec3& b) {
+    return Vec3{{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+  };
+  unsigned least = 0;
+  for (unsigned a = 1; a < 3; ++a)
+    if (std::abs(f.normal[a]) < std::abs(f.normal[least])) least = a;
+  Vec3 axis{{0, 0, 0}};
+  axis[least] = 1;
+  const Vec3 t = cross(f.normal, axis);
+  const double l = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  f.tangent1 = {{t[0] / l, t[1] / l, t[2] / l}};
+  f.tangent2 = cross(f.normal, f.tangent1);
+}
+
 struct Cell_tables {
   // patch_of_edge[config][edge]: the patch of a crossed edge, -1 if the edge is not crossed.
   std::array<std::array<std::int8_t, 12>, 256> patch_of_edge;
@@ -104,22 +121,8 @@ private:
                              sum_dir[p][2] * sum_dir[p][2]);
       f.normal = len > 0 ? Vec3{{sum_dir[p][0] / len, sum_dir[p][1] / len, sum_dir[p][2] / len}}
                          : Vec3{{1, 0, 0}};
-      // tangent1 = normal x (the axis least aligned with the normal), tangent2 = normal x t1.
-      unsigned least = 0;
-      for (unsigned a = 1; a < 3; ++a)
-        if (std::abs(f.normal[a]) < std::abs(f.normal[least])) least = a;
-      Vec3 axis{{0, 0, 0}};
-      axis[least] = 1;
-      f.tangent1 = normalized(cross(f.normal, axis));
-      f.tangent2 = cross(f.normal, f.tangent1);
+      set_tangents(f);
     }
-  }
-  static Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-  }
-  static Vec3 normalized(const Vec3& a) {
-    const double l = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    return {{a[0] / l, a[1] / l, a[2] / l}};
   }
 };
 

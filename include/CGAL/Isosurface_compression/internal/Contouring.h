@@ -49,6 +49,41 @@ inline std::size_t vertex_count(const Sign_grid& g, const std::vector<Cell_key>&
   return n;
 }
 
+/// The cells of a list (edge `size`) sorted by key, with their configuration and first
+/// vertex (for_each_cell_vertex order): finds the vertices of a cell from its lowest corner.
+class Cell_vertex_index {
+public:
+  struct Entry {
+    Cell_key key;
+    std::uint32_t first_vertex;
+    std::uint8_t config;
+  };
+  Cell_vertex_index(const Sign_grid& g, const std::vector<Cell_key>& cells, std::uint32_t size)
+      : size_(size), grid_size_(g.size()) {
+    entries_.reserve(cells.size());
+    std::uint32_t next = 0;
+    for (Cell_key k : cells) {
+      const unsigned config = cell_configuration(g, cell_origin(k), size);
+      entries_.push_back({k, next, std::uint8_t(config)});
+      next += cell_tables().patch_count[config];
+    }
+    std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  }
+  /// The listed cell with lowest corner o, or null.
+  const Entry* find(const std::array<std::int64_t, 3>& o) const {
+    for (std::int64_t c : o)
+      if (c < 0 || c + size_ >= grid_size_) return nullptr;
+    const Cell_key k = cell_key(std::uint32_t(o[0]), std::uint32_t(o[1]), std::uint32_t(o[2]));
+    auto it = std::lower_bound(entries_.begin(), entries_.end(), k,
+                               [](const Entry& e, Cell_key key) { return e.key < key; });
+    return it == entries_.end() || it->key != k ? nullptr : &*it;
+  }
+
+private:
+  std::int64_t size_, grid_size_;
+  std::vector<Entry> entries_;
+};
+
 /// Predicted vertex positions (the frames' origins) of the crossed cells: the surface of the
 /// sign grid alone.
 inline std::vector<Vec3> predicted_positions(const Sign_grid& g,
@@ -64,7 +99,6 @@ inline std::vector<Vec3> predicted_positions(const Sign_grid& g,
   return out;
 }
 
-/// Dual contouring of the crossed cells `cells` (edge `size`) of a sign grid; `positions`
 /// The split of a quad (q0 q1 q2 q3, counter-clockwise) along its shorter diagonal: true for
 /// q0-q2.
 inline bool shorter_diagonal_02(const std::vector<Vec3>& P, const std::array<std::uint32_t, 4>& q) {
@@ -79,39 +113,17 @@ template <class Split>
 Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_key>& cells,
                             std::uint32_t size, std::vector<Vec3> positions, Split&& split) {
   const Cell_tables& t = cell_tables();
-  std::vector<std::pair<Cell_key, std::uint32_t>> base;  // cell -> first vertex, sorted
-  base.reserve(cells.size());
+  const Cell_vertex_index index(g, cells, size);
   std::vector<std::uint8_t> configs(cells.size());
-  std::uint32_t next = 0;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
+  for (std::size_t i = 0; i < cells.size(); ++i)
     configs[i] = std::uint8_t(cell_configuration(g, cell_origin(cells[i]), size));
-    base.emplace_back(cells[i], next);
-    next += t.patch_count[configs[i]];
-  }
-  std::vector<std::uint8_t> config_of_base(cells.size());
-  {
-    std::vector<std::size_t> order(cells.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return cells[a] < cells[b];
-    });
-    std::vector<std::pair<Cell_key, std::uint32_t>> sorted(cells.size());
-    for (std::size_t i = 0; i < order.size(); ++i) {
-      sorted[i] = base[order[i]];
-      config_of_base[i] = configs[order[i]];
-    }
-    base.swap(sorted);
-  }
   Triangle_soup soup;
   soup.points = std::move(positions);
   auto vertex_of = [&](std::array<std::int64_t, 3> o, unsigned edge) -> std::int64_t {
-    for (std::int64_t c : o)
-      if (c < 0 || c + size >= g.size()) return -1;
-    const Cell_key k = cell_key(std::uint32_t(o[0]), std::uint32_t(o[1]), std::uint32_t(o[2]));
-    auto it = std::lower_bound(base.begin(), base.end(), std::make_pair(k, std::uint32_t(0)));
-    if (it == base.end() || it->first != k) return -1;
-    const int p = t.patch_of_edge[config_of_base[std::size_t(it - base.begin())]][edge];
-    return p < 0 ? -1 : std::int64_t(it->second) + p;
+    const Cell_vertex_index::Entry* e = index.find(o);
+    if (!e) return -1;
+    const int p = t.patch_of_edge[e->config][edge];
+    return p < 0 ? -1 : std::int64_t(e->first_vertex) + p;
   };
   const std::int64_t s = size;
   for (std::size_t i = 0; i < cells.size(); ++i) {
