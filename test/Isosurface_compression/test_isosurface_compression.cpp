@@ -29,8 +29,10 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
+#include <string>
 
 namespace ic = CGAL::Isosurface_compression;
 namespace PMP = CGAL::Polygon_mesh_processing;
@@ -381,10 +383,13 @@ TEST(ConnectivityCoder, SmoothSurfacesCostUnderOneBitPerVertex) {
 
 TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
   for (const Shape& s : analytic_shapes())
-    for (double step : {1.0 / 256, 1.0 / 32, 1.0 / 8, 0.25}) {
-      SCOPED_TRACE(s.name + " step " + std::to_string(step));
+    for (double step : {1.0 / 256, 1.0 / 32, 1.0 / 8, 0.25})
+    for (double factor : {1.0, 4.0, 16.0}) {
+      if (step * factor > 1) continue;  // tangential steps above a voxel are refused
+      SCOPED_TRACE(s.name + " step " + std::to_string(step) + " tangential factor " + std::to_string(factor));
       ic::Encoder_options o;
       o.normal_step = step;
+      o.tangential_factor = factor;
       const ic::Encoded_frame f = encode(s.volume, 0, ic::Inside::below, o);
       const ic::Stream_header h = header_of(s.volume, f.signs.exponent(), ic::Inside::below);
       const ic::Decoded_frame d = ic::decode_frame(h, f.record);
@@ -416,6 +421,35 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       EXPECT_LE(worst_n, 0.5 * f.record.normal_step + 1e-9);
       EXPECT_LE(worst_t, 0.5 * f.record.tangential_step + 1e-9);
     }
+}
+
+TEST(GeometryCoder, BadTangentialFactorsAreRefused) {
+  const auto v = test_volumes::sphere(24, 7.3);
+  const ic::Signed_field field(v, 0, ic::Inside::below);
+  for (double factor : {0.5, 0.0, -4.0, std::nan(""), std::numeric_limits<double>::infinity(), 64.0}) {
+    SCOPED_TRACE("tangential factor " + std::to_string(factor));
+    ic::Encoder_options o;
+    o.normal_step = 1.0 / 32;  // 64 x 1/32 = 2 voxels
+    o.tangential_factor = factor;
+    try {
+      ic::encode_frame(field, 0, o);
+      ADD_FAILURE() << "accepted";
+    } catch (const ic::Invalid_input& e) {
+      EXPECT_NE(std::string(e.what()).find("tangential"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(GeometryCoder, CoarserTangentialStepsCostFewerBytes) {
+  const auto v = test_volumes::torus(48, 14.2, 5.1);
+  std::size_t previous = SIZE_MAX;
+  for (double factor : {1.0, 2.0, 4.0, 8.0, 32.0}) {
+    ic::Encoder_options o;
+    o.tangential_factor = factor;
+    const std::size_t bytes = encode(v, 0, ic::Inside::below, o).statistics.geometry_bytes;
+    EXPECT_LT(bytes, previous) << "tangential factor " << factor;
+    previous = bytes;
+  }
 }
 
 TEST(GeometryCoder, RateFallsAsTheStepGrows) {
