@@ -2,19 +2,21 @@
 // Geometry coding: each dual-contouring vertex as a residual in the local frame of its patch.
 //
 // For a vertex x of patch p in the grid cell with lowest corner o and sign configuration c,
-// the frame (internal/Cell_tables.h) gives a predicted position o + f.origin, a normal axis
-// f.normal and tangent axes f.tangent1, f.tangent2. The residual r = x - (o + f.origin) is
-// quantized as
+// the frame gives a predicted position o + f.origin (the table origin of internal/
+// Cell_tables.h), a normal axis f.normal (the table normal averaged over the neighbouring
+// cells, vertex_normals()) and tangent axes f.tangent1, f.tangent2. The residual
+// r = x - (o + f.origin) is quantized as
 //   q_n = round(r . normal / normal_step),  q_t = round(r . tangent_i / tangential_step),
 // with normal_step <= tangential_step (the normal component carries the shape), and
 // reconstructed as o + f.origin + q_n normal_step normal + sum q_t tangential_step tangent_i
 // (not clamped: each component of the reconstruction error is at most half its step, so a
 // vertex leaves its cell by at most that much). The q are coded with code_integer(), the
-// tangential ones first, each component in its own context set per configuration c.
+// tangential ones first, each in its own context set per configuration c, then the normal one
+// in a context set chosen by the plane of the decoded neighbours (normal_context()).
 // Predicted vertices (P-frames, Vertex_prediction.h) differ in the normal component only:
 // with b the decoded tangential position and s the predicted normal coordinate there,
 //   q_n = round((r . normal - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
-// level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in a fourth
+// level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
 // context set per configuration; the predicted vertices' residuals go to their own stream.
 // Triangulation: each quad of the exact surface is split along its shorter diagonal. The
 // decoder guesses the same rule on the decoded positions; where the guess differs (nearly
@@ -42,7 +44,8 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-/// Quantization steps in lattice units (1 = one voxel).
+/// Quantization steps in lattice units (1 = one voxel). The tangential step is 4 normal steps
+/// by default (Encoder_options::tangential_factor, chosen by the benchmark: see the manual).
 struct Quantization {
   double normal_step = 1.0 / 32;
   double tangential_step = 1.0 / 8;
