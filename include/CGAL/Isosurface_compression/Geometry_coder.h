@@ -17,7 +17,7 @@
 // with b the decoded tangential position and s the predicted normal coordinate there,
 //   q_n = round((r . normal - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
 // level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
-// context set per configuration; the predicted vertices' residuals go to their own stream.
+// context sets chosen by the decoded neighbours' plane relative to s; the predicted vertices' residuals go to their own stream.
 // Triangulation: each quad of the exact surface is split along its shorter diagonal. The
 // decoder guesses the same rule on the decoded positions; where the guess differs (nearly
 // equal diagonals), a flip bit corrects it, so the decoded mesh has exactly the encoder's
@@ -120,18 +120,20 @@ inline Patch_frame vertex_frame(unsigned config, unsigned patch, const Vec3& nor
   return f;
 }
 
-/// Number of contexts of an unpredicted normal residual (see normal_context()).
+/// Number of contexts of a normal residual (see normal_context()).
 constexpr unsigned normal_contexts = 14;
 
-/// Context of the unpredicted normal residual of vertex i with decoded tangential position b:
-/// over its decoded neighbours j < i on the same sheet, the offset of their plane along the
-/// normal, s = mean (p_j - b) . n, bucketed as the signed floor(log2(1 + |s| / normal_step))
+/// Context of the normal residual of vertex i with decoded tangential position b: over its
+/// decoded neighbours j < i on the same sheet, the offset of their plane along the normal
+/// from the coordinate the residual is relative to (0, or a P-frame's prediction s0),
+/// s = mean (p_j - b) . n - s0, bucketed as the signed floor(log2(1 + |s| / normal_step))
 /// clamped to 6 (13 contexts); 0 when no neighbour is decoded yet. The residual itself is not
 /// shifted by s: where neighbours predict badly (noisy scans) the adaptive models of that
 /// bucket learn it instead of paying for a wrong shift.
 inline unsigned normal_context(const Cell_vertex_index& index, const std::array<std::uint32_t, 3>& o,
                                std::size_t i, const std::vector<Vec3>& normals,
-                               const std::vector<Vec3>& positions, const Vec3& b, double normal_step) {
+                               const std::vector<Vec3>& positions, const Vec3& b, double normal_step,
+                               double s0) {
   const Vec3& n = normals[i];
   double sum = 0;
   unsigned count = 0;
@@ -141,7 +143,7 @@ inline unsigned normal_context(const Cell_vertex_index& index, const std::array<
     ++count;
   });
   if (count == 0) return 0;
-  const double s = sum / count, a = std::abs(s) / normal_step;
+  const double s = sum / count - s0, a = std::abs(s) / normal_step;
   int k = 0;
   while (k < 6 && a + 1 >= double(2 << k)) ++k;
   return unsigned(7 + (s < 0 ? -k : k));
@@ -151,7 +153,7 @@ inline unsigned normal_context(const Cell_vertex_index& index, const std::array<
 struct Geometry_models {
   std::vector<Integer_models> normal = std::vector<Integer_models>(normal_contexts);
   std::vector<Integer_models> tangential = std::vector<Integer_models>(512);  // [config][component]
-  std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(256);  // [config]
+  std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(normal_contexts);
 };
 
 /// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
@@ -191,10 +193,11 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
       const double e = (dot(r, f.normal) - s) / q.normal_step;
       if (predicted_residuals) predicted_residuals->push_back(e);
       const std::int32_t qn =
-          code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)), models.predicted_normal[config]);
+          code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)),
+                       models.predicted_normal[normal_context(index, o, i, normals, positions, b, q.normal_step, s)]);
       normal_coordinate = s + lloyd.reconstruct(qn) * q.normal_step;
     } else {
-      const unsigned context = normal_context(index, o, i, normals, positions, b, q.normal_step);
+      const unsigned context = normal_context(index, o, i, normals, positions, b, q.normal_step, 0);
       const std::int32_t qn =
           code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[context]);
       normal_coordinate = qn * q.normal_step;
