@@ -403,7 +403,7 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       double worst_n = 0, worst_t = 0;
       const auto cells = d.connectivity.cells;
       const auto normals =
-          ic::internal::vertex_normals(f.signs, cells, ic::internal::Cell_vertex_index(f.signs, cells, 1));
+          ic::internal::vertex_normals(f.signs, cells, ic::internal::Vertex_neighbourhoods(f.signs, cells));
       ic::internal::for_each_cell_vertex(
           f.signs, cells, 1,
           [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {

@@ -208,7 +208,7 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
       double worst_n = 0, worst_t = 0;
       std::size_t v = 0;
       const auto normals =
-          ic::internal::vertex_normals(e.signs, cells, ic::internal::Cell_vertex_index(e.signs, cells, 1));
+          ic::internal::vertex_normals(e.signs, cells, ic::internal::Vertex_neighbourhoods(e.signs, cells));
       ic::internal::for_each_cell_vertex(
           e.signs, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
             const auto fr = ic::internal::vertex_frame(config, p, normals[v]);

@@ -64,21 +64,37 @@ struct No_prediction {
   double normal_coordinate(const Vertex_prediction&, const Vec3&, const Vec3&) const { return 0; }
 };
 
-/// Calls visit(j, config, patch) for every vertex j of the listed cells among the 26
-/// neighbours of the cell with lowest corner o.
-template <class Visit>
-void for_each_neighbour_vertex(const Cell_vertex_index& index, const std::array<std::uint32_t, 3>& o,
-                               Visit&& visit) {
-  const Cell_tables& t = cell_tables();
-  for (std::int64_t dz = -1; dz <= 1; ++dz)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        const Cell_vertex_index::Entry* e = index.find({{o[0] + dx, o[1] + dy, o[2] + dz}});
-        if (!e) continue;
-        for (unsigned p = 0; p < t.patch_count[e->config]; ++p) visit(e->first_vertex + p, e->config, p);
-      }
-}
+/// The vertices of the crossed grid cells by cell (Cell_vertex_table: constant-time lookups)
+/// and the table frame (configuration, patch) of each vertex.
+class Vertex_neighbourhoods {
+public:
+  Vertex_neighbourhoods(const Sign_grid& g, const std::vector<Cell_key>& cells) : table_(g.exponent()) {
+    const Cell_tables& t = cell_tables();
+    for (Cell_key k : cells) {
+      const auto o = cell_origin(k);
+      const unsigned config = cell_configuration(g, o, 1);
+      table_.insert(o, std::uint32_t(frame_.size()), t.patch_count[config]);
+      for (unsigned p = 0; p < t.patch_count[config]; ++p) frame_.push_back(std::uint16_t(4 * config + p));
+    }
+  }
+  std::size_t vertex_count() const { return frame_.size(); }
+  /// Calls visit(j, config, patch) for every vertex j of the 26 cells around the cell at o.
+  template <class Visit>
+  void for_each_neighbour_vertex(const std::array<std::uint32_t, 3>& o, Visit&& visit) const {
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          table_.for_each_vertex({{o[0] + dx, o[1] + dy, o[2] + dz}}, [&](std::uint32_t j) {
+            visit(j, unsigned(frame_[j] / 4), unsigned(frame_[j] % 4));
+          });
+        }
+  }
+
+private:
+  Cell_vertex_table table_;
+  std::vector<std::uint16_t> frame_;  // 4 config + patch
+};
 
 /// Patches of neighbouring cells whose normals make less than about 73 degrees are taken to
 /// be the same sheet of the surface.
@@ -91,15 +107,15 @@ constexpr double same_sheet_cosine = 0.3;
 /// percentile 30); the average is within 4 (9) degrees, so that tangential quantization error
 /// moves the vertex mostly along the surface.
 inline std::vector<Vec3> vertex_normals(const Sign_grid& g, const std::vector<Cell_key>& cells,
-                                        const Cell_vertex_index& index) {
+                                        const Vertex_neighbourhoods& neighbourhoods) {
   const Cell_tables& t = cell_tables();
   std::vector<Vec3> normals;
-  normals.reserve(vertex_count(g, cells, 1));
+  normals.reserve(neighbourhoods.vertex_count());
   for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o, unsigned config,
                                         unsigned patch) {
     const Vec3& own = t.frames[config][patch].normal;
     Vec3 sum = own;
-    for_each_neighbour_vertex(index, o, [&](std::uint32_t, unsigned c, unsigned p) {
+    neighbourhoods.for_each_neighbour_vertex(o, [&](std::uint32_t, unsigned c, unsigned p) {
       const Vec3& m = t.frames[c][p].normal;
       if (dot(m, own) > same_sheet_cosine)
         for (int k = 0; k < 3; ++k) sum[k] += m[k];
@@ -130,14 +146,14 @@ constexpr unsigned normal_contexts = 14;
 /// clamped to 6 (13 contexts); 0 when no neighbour is decoded yet. The residual itself is not
 /// shifted by s: where neighbours predict badly (noisy scans) the adaptive models of that
 /// bucket learn it instead of paying for a wrong shift.
-inline unsigned normal_context(const Cell_vertex_index& index, const std::array<std::uint32_t, 3>& o,
+inline unsigned normal_context(const Vertex_neighbourhoods& neighbourhoods, const std::array<std::uint32_t, 3>& o,
                                std::size_t i, const std::vector<Vec3>& normals,
                                const std::vector<Vec3>& positions, const Vec3& b, double normal_step,
                                double s0) {
   const Vec3& n = normals[i];
   double sum = 0;
   unsigned count = 0;
-  for_each_neighbour_vertex(index, o, [&](std::uint32_t j, unsigned, unsigned) {
+  neighbourhoods.for_each_neighbour_vertex(o, [&](std::uint32_t j, unsigned, unsigned) {
     if (j >= i || dot(normals[j], n) <= same_sheet_cosine) return;
     sum += dot(minus(positions[j], b), n);
     ++count;
@@ -168,8 +184,8 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
                    const std::vector<Cell_key>& cells, const Quantization& q,
                    const Lloyd_quantizer& lloyd, Predict&& predict, std::vector<Vec3>& positions,
                    std::vector<double>* predicted_residuals = nullptr) {
-  const Cell_vertex_index index(g, cells, 1);
-  const std::vector<Vec3> normals = vertex_normals(g, cells, index);
+  const Vertex_neighbourhoods neighbourhoods(g, cells);
+  const std::vector<Vec3> normals = vertex_normals(g, cells, neighbourhoods);
   Geometry_models models;
   std::size_t i = 0;
   for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
@@ -194,10 +210,10 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
       if (predicted_residuals) predicted_residuals->push_back(e);
       const std::int32_t qn =
           code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)),
-                       models.predicted_normal[normal_context(index, o, i, normals, positions, b, q.normal_step, s)]);
+                       models.predicted_normal[normal_context(neighbourhoods, o, i, normals, positions, b, q.normal_step, s)]);
       normal_coordinate = s + lloyd.reconstruct(qn) * q.normal_step;
     } else {
-      const unsigned context = normal_context(index, o, i, normals, positions, b, q.normal_step, 0);
+      const unsigned context = normal_context(neighbourhoods, o, i, normals, positions, b, q.normal_step, 0);
       const std::int32_t qn =
           code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[context]);
       normal_coordinate = qn * q.normal_step;
