@@ -7,9 +7,10 @@
 // four crossings (an ambiguous face) the inside corners are cut off, i.e. inside is
 // 6-connected. The rule depends only on the face, so neighbouring cells agree and the
 // patches are the cycles of a closed manifold surface; dual contouring puts one vertex per
-// patch (one per heterogeneous cell except in ambiguous cells). Each patch also gets the local
-// frame of the geometry coder: the predicted position (mean of its edge midpoints), the
-// normal axis (the mean inside-to-outside edge direction) and two tangent axes.
+// patch (one per heterogeneous cell except in ambiguous cells). Each patch also gets a local
+// frame: the predicted position (mean of its edge midpoints), the normal axis (the mean
+// inside-to-outside edge direction) and two tangent axes; the geometry coder averages the
+// normals over neighbouring cells (Geometry_coder.h, vertex_normals()).
 #ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_CELL_TABLES_H
 #define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_CELL_TABLES_H
 
