@@ -26,6 +26,7 @@
 #include <zlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -421,6 +422,36 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       EXPECT_LE(worst_n, 0.5 * f.record.normal_step + 1e-9);
       EXPECT_LE(worst_t, 0.5 * f.record.tangential_step + 1e-9);
     }
+}
+
+TEST(GeometryCoder, AveragedVertexNormalsAreCloserToTheSurfaceNormal) {
+  // On a sphere the true normal at a vertex points away from the centre (the vertices' mean).
+  const ic::Encoded_frame f = encode(test_volumes::sphere(64, 21.3), 0, ic::Inside::below);
+  const auto normals =
+      ic::internal::vertex_normals(f.signs, f.cells, ic::internal::Vertex_neighbourhoods(f.signs, f.cells));
+  ic::internal::Vec3 centre{{0, 0, 0}};
+  for (const auto& p : f.exact_positions)
+    for (int k = 0; k < 3; ++k) centre[k] += p[k] / double(f.exact_positions.size());
+  std::vector<double> table_angles, averaged_angles;
+  std::size_t i = 0;
+  ic::internal::for_each_cell_vertex(
+      f.signs, f.cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
+        ic::internal::Vec3 radial = ic::internal::minus(f.exact_positions[i], centre);
+        const double length = std::sqrt(ic::internal::dot(radial, radial));
+        for (double& x : radial) x /= length;
+        auto angle = [&](const ic::internal::Vec3& n) {
+          return std::acos(std::clamp(ic::internal::dot(n, radial), -1.0, 1.0)) * 180 / std::acos(-1.0);
+        };
+        table_angles.push_back(angle(ic::internal::cell_tables().frames[config][p].normal));
+        averaged_angles.push_back(angle(normals[i]));
+        ++i;
+      });
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  EXPECT_GT(median(table_angles), 12.0);
+  EXPECT_LT(median(averaged_angles), 6.0);
 }
 
 TEST(GeometryCoder, BadTangentialFactorsAreRefused) {
