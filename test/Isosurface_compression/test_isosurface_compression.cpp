@@ -26,11 +26,14 @@
 #include <zlib.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
+#include <string>
 
 namespace ic = CGAL::Isosurface_compression;
 namespace PMP = CGAL::Polygon_mesh_processing;
@@ -380,12 +383,14 @@ TEST(ConnectivityCoder, SmoothSurfacesCostUnderOneBitPerVertex) {
 // ---------------------------------------------------------------- geometry
 
 TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
-  const ic::internal::Cell_tables& t = ic::internal::cell_tables();
   for (const Shape& s : analytic_shapes())
-    for (double step : {1.0 / 256, 1.0 / 32, 1.0 / 8, 0.25}) {
-      SCOPED_TRACE(s.name + " step " + std::to_string(step));
+    for (double step : {1.0 / 256, 1.0 / 32, 1.0 / 8, 0.25})
+    for (double factor : {1.0, 4.0, 16.0}) {
+      if (step * factor > 1) continue;  // tangential steps above a voxel are refused
+      SCOPED_TRACE(s.name + " step " + std::to_string(step) + " tangential factor " + std::to_string(factor));
       ic::Encoder_options o;
       o.normal_step = step;
+      o.tangential_factor = factor;
       const ic::Encoded_frame f = encode(s.volume, 0, ic::Inside::below, o);
       const ic::Stream_header h = header_of(s.volume, f.signs.exponent(), ic::Inside::below);
       const ic::Decoded_frame d = ic::decode_frame(h, f.record);
@@ -397,14 +402,13 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       // Per-component bound in each vertex's local frame.
       std::size_t i = 0;
       double worst_n = 0, worst_t = 0;
-      ic::internal::for_each_cell_vertex(
-          f.signs, ic::heterogeneous_grid_cells(f.signs), 1,
-          [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned, unsigned) {});
       const auto cells = d.connectivity.cells;
+      const auto normals =
+          ic::internal::vertex_normals(f.signs, cells, ic::internal::Vertex_neighbourhoods(f.signs, cells));
       ic::internal::for_each_cell_vertex(
           f.signs, cells, 1,
           [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
-            const auto& fr = t.frames[config][p];
+            const auto fr = ic::internal::vertex_frame(config, p, normals[i]);
             const auto& a = f.exact_positions[i];
             const auto& b = d.mesh.points[i];
             ++i;
@@ -418,6 +422,65 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       EXPECT_LE(worst_n, 0.5 * f.record.normal_step + 1e-9);
       EXPECT_LE(worst_t, 0.5 * f.record.tangential_step + 1e-9);
     }
+}
+
+TEST(GeometryCoder, AveragedVertexNormalsAreCloserToTheSurfaceNormal) {
+  // On a sphere the true normal at a vertex points away from the centre (the vertices' mean).
+  const ic::Encoded_frame f = encode(test_volumes::sphere(64, 21.3), 0, ic::Inside::below);
+  const auto normals =
+      ic::internal::vertex_normals(f.signs, f.cells, ic::internal::Vertex_neighbourhoods(f.signs, f.cells));
+  ic::internal::Vec3 centre{{0, 0, 0}};
+  for (const auto& p : f.exact_positions)
+    for (int k = 0; k < 3; ++k) centre[k] += p[k] / double(f.exact_positions.size());
+  std::vector<double> table_angles, averaged_angles;
+  std::size_t i = 0;
+  ic::internal::for_each_cell_vertex(
+      f.signs, f.cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
+        ic::internal::Vec3 radial = ic::internal::minus(f.exact_positions[i], centre);
+        const double length = std::sqrt(ic::internal::dot(radial, radial));
+        for (double& x : radial) x /= length;
+        auto angle = [&](const ic::internal::Vec3& n) {
+          return std::acos(std::clamp(ic::internal::dot(n, radial), -1.0, 1.0)) * 180 / std::acos(-1.0);
+        };
+        table_angles.push_back(angle(ic::internal::cell_tables().frames[config][p].normal));
+        averaged_angles.push_back(angle(normals[i]));
+        ++i;
+      });
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  EXPECT_GT(median(table_angles), 12.0);
+  EXPECT_LT(median(averaged_angles), 6.0);
+}
+
+TEST(GeometryCoder, BadTangentialFactorsAreRefused) {
+  const auto v = test_volumes::sphere(24, 7.3);
+  const ic::Signed_field field(v, 0, ic::Inside::below);
+  for (double factor : {0.5, 0.0, -4.0, std::nan(""), std::numeric_limits<double>::infinity(), 64.0}) {
+    SCOPED_TRACE("tangential factor " + std::to_string(factor));
+    ic::Encoder_options o;
+    o.normal_step = 1.0 / 32;  // 64 x 1/32 = 2 voxels
+    o.tangential_factor = factor;
+    try {
+      ic::encode_frame(field, 0, o);
+      ADD_FAILURE() << "accepted";
+    } catch (const ic::Invalid_input& e) {
+      EXPECT_NE(std::string(e.what()).find("tangential"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(GeometryCoder, CoarserTangentialStepsCostFewerBytes) {
+  const auto v = test_volumes::torus(48, 14.2, 5.1);
+  std::size_t previous = SIZE_MAX;
+  for (double factor : {1.0, 2.0, 4.0, 8.0, 32.0}) {
+    ic::Encoder_options o;
+    o.tangential_factor = factor;
+    const std::size_t bytes = encode(v, 0, ic::Inside::below, o).statistics.geometry_bytes;
+    EXPECT_LT(bytes, previous) << "tangential factor " << factor;
+    previous = bytes;
+  }
 }
 
 TEST(GeometryCoder, RateFallsAsTheStepGrows) {

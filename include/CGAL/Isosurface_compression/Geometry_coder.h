@@ -2,20 +2,22 @@
 // Geometry coding: each dual-contouring vertex as a residual in the local frame of its patch.
 //
 // For a vertex x of patch p in the grid cell with lowest corner o and sign configuration c,
-// the frame (internal/Cell_tables.h) gives a predicted position o + f.origin, a normal axis
-// f.normal and tangent axes f.tangent1, f.tangent2. The residual r = x - (o + f.origin) is
-// quantized as
+// the frame gives a predicted position o + f.origin (the table origin of internal/
+// Cell_tables.h), a normal axis f.normal (the table normal averaged over the neighbouring
+// cells, vertex_normals()) and tangent axes f.tangent1, f.tangent2. The residual
+// r = x - (o + f.origin) is quantized as
 //   q_n = round(r . normal / normal_step),  q_t = round(r . tangent_i / tangential_step),
 // with normal_step <= tangential_step (the normal component carries the shape), and
 // reconstructed as o + f.origin + q_n normal_step normal + sum q_t tangential_step tangent_i
 // (not clamped: each component of the reconstruction error is at most half its step, so a
 // vertex leaves its cell by at most that much). The q are coded with code_integer(), the
-// tangential ones first, each component in its own context set per configuration c.
+// tangential ones first, each in its own context set per configuration c, then the normal one
+// in a context set chosen by the plane of the decoded neighbours (normal_context()).
 // Predicted vertices (P-frames, Vertex_prediction.h) differ in the normal component only:
 // with b the decoded tangential position and s the predicted normal coordinate there,
 //   q_n = round((r . normal - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
-// level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in a fourth
-// context set per configuration; the predicted vertices' residuals go to their own stream.
+// level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
+// context sets chosen by the decoded neighbours' plane relative to s; the predicted vertices' residuals go to their own stream.
 // Triangulation: each quad of the exact surface is split along its shorter diagonal. The
 // decoder guesses the same rule on the decoded positions; where the guess differs (nearly
 // equal diagonals), a flip bit corrects it, so the decoded mesh has exactly the encoder's
@@ -42,7 +44,8 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-/// Quantization steps in lattice units (1 = one voxel).
+/// Quantization steps in lattice units (1 = one voxel). The tangential step is 4 normal steps
+/// by default (Encoder_options::tangential_factor, chosen by the benchmark: see the manual).
 struct Quantization {
   double normal_step = 1.0 / 32;
   double tangential_step = 1.0 / 8;
@@ -61,11 +64,112 @@ struct No_prediction {
   double normal_coordinate(const Vertex_prediction&, const Vec3&, const Vec3&) const { return 0; }
 };
 
-/// Context sets of the residual components, per configuration.
+/// The vertices of the crossed grid cells by cell (Cell_vertex_table: constant-time lookups)
+/// and the table frame (configuration, patch) of each vertex.
+class Vertex_neighbourhoods {
+public:
+  Vertex_neighbourhoods(const Sign_grid& g, const std::vector<Cell_key>& cells) : table_(g.exponent()) {
+    const Cell_tables& t = cell_tables();
+    for (Cell_key k : cells) {
+      const auto o = cell_origin(k);
+      const unsigned config = cell_configuration(g, o, 1);
+      table_.insert(o, std::uint32_t(frame_.size()), t.patch_count[config]);
+      for (unsigned p = 0; p < t.patch_count[config]; ++p) frame_.push_back(std::uint16_t(4 * config + p));
+    }
+  }
+  std::size_t vertex_count() const { return frame_.size(); }
+  /// Calls visit(j, config, patch) for every vertex j of the 26 cells around the cell at o.
+  template <class Visit>
+  void for_each_neighbour_vertex(const std::array<std::uint32_t, 3>& o, Visit&& visit) const {
+    for (std::int64_t dz = -1; dz <= 1; ++dz)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          table_.for_each_vertex({{o[0] + dx, o[1] + dy, o[2] + dz}}, [&](std::uint32_t j) {
+            visit(j, unsigned(frame_[j] / 4), unsigned(frame_[j] % 4));
+          });
+        }
+  }
+
+private:
+  Cell_vertex_table table_;
+  std::vector<std::uint16_t> frame_;  // 4 config + patch
+};
+
+/// Patches of neighbouring cells whose normals make less than about 73 degrees are taken to
+/// be the same sheet of the surface.
+constexpr double same_sheet_cosine = 0.3;
+
+/// The frame normal of every vertex (for_each_cell_vertex order), from the signs alone:
+///   n = normalize(n0 + sum of the table normals m of the neighbouring cells' patches with m . n0 > 0.3),
+/// n0 the table normal of the vertex's patch, over the 26 neighbouring cells. A table normal
+/// is one of a few directions (median 17 degrees from the true normal of a sphere, 90th
+/// percentile 30); the average is within 4 (9) degrees, so that tangential quantization error
+/// moves the vertex mostly along the surface.
+inline std::vector<Vec3> vertex_normals(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                                        const Vertex_neighbourhoods& neighbourhoods) {
+  const Cell_tables& t = cell_tables();
+  std::vector<Vec3> normals;
+  normals.reserve(neighbourhoods.vertex_count());
+  for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o, unsigned config,
+                                        unsigned patch) {
+    const Vec3& own = t.frames[config][patch].normal;
+    Vec3 sum = own;
+    neighbourhoods.for_each_neighbour_vertex(o, [&](std::uint32_t, unsigned c, unsigned p) {
+      const Vec3& m = t.frames[c][p].normal;
+      if (dot(m, own) > same_sheet_cosine)
+        for (int k = 0; k < 3; ++k) sum[k] += m[k];
+    });
+    const double length = std::sqrt(dot(sum, sum));  // >= 1: every term has a positive own component
+    normals.push_back({{sum[0] / length, sum[1] / length, sum[2] / length}});
+  });
+  return normals;
+}
+
+/// The local frame of a vertex of patch `patch` in a cell of configuration `config`: the
+/// table origin, the vertex normal and tangents from it.
+inline Patch_frame vertex_frame(unsigned config, unsigned patch, const Vec3& normal) {
+  Patch_frame f;
+  f.origin = cell_tables().frames[config][patch].origin;
+  f.normal = normal;
+  set_tangents(f);
+  return f;
+}
+
+/// Number of contexts of a normal residual (see normal_context()).
+constexpr unsigned normal_contexts = 14;
+
+/// Context of the normal residual of vertex i with decoded tangential position b: over its
+/// decoded neighbours j < i on the same sheet, the offset of their plane along the normal
+/// from the coordinate the residual is relative to (0, or a P-frame's prediction s0),
+/// s = mean (p_j - b) . n - s0, bucketed as the signed floor(log2(1 + |s| / normal_step))
+/// clamped to 6 (13 contexts); 0 when no neighbour is decoded yet. The residual itself is not
+/// shifted by s: where neighbours predict badly (noisy scans) the adaptive models of that
+/// bucket learn it instead of paying for a wrong shift.
+inline unsigned normal_context(const Vertex_neighbourhoods& neighbourhoods, const std::array<std::uint32_t, 3>& o,
+                               std::size_t i, const std::vector<Vec3>& normals,
+                               const std::vector<Vec3>& positions, const Vec3& b, double normal_step,
+                               double s0) {
+  const Vec3& n = normals[i];
+  double sum = 0;
+  unsigned count = 0;
+  neighbourhoods.for_each_neighbour_vertex(o, [&](std::uint32_t j, unsigned, unsigned) {
+    if (j >= i || dot(normals[j], n) <= same_sheet_cosine) return;
+    sum += dot(minus(positions[j], b), n);
+    ++count;
+  });
+  if (count == 0) return 0;
+  const double s = sum / count - s0, a = std::abs(s) / normal_step;
+  int k = 0;
+  while (k < 6 && a + 1 >= double(2 << k)) ++k;
+  return unsigned(7 + (s < 0 ? -k : k));
+}
+
+/// Context sets of the residual components.
 struct Geometry_models {
-  std::vector<Integer_models> normal = std::vector<Integer_models>(256);
+  std::vector<Integer_models> normal = std::vector<Integer_models>(normal_contexts);
   std::vector<Integer_models> tangential = std::vector<Integer_models>(512);  // [config][component]
-  std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(256);
+  std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(normal_contexts);
 };
 
 /// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
@@ -80,14 +184,15 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
                    const std::vector<Cell_key>& cells, const Quantization& q,
                    const Lloyd_quantizer& lloyd, Predict&& predict, std::vector<Vec3>& positions,
                    std::vector<double>* predicted_residuals = nullptr) {
-  const Cell_tables& t = cell_tables();
+  const Vertex_neighbourhoods neighbourhoods(g, cells);
+  const std::vector<Vec3> normals = vertex_normals(g, cells, neighbourhoods);
   Geometry_models models;
   std::size_t i = 0;
   for_each_cell_vertex(g, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>& o,
                                         unsigned config, unsigned patch) {
-    const Patch_frame& f = t.frames[config][patch];
+    const Patch_frame f = vertex_frame(config, patch, normals[i]);
     const Vec3 base{{o[0] + f.origin[0], o[1] + f.origin[1], o[2] + f.origin[2]}};
-    Vec3& x = positions[i++];
+    Vec3& x = positions[i];
     const Vec3 r{{x[0] - base[0], x[1] - base[1], x[2] - base[2]}};
     const std::optional<Vertex_prediction> prediction = predict(o, config, patch);
     Coder& coder = prediction ? predicted : unpredicted;
@@ -104,14 +209,17 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
       const double e = (dot(r, f.normal) - s) / q.normal_step;
       if (predicted_residuals) predicted_residuals->push_back(e);
       const std::int32_t qn =
-          code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)), models.predicted_normal[config]);
+          code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)),
+                       models.predicted_normal[normal_context(neighbourhoods, o, i, normals, positions, b, q.normal_step, s)]);
       normal_coordinate = s + lloyd.reconstruct(qn) * q.normal_step;
     } else {
+      const unsigned context = normal_context(neighbourhoods, o, i, normals, positions, b, q.normal_step, 0);
       const std::int32_t qn =
-          code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[config]);
+          code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[context]);
       normal_coordinate = qn * q.normal_step;
     }
     for (int k = 0; k < 3; ++k) x[k] = b[k] + normal_coordinate * f.normal[k];
+    ++i;
   });
 }
 
