@@ -28,6 +28,7 @@
 #include <CGAL/Isosurface_compression/Motion_coder.h>
 #include <CGAL/Isosurface_compression/Motion_estimation.h>
 #include <CGAL/Isosurface_compression/Sign_octree.h>
+#include <CGAL/Isosurface_compression/Sign_prediction.h>
 #include <CGAL/Isosurface_compression/Stream.h>
 #include <CGAL/Isosurface_compression/dual_contouring.h>
 
@@ -56,6 +57,9 @@ struct Encoder_options {
   std::size_t gop = 0;
   /// Quantization step of the motion vector components, in voxels.
   double motion_step = 1.0 / 64;
+  /// P-frames: code the connectivity in the contexts of the motion-compensated predicted
+  /// signs (Sign_prediction.h); false: statically, as the text does.
+  bool predicted_sign_contexts = true;
   Motion_options motion;
   Likelihood_ellipsoid ellipsoid;
 };
@@ -71,6 +75,8 @@ struct Frame_statistics {
   std::size_t blocks = 0, predicted_blocks = 0, predicted_vertices = 0;
   /// Section bytes of the two codings the encoder compared (0 where not tried).
   std::size_t intra_bytes = 0, predicted_bytes = 0;
+  /// P-frames: the connectivity bytes of the static coding (without predicted-sign contexts).
+  std::size_t intra_connectivity_bytes = 0;
   double normal_step = 0, tangential_step = 0;
   std::size_t connectivity_bytes() const { return point_bytes + leaf_bytes; }
   /// Vertex positions and the triangulation flips.
@@ -204,6 +210,7 @@ inline Encoded_frame encode_intra(const Frame_analysis& a, double isovalue, cons
 
 /// The parameters a P-frame's decoder needs besides the steps (its third section).
 struct Prediction_parameters {
+  bool predicted_sign_contexts = true;
   unsigned block_size = 8;
   double motion_step = 1.0 / 64;
   Likelihood_ellipsoid ellipsoid;
@@ -211,6 +218,7 @@ struct Prediction_parameters {
 
   std::vector<std::uint8_t> bytes() const {
     Byte_writer w;
+    w.put(std::uint8_t(predicted_sign_contexts));
     w.put(std::uint8_t(block_size));
     w.put(motion_step);
     w.put(ellipsoid.normal_radius);
@@ -221,6 +229,8 @@ struct Prediction_parameters {
   static Prediction_parameters read(const std::vector<std::uint8_t>& b) {
     Byte_reader r(b.data(), b.size());
     Prediction_parameters p;
+    const auto contexts = r.get<std::uint8_t>("the connectivity coding");
+    p.predicted_sign_contexts = contexts == 1;
     p.block_size = r.get<std::uint8_t>("the block size");
     p.motion_step = r.get<double>("the motion step");
     p.ellipsoid.normal_radius = r.get<double>("an ellipsoid radius");
@@ -228,7 +238,7 @@ struct Prediction_parameters {
     std::array<std::int8_t, Lloyd_quantizer::levels> offsets;
     for (auto& o : offsets) o = r.get<std::int8_t>("the Lloyd levels");
     p.lloyd = Lloyd_quantizer(offsets);
-    if (r.remaining() != 0 || p.block_size < 2 || p.block_size > 128 ||
+    if (r.remaining() != 0 || contexts > 1 || p.block_size < 2 || p.block_size > 128 ||
         !(p.motion_step >= min_quantization_step && p.motion_step <= 1) ||
         !(p.ellipsoid.normal_radius > 0 && p.ellipsoid.normal_radius <= 4) ||
         !(p.ellipsoid.tangential_radius > 0 && p.ellipsoid.tangential_radius <= 4) ||
@@ -299,6 +309,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
                                       const Reference_surface& reference, Squared_distance_approximant& previous) {
   const Quantization q = quantization(options, options.normal_step);
   Prediction_parameters p;
+  p.predicted_sign_contexts = options.predicted_sign_contexts;
   p.block_size = options.motion.block_size;
   p.motion_step = options.motion_step;
   p.ellipsoid = options.ellipsoid;
@@ -318,6 +329,11 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
     motion[i] = v;
   }
   std::vector<std::uint8_t> motion_bytes = encode_motion(blocks, motion, limit);
+  Connectivity_streams connectivity = a.connectivity;
+  if (p.predicted_sign_contexts) {
+    const Motion_compensated_signs prediction(reference, p.block_size, p.motion_step, blocks, motion);
+    encode_connectivity(a.signs, Sign_octree(a.signs), connectivity, &prediction);
+  }
   // Lloyd levels from a first pass over the residuals (the thresholds, hence the residual
   // indices, do not depend on the levels), then the real pass.
   std::vector<double> residuals;
@@ -339,6 +355,9 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   std::vector<std::uint8_t> predicted_bytes = predicted.coder.finish(), unpredicted_bytes = unpredicted.coder.finish();
   Frame_statistics& s = out.statistics;
   s.type = Frame_type::predicted;
+  s.intra_connectivity_bytes = s.connectivity_bytes();
+  s.point_bytes = connectivity.points.size();
+  s.leaf_bytes = connectivity.leaf_bits.size();
   s.parameter_bytes = parameters.size();
   s.motion_bytes = motion_bytes.size();
   s.predicted_geometry_bytes = predicted_bytes.size();
@@ -347,7 +366,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   s.blocks = blocks.size();
   s.predicted_blocks = std::size_t(std::count_if(motion.begin(), motion.end(), [](const Quantized_motion& m) { return m.has_value(); }));
   s.predicted_vertices = predict.predicted();
-  out.record.sections = {a.connectivity.points, a.connectivity.leaf_bits, std::move(parameters),
+  out.record.sections = {std::move(connectivity.points), std::move(connectivity.leaf_bits), std::move(parameters),
                          std::move(motion_bytes), std::move(predicted_bytes), std::move(unpredicted_bytes),
                          std::move(diagonals)};
   return out;
@@ -428,13 +447,25 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
     throw Invalid_input("level " + std::to_string(level) + " exceeds the octree depth " +
                         std::to_string(n));
   const bool predicted = record.type == Frame_type::predicted;
-  if (predicted && level == n && !previous)
+  std::optional<internal::Prediction_parameters> p;
+  if (predicted) p = internal::Prediction_parameters::read(record.sections[2]);
+  // The levels coded with predicted signs (none in I-frames) need the previous frame.
+  const int first_predicted_level =
+      p && p->predicted_sign_contexts ? Motion_compensated_signs::first_level(n, p->block_size) : n;
+  if (predicted && (level == n || level > first_predicted_level) && !previous)
     throw Corrupt_stream("a P-frame without its previous frame (decode from an I-frame)");
   Decoded_frame out;
   out.isovalue = record.isovalue;
-  out.connectivity =
-      decode_connectivity(Connectivity_streams{record.sections[0], record.sections[1]}, n,
-                          level, record.vertex_count);
+  std::vector<Cell_key> predicted_blocks;
+  std::optional<Motion_compensated_signs> sign_prediction;
+  out.connectivity = decode_connectivity(
+      Connectivity_streams{record.sections[0], record.sections[1]}, n, level, record.vertex_count,
+      first_predicted_level, [&](const std::vector<Cell_key>& cells) {
+        predicted_blocks = Motion_compensated_signs::blocks_of_cells(cells, p->block_size);
+        sign_prediction.emplace(*previous, p->block_size, p->motion_step, predicted_blocks,
+                                decode_motion(record.sections[3], predicted_blocks, p->motion_limit(n)));
+        return &*sign_prediction;
+      });
   const Sign_grid& g = out.connectivity.signs;
   const std::uint32_t size = std::uint32_t(1) << (n - level);
   std::vector<Cell_key> crossed;
@@ -453,14 +484,15 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
     out.mesh = decode_surface(record.sections[3], g, crossed, decode_geometry(record.sections[2], g, crossed, q));
     return out;
   }
-  const internal::Prediction_parameters p = internal::Prediction_parameters::read(record.sections[2]);
-  const std::vector<Cell_key> blocks = internal::vertex_blocks(g, crossed, p.block_size, nullptr);
-  const std::vector<Quantized_motion> motion = decode_motion(record.sections[3], blocks, p.motion_limit(n));
+  const std::vector<Cell_key> blocks = internal::vertex_blocks(g, crossed, p->block_size, nullptr);
+  if (sign_prediction && blocks != predicted_blocks)
+    throw Corrupt_stream("the connectivity's macroblocks are not those of its vertices");
+  const std::vector<Quantized_motion> motion = decode_motion(record.sections[3], blocks, p->motion_limit(n));
   std::vector<internal::Vec3> positions(record.vertex_count, {{0, 0, 0}});
   Bit_decoder predicted_coder{Range_decoder(record.sections[4].data(), record.sections[4].size())};
   Bit_decoder unpredicted_coder{Range_decoder(record.sections[5].data(), record.sections[5].size())};
-  internal::Block_predictor predict(*previous, p, blocks, motion);
-  internal::code_geometry(unpredicted_coder, predicted_coder, g, crossed, q, p.lloyd, predict, positions);
+  internal::Block_predictor predict(*previous, *p, blocks, motion);
+  internal::code_geometry(unpredicted_coder, predicted_coder, g, crossed, q, p->lloyd, predict, positions);
   internal::check_inside_grid(positions, g, q);
   out.mesh = decode_surface(record.sections[6], g, crossed, std::move(positions));
   return out;
@@ -482,7 +514,7 @@ public:
     last_.reset();  // after a failure, P-frames are refused until the next I-frame
     Decoded_frame d = decode_frame(header_, record, -1, previous ? &*previous : nullptr);
     last_ = d;
-    return level < 0 || level == header_.exponent ? d : decode_frame(header_, record, level);
+    return level < 0 || level == header_.exponent ? d : decode_frame(header_, record, level, previous ? &*previous : nullptr);
   }
 
 private:

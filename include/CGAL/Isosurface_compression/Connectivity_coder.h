@@ -18,6 +18,7 @@
 
 #include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/Sign_octree.h>
+#include <CGAL/Isosurface_compression/Sign_prediction.h>
 
 #include <array>
 #include <cstdint>
@@ -71,17 +72,25 @@ inline const std::vector<Subgrid_point>& subgrid_points() {
   return points;
 }
 
-struct Connectivity_models {
-  explicit Connectivity_models(int depth) : leaf(2 * std::size_t(depth + 1)) {}
-  Adaptive_bit_model root;
-  // [children are grid cells][context]: edges 3, faces 5x5, centres 9x7.
-  Adaptive_bit_model edge[2][3], face[2][25], centre[2][63];
-  std::vector<Adaptive_bit_model> leaf;  // [level][sign]
+// Context of a point or leaf bit without sign prediction (I-frames, coarse levels), or
+// 1 + predicted sign + 2 * (the predictions of its known neighbours all match their signs).
+constexpr unsigned prediction_contexts = 5;
 
-  Adaptive_bit_model& point(bool finest, unsigned kind, unsigned coarse, unsigned fine) {
-    if (kind == 1) return edge[finest][coarse];
-    if (kind == 2) return face[finest][coarse * 5 + fine];
-    return centre[finest][coarse * 7 + fine];
+struct Connectivity_models {
+  explicit Connectivity_models(int depth) : leaf(2 * prediction_contexts * std::size_t(depth + 1)) {}
+  Adaptive_bit_model root;
+  // [prediction][children are grid cells][context]: edges 3, faces 5x5, centres 9x7.
+  Adaptive_bit_model edge[prediction_contexts][2][3], face[prediction_contexts][2][25],
+      centre[prediction_contexts][2][63];
+  std::vector<Adaptive_bit_model> leaf;  // [level][sign][prediction]
+
+  Adaptive_bit_model& point(unsigned prediction, bool finest, unsigned kind, unsigned coarse, unsigned fine) {
+    if (kind == 1) return edge[prediction][finest][coarse];
+    if (kind == 2) return face[prediction][finest][coarse * 5 + fine];
+    return centre[prediction][finest][coarse * 7 + fine];
+  }
+  Adaptive_bit_model& leaf_bit(int level, bool sign, unsigned prediction) {
+    return leaf[(2 * std::size_t(level) + sign) * prediction_contexts + prediction];
   }
 };
 
@@ -90,10 +99,12 @@ struct Connectivity_models {
 /// the encoder's answer for a child with agreeing corners (ignored by a decoder). Returns the
 /// cells of level `levels` that are crossed or split. Every split cell holds a crossed grid
 /// cell, so no level has more than `max_cells` (the vertex count) cells in a valid stream.
-template <class Coder, class Leaf_oracle>
+/// predictions(level, cells) is called before each level with its cells and returns the sign
+/// prediction for the level's points (nullptr: none).
+template <class Coder, class Leaf_oracle, class Prediction_source>
 std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int levels,
                                       Coder& points, Coder& leaves, Leaf_oracle&& is_leaf,
-                                      std::size_t max_cells) {
+                                      std::size_t max_cells, Prediction_source&& predictions) {
   const int n = signs.exponent();
   Connectivity_models models(n);
   const std::uint32_t root_size = std::uint32_t(1) << n;
@@ -105,14 +116,14 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
   }
   // A cell whose corners agree: a leaf bit decides whether it is filled or split.
   auto resolve = [&](int level, const std::array<std::uint32_t, 3>& o, std::uint32_t size,
-                     std::vector<Cell_key>& next) {
+                     std::vector<Cell_key>& next, auto&& leaf_context) {
     const unsigned config = cell_configuration(signs, o, size);
     const Cell_key key = cell_key(o[0], o[1], o[2]);
     if (config != 0 && config != 255) {
       next.push_back(key);
     } else if (size > 1) {
       const bool sign = config == 255;
-      if (leaves.code(is_leaf(level, key), models.leaf[2 * std::size_t(level) + sign])) {
+      if (leaves.code(is_leaf(level, key), models.leaf_bit(level, sign, leaf_context(sign)))) {
         const std::array<std::uint32_t, 3> hi{{o[0] + size, o[1] + size, o[2] + size}};
         signs.fill_box(o, hi, sign);
         known.fill_box(o, hi, true);
@@ -122,11 +133,12 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
     }
   };
   std::vector<Cell_key> cells;
-  resolve(0, {{0, 0, 0}}, root_size, cells);
+  resolve(0, {{0, 0, 0}}, root_size, cells, [](bool) { return 0u; });
   const auto& sub = subgrid_points();
   for (int level = 0; level < levels; ++level) {
     const std::uint32_t half = std::uint32_t(1) << (n - level - 1);
     const bool finest = half == 1;
+    const Motion_compensated_signs* prediction = predictions(level, cells);
     std::vector<Cell_key> next;
     next.reserve(cells.size() * 4);
     for (Cell_key k : cells) {
@@ -135,28 +147,50 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
         return std::array<std::uint32_t, 3>{{o[0] + a[0] * half, o[1] + a[1] * half,
                                              o[2] + a[2] * half}};
       };
+      const Vec3 motion = prediction ? prediction->motion_of(o) : Vec3{{0, 0, 0}};
+      std::array<std::int8_t, 27> predicted;  // of the sub-grid points, -1: not yet computed
+      predicted.fill(-1);
+      auto predicted_inside = [&](const std::array<unsigned, 3>& a) {
+        std::int8_t& p = predicted[a[0] + 3 * a[1] + 9 * a[2]];
+        if (p < 0) p = std::int8_t(prediction->inside(at(a), motion));
+        return bool(p);
+      };
       for (const Subgrid_point& p : sub) {
         const auto q = at(p.at);
         if (known.get(q[0], q[1], q[2])) continue;
         unsigned coarse = 0, fine = 0;
+        bool neighbours_predicted = true;
         for (const auto& c : p.coarse) {
           const auto r = at(c);
-          coarse += signs.get(r[0], r[1], r[2]);
+          const bool inside = signs.get(r[0], r[1], r[2]);
+          coarse += inside;
+          if (prediction) neighbours_predicted = neighbours_predicted && predicted_inside(c) == inside;
         }
         for (const auto& c : p.fine) {
           const auto r = at(c);
           fine += signs.get(r[0], r[1], r[2]);
         }
+        const unsigned context = prediction ? 1 + predicted_inside(p.at) + 2 * neighbours_predicted : 0;
         const bool v = points.code(signs.get(q[0], q[1], q[2]),
-                                   models.point(finest, p.kind, coarse, fine));
+                                   models.point(context, finest, p.kind, coarse, fine));
         signs.set(q[0], q[1], q[2], v);
         known.set(q[0], q[1], q[2], true);
       }
-      for (unsigned c = 0; c < 8; ++c)
-        resolve(level + 1,
-                {{o[0] + (c & 1) * half, o[1] + ((c >> 1) & 1) * half,
-                  o[2] + ((c >> 2) & 1) * half}},
-                half, next);
+      for (unsigned c = 0; c < 8; ++c) {
+        const std::array<unsigned, 3> a{{c & 1, (c >> 1) & 1, (c >> 2) & 1}};
+        const auto child = at(a);
+        // The leaf bit of a child whose corners are all `sign`: are its corners and its
+        // centre predicted so.
+        resolve(level + 1, child, half, next, [&](bool sign) {
+          if (!prediction) return 0u;
+          bool corners = true;
+          for (unsigned d = 0; d < 8; ++d)
+            corners = corners && predicted_inside({{a[0] + (d & 1), a[1] + ((d >> 1) & 1), a[2] + ((d >> 2) & 1)}}) == sign;
+          const std::uint32_t h = half / 2;
+          const bool centre = prediction->inside({{child[0] + h, child[1] + h, child[2] + h}}, motion) == sign;
+          return 1u + centre + 2 * corners;
+        });
+      }
     }
     if (next.size() > max_cells)
       throw Corrupt_stream("octree level " + std::to_string(level + 1) + " has more cells than the " +
@@ -169,14 +203,19 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
 }  // namespace internal
 
 /// Codes the octree of `signs` into two streams; returns the crossed grid cells in stream
-/// order (the order of the vertices).
+/// order (the order of the vertices). With a `prediction` (P-frames), the points and leaf bits
+/// of its first level and finer are coded in the contexts of the predicted signs.
 inline std::vector<Cell_key> encode_connectivity(const Sign_grid& signs, const Sign_octree& tree,
-                                                 Connectivity_streams& out) {
+                                                 Connectivity_streams& out,
+                                                 const Motion_compensated_signs* prediction = nullptr) {
   Sign_grid copy = signs, known(signs.exponent());
   Bit_encoder points, leaves;
   auto cells = internal::traverse_octree(
       copy, known, tree.depth(), points, leaves,
-      [&](int level, Cell_key k) { return !tree.is_heterogeneous(level, k); }, SIZE_MAX);
+      [&](int level, Cell_key k) { return !tree.is_heterogeneous(level, k); }, SIZE_MAX,
+      [&](int level, const std::vector<Cell_key>&) {
+        return prediction && level >= prediction->first_level() ? prediction : nullptr;
+      });
   out.points = points.coder.finish();
   out.leaf_bits = leaves.coder.finish();
   return cells;
@@ -192,17 +231,32 @@ struct Decoded_connectivity {
 /// Decodes the octree of a (2^n+1)^3 grid from its streams, stopping after `level`
 /// (0 .. n; n = full resolution). Throws Corrupt_stream on truncated streams and when a level
 /// has more than `max_cells` cells (pass the frame's vertex count: this bounds the work).
-inline Decoded_connectivity decode_connectivity(const Connectivity_streams& in, int exponent,
-                                                int level, std::size_t max_cells = SIZE_MAX) {
+/// A P-frame's connectivity coded with a prediction: predict(cells) is called with the cells
+/// of level `first_predicted_level` (if the decode gets there) and returns the prediction
+/// for that level and finer, which must live until the decode returns.
+template <class Predict>
+Decoded_connectivity decode_connectivity(const Connectivity_streams& in, int exponent, int level,
+                                         std::size_t max_cells, int first_predicted_level, Predict&& predict) {
   Decoded_connectivity out;
   out.signs = Sign_grid(exponent);
   out.level = level;
   Sign_grid known(exponent);
   Bit_decoder points{Range_decoder(in.points.data(), in.points.size())};
   Bit_decoder leaves{Range_decoder(in.leaf_bits.data(), in.leaf_bits.size())};
-  out.cells = internal::traverse_octree(out.signs, known, level, points, leaves,
-                                        [](int, Cell_key) { return false; }, max_cells);
+  const Motion_compensated_signs* prediction = nullptr;
+  out.cells = internal::traverse_octree(
+      out.signs, known, level, points, leaves, [](int, Cell_key) { return false; }, max_cells,
+      [&](int l, const std::vector<Cell_key>& cells) {
+        if (l == first_predicted_level) prediction = predict(cells);
+        return l >= first_predicted_level ? prediction : nullptr;
+      });
   return out;
+}
+
+inline Decoded_connectivity decode_connectivity(const Connectivity_streams& in, int exponent,
+                                                int level, std::size_t max_cells = SIZE_MAX) {
+  return decode_connectivity(in, exponent, level, max_cells, exponent,
+                             [](const std::vector<Cell_key>&) { return nullptr; });
 }
 
 }  // namespace Isosurface_compression

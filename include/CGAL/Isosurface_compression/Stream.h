@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The stream container of the isosurface codec (all integers little-endian).
 //
-//   header   "ISOC"  u16 version (2)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//   header   "ISOC"  u16 version (3)  u8 grid exponent n  u8 inside (0 above, 1 below)
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
 //   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
 //            previous frame)  f64 isovalue  f64 normal step  f64 tangential step
@@ -13,7 +13,9 @@
 //   trailer  u32 CRC-32 (zlib) of every byte before it
 // A frame type names its sections, so frame types are added without changing the layout.
 // Version 2 added P-frames and codes the tangential residual components before the normal
-// one. Every read is bounds-checked; sizes are validated before any allocation that depends
+// one. Version 3 adds the P-frame's connectivity coding (u8, first in its prediction
+// parameters: 1 = in the contexts of the motion-compensated predicted signs, decoded after its
+// motion vectors; 0 = static). Every read is bounds-checked; sizes are validated before any allocation that depends
 // on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
@@ -34,7 +36,7 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-constexpr std::uint16_t stream_version = 2;
+constexpr std::uint16_t stream_version = 3;
 
 enum class Frame_type : std::uint8_t { intra = 0, predicted = 1 };
 

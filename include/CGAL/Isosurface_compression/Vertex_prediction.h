@@ -112,14 +112,14 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 
 }  // namespace internal
 
-/// The previous decoded frame as prediction needs it (lattice units).
+/// The previous decoded frame as prediction needs it (lattice units): its signs, vertices.
 class Reference_surface {
 public:
   Reference_surface() = default;
   /// `cells`: the crossed grid cells of `signs` in stream order; `surface`: the decoded
   /// mesh, one point per (cell, patch) in that order.
   Reference_surface(const Sign_grid& signs, const std::vector<Cell_key>& cells, Triangle_soup surface)
-      : surface_(std::move(surface)), table_(signs.exponent()) {
+      : signs_(signs), surface_(std::move(surface)), table_(signs.exponent()) {
     using internal::Vec3;
     std::uint32_t next = 0;
     for (Cell_key k : cells) {
@@ -151,6 +151,7 @@ public:
       for (std::uint32_t v : surface_.triangles[f]) ring_[fill[v]++] = f;
   }
 
+  const Sign_grid& signs() const { return signs_; }
   const Triangle_soup& surface() const { return surface_; }
   const std::vector<internal::Vec3>& normals() const { return normals_; }
   const internal::Cell_vertex_table& table() const { return table_; }
@@ -161,6 +162,7 @@ public:
   }
 
 private:
+  Sign_grid signs_;
   Triangle_soup surface_;
   std::vector<internal::Vec3> normals_;
   std::vector<std::uint32_t> ring_start_, ring_;

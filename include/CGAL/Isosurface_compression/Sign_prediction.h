@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+// Motion-compensated sign prediction, the contexts of a P-frame's connectivity.
+//
+// A lattice point q of the new frame, coded inside a cell of the macroblock with motion T
+// (q + T lies where q's surface was in the previous frame, Motion_estimation.h), is predicted
+//   inside  iff  f(q + T) < 0,   f(y) = n_v . (y - v),
+// the tangent plane of the previous decoded vertex v nearest to y among those of the 27 cells
+// around y (the motion-compensated distance of Vertex_prediction.h); with no previous vertex
+// there, y is more than a cell from the previous surface and the previous sign at the lattice
+// point nearest to y is used. A block without motion vector is predicted by the previous frame
+// unmoved (the previous sign at q), which is what an isovalue sweep or a slowly evolving
+// volume needs.
+// The motion is known once the blocks are: they are the blocks holding vertices, and the cells
+// of octree level first_level() (edge s = the largest power of two dividing the block size,
+// so that each cell lies in one block) still to be split are exactly the cells of those blocks.
+// So the decoder decodes the connectivity down to that level, then the motion vectors, then
+// the finer levels with the predicted signs as contexts. Encoder and decoder compute the
+// prediction from the previous decoded frame and the decoded motion only, with the same
+// floating-point operations, so they agree bit for bit.
+// Cost: 27 cell look-ups and a nearest-vertex search per predicted point.
+#ifndef CGAL_ISOSURFACE_COMPRESSION_SIGN_PREDICTION_H
+#define CGAL_ISOSURFACE_COMPRESSION_SIGN_PREDICTION_H
+
+#include <CGAL/Isosurface_compression/Motion_coder.h>
+#include <CGAL/Isosurface_compression/Motion_estimation.h>
+#include <CGAL/Isosurface_compression/Vertex_prediction.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace CGAL {
+namespace Isosurface_compression {
+
+/// The predicted signs of a P-frame's lattice points.
+class Motion_compensated_signs {
+public:
+  /// `blocks` (sorted keys) and their decoded `motion`, in units of `motion_step`.
+  Motion_compensated_signs(const Reference_surface& reference, unsigned block_size, double motion_step,
+                           std::vector<Cell_key> blocks, std::vector<Quantized_motion> motion)
+      : reference_(reference), block_size_(block_size), motion_step_(motion_step), blocks_(std::move(blocks)),
+        motion_(std::move(motion)) {}
+
+  /// The first octree level whose points are predicted, for a grid of 2^exponent + 1 points.
+  static int first_level(int exponent, unsigned block_size) {
+    int log_edge = 0;
+    while (block_size % (2u << log_edge) == 0) ++log_edge;
+    return std::max(0, exponent - log_edge);
+  }
+
+  int first_level() const { return first_level(reference_.signs().exponent(), block_size_); }
+
+  /// The blocks of the cells of level first_level() (sorted keys).
+  static std::vector<Cell_key> blocks_of_cells(const std::vector<Cell_key>& cells, unsigned block_size) {
+    std::vector<Cell_key> blocks;
+    for (Cell_key k : cells) blocks.push_back(internal::block_of(cell_origin(k), block_size));
+    std::sort(blocks.begin(), blocks.end());
+    blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+    return blocks;
+  }
+
+  /// The motion of the block of the cell at `cell_origin`, in voxels (0 without motion).
+  internal::Vec3 motion_of(const std::array<std::uint32_t, 3>& cell_origin) const {
+    const Cell_key b = internal::block_of(cell_origin, block_size_);
+    const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), b);
+    if (it == blocks_.end() || *it != b) return {{0, 0, 0}};
+    const Quantized_motion& m = motion_[std::size_t(it - blocks_.begin())];
+    if (!m) return {{0, 0, 0}};
+    return {{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
+  }
+
+  /// The predicted sign (true = inside) of lattice point q in a block moved by T.
+  bool inside(const std::array<std::uint32_t, 3>& q, const internal::Vec3& T) const {
+    const Sign_grid& previous = reference_.signs();
+    if (T[0] == 0 && T[1] == 0 && T[2] == 0) return previous.get(q[0], q[1], q[2]);
+    const internal::Vec3 y{{q[0] + T[0], q[1] + T[1], q[2] + T[2]}};
+    const auto& P = reference_.surface().points;
+    std::uint32_t nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    const std::array<std::int64_t, 3> c{{std::int64_t(std::floor(y[0])), std::int64_t(std::floor(y[1])),
+                                         std::int64_t(std::floor(y[2]))}};
+    for (int i = 0; i < 27; ++i)
+      reference_.table().for_each_vertex({{c[0] + i % 3 - 1, c[1] + (i / 3) % 3 - 1, c[2] + i / 9 - 1}},
+                                         [&](std::uint32_t v) {
+                                           const double d = internal::squared_distance(y, P[v]);
+                                           if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
+                                         });
+    if (best < std::numeric_limits<double>::infinity())
+      return internal::dot(reference_.normals()[nearest], internal::minus(y, P[nearest])) < 0;
+    const std::int64_t last = std::int64_t(previous.size()) - 1;
+    auto lattice = [&](double x) { return std::uint32_t(std::clamp<std::int64_t>(std::llround(x), 0, last)); };
+    return previous.get(lattice(y[0]), lattice(y[1]), lattice(y[2]));
+  }
+
+private:
+  const Reference_surface& reference_;
+  unsigned block_size_;
+  double motion_step_;
+  std::vector<Cell_key> blocks_;
+  std::vector<Quantized_motion> motion_;
+};
+
+}  // namespace Isosurface_compression
+}  // namespace CGAL
+
+#endif
