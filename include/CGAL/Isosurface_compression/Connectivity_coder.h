@@ -72,9 +72,16 @@ inline const std::vector<Subgrid_point>& subgrid_points() {
   return points;
 }
 
-// Context of a point or leaf bit without sign prediction (I-frames, coarse levels), or
-// 1 + predicted sign + 2 * (the predictions of its known neighbours all match their signs).
-constexpr unsigned prediction_contexts = 5;
+// Context of a point: 0 without sign prediction (I-frames, coarse levels), else
+//   1 + surface prediction + 2 * lattice prediction + 4 * (the surface predictions of its
+//   coarse neighbours all match their decoded signs)
+// (Sign_prediction.h: with sub-voxel motion the surface one is right, with the noise-level
+// motion of real volumes the lattice one). Of a leaf bit of a child whose corners are all
+// `sign`: 1 + (centre surface prediction == sign) + 2 * (centre lattice prediction == sign)
+//   + 4 * (the corners' surface predictions are all `sign`).
+// (Separate contexts for no-motion blocks, predicted unmoved, cost 2-4% more connectivity on
+// the real sequences, gained 3% on a moving blob.)
+constexpr unsigned prediction_contexts = 9;
 
 struct Connectivity_models {
   explicit Connectivity_models(int depth) : leaf(2 * prediction_contexts * std::size_t(depth + 1)) {}
@@ -147,13 +154,16 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
         return std::array<std::uint32_t, 3>{{o[0] + a[0] * half, o[1] + a[1] * half,
                                              o[2] + a[2] * half}};
       };
-      const Vec3 motion = prediction ? prediction->motion_of(o) : Vec3{{0, 0, 0}};
+      const std::optional<Vec3> motion = prediction ? prediction->motion_of(o) : std::nullopt;
       std::array<std::int8_t, 27> predicted;  // of the sub-grid points, -1: not yet computed
       predicted.fill(-1);
-      auto predicted_inside = [&](const std::array<unsigned, 3>& a) {
+      auto predicted_sign = [&](const std::array<unsigned, 3>& a) {
         std::int8_t& p = predicted[a[0] + 3 * a[1] + 9 * a[2]];
-        if (p < 0) p = std::int8_t(prediction->inside(at(a), motion));
-        return bool(p);
+        if (p < 0) {
+          const Predicted_sign s = prediction->predict(at(a), motion);
+          p = std::int8_t(s.surface + 2 * s.lattice);
+        }
+        return Predicted_sign{bool(p & 1), bool(p & 2)};
       };
       for (const Subgrid_point& p : sub) {
         const auto q = at(p.at);
@@ -164,13 +174,17 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
           const auto r = at(c);
           const bool inside = signs.get(r[0], r[1], r[2]);
           coarse += inside;
-          if (prediction) neighbours_predicted = neighbours_predicted && predicted_inside(c) == inside;
+          if (prediction) neighbours_predicted = neighbours_predicted && predicted_sign(c).surface == inside;
         }
         for (const auto& c : p.fine) {
           const auto r = at(c);
           fine += signs.get(r[0], r[1], r[2]);
         }
-        const unsigned context = prediction ? 1 + predicted_inside(p.at) + 2 * neighbours_predicted : 0;
+        unsigned context = 0;
+        if (prediction) {
+          const Predicted_sign s = predicted_sign(p.at);
+          context = 1 + s.surface + 2 * s.lattice + 4 * neighbours_predicted;
+        }
         const bool v = points.code(signs.get(q[0], q[1], q[2]),
                                    models.point(context, finest, p.kind, coarse, fine));
         signs.set(q[0], q[1], q[2], v);
@@ -179,16 +193,14 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
       for (unsigned c = 0; c < 8; ++c) {
         const std::array<unsigned, 3> a{{c & 1, (c >> 1) & 1, (c >> 2) & 1}};
         const auto child = at(a);
-        // The leaf bit of a child whose corners are all `sign`: are its corners and its
-        // centre predicted so.
         resolve(level + 1, child, half, next, [&](bool sign) {
           if (!prediction) return 0u;
           bool corners = true;
           for (unsigned d = 0; d < 8; ++d)
-            corners = corners && predicted_inside({{a[0] + (d & 1), a[1] + ((d >> 1) & 1), a[2] + ((d >> 2) & 1)}}) == sign;
+            corners = corners && predicted_sign({{a[0] + (d & 1), a[1] + ((d >> 1) & 1), a[2] + ((d >> 2) & 1)}}).surface == sign;
           const std::uint32_t h = half / 2;
-          const bool centre = prediction->inside({{child[0] + h, child[1] + h, child[2] + h}}, motion) == sign;
-          return 1u + centre + 2 * corners;
+          const Predicted_sign centre = prediction->predict({{child[0] + h, child[1] + h, child[2] + h}}, motion);
+          return 1u + (centre.surface == sign) + 2 * (centre.lattice == sign) + 4 * corners;
         });
       }
     }

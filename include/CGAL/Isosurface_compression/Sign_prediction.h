@@ -2,14 +2,22 @@
 // Motion-compensated sign prediction, the contexts of a P-frame's connectivity.
 //
 // A lattice point q of the new frame, coded inside a cell of the macroblock with motion T
-// (q + T lies where q's surface was in the previous frame, Motion_estimation.h), is predicted
-//   inside  iff  f(q + T) < 0,   f(y) = n_v . (y - v),
-// the tangent plane of the previous decoded vertex v nearest to y among those of the 27 cells
-// around y (the motion-compensated distance of Vertex_prediction.h); with no previous vertex
-// there, y is more than a cell from the previous surface and the previous sign at the lattice
-// point nearest to y is used. A block without motion vector is predicted by the previous frame
-// unmoved (the previous sign at q), which is what an isovalue sweep or a slowly evolving
-// volume needs.
+// (q + T lies where q's surface was in the previous frame, Motion_estimation.h), gets two
+// predictions of its sign, both from y = q + T:
+// - surface: inside iff n_v . (y - v) < 0, the tangent plane of the previous decoded vertex v
+//   nearest to y among those of the 27 cells around y (the motion-compensated distance of
+//   Vertex_prediction.h); right for true sub-voxel motion, which the nearest lattice point
+//   rounds away;
+// - lattice: the previous sign at the lattice point nearest to y; exact where the volume
+//   barely changed and the motion is registration noise (real volumes), where the tangent
+//   planes of quantized vertices are not.
+// With no previous vertex around y (more than a cell from the previous surface) both are
+// the lattice one. A block without motion vector is predicted by the previous frame unmoved
+// (the previous sign at q), which is what an isovalue sweep or a slowly evolving volume
+// needs (predicting nothing there costs 12-27% more connectivity on them).
+// Measured on 5-frame sequences at 129^3 and the real ones, P-frame connectivity bytes with
+// static coding / surface only / lattice only / both: moving blobs 2657 / 1384 / 2368 / 1409,
+// pcasl MRI 5858 / 3427 / 2415 / 2452, head isovalue sweep 9783 / 5773 / 4011 / 4105.
 // The motion is known once the blocks are: they are the blocks holding vertices, and the cells
 // of octree level first_level() (edge s = the largest power of two dividing the block size,
 // so that each cell lies in one block) still to be split are exactly the cells of those blocks.
@@ -30,10 +38,17 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace CGAL {
 namespace Isosurface_compression {
+
+/// The two predictions of a lattice point's sign.
+struct Predicted_sign {
+  bool surface;  // by the previous surface's tangent plane at the displaced point
+  bool lattice;  // the previous sign at the lattice point nearest to the displaced point
+};
 
 /// The predicted signs of a P-frame's lattice points.
 class Motion_compensated_signs {
@@ -62,21 +77,30 @@ public:
     return blocks;
   }
 
-  /// The motion of the block of the cell at `cell_origin`, in voxels (0 without motion).
-  internal::Vec3 motion_of(const std::array<std::uint32_t, 3>& cell_origin) const {
+  /// The motion of the block of the cell at `cell_origin`, in voxels; none for a no-motion
+  /// block.
+  std::optional<internal::Vec3> motion_of(const std::array<std::uint32_t, 3>& cell_origin) const {
     const Cell_key b = internal::block_of(cell_origin, block_size_);
     const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), b);
-    if (it == blocks_.end() || *it != b) return {{0, 0, 0}};
+    if (it == blocks_.end() || *it != b) return std::nullopt;
     const Quantized_motion& m = motion_[std::size_t(it - blocks_.begin())];
-    if (!m) return {{0, 0, 0}};
-    return {{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
+    if (!m) return std::nullopt;
+    return internal::Vec3{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
   }
 
-  /// The predicted sign (true = inside) of lattice point q in a block moved by T.
-  bool inside(const std::array<std::uint32_t, 3>& q, const internal::Vec3& T) const {
+  /// The two predicted signs (true = inside) of lattice point q in a block moved by
+  /// `motion` (none: unmoved).
+  Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const std::optional<internal::Vec3>& motion) const {
     const Sign_grid& previous = reference_.signs();
-    if (T[0] == 0 && T[1] == 0 && T[2] == 0) return previous.get(q[0], q[1], q[2]);
+    if (!motion) {
+      const bool s = previous.get(q[0], q[1], q[2]);
+      return {s, s};
+    }
+    const internal::Vec3& T = *motion;
     const internal::Vec3 y{{q[0] + T[0], q[1] + T[1], q[2] + T[2]}};
+    const std::int64_t last = std::int64_t(previous.size()) - 1;
+    auto lattice = [&](double x) { return std::uint32_t(std::clamp<std::int64_t>(std::llround(x), 0, last)); };
+    const bool at_lattice = previous.get(lattice(y[0]), lattice(y[1]), lattice(y[2]));
     const auto& P = reference_.surface().points;
     std::uint32_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
@@ -88,11 +112,8 @@ public:
                                            const double d = internal::squared_distance(y, P[v]);
                                            if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
                                          });
-    if (best < std::numeric_limits<double>::infinity())
-      return internal::dot(reference_.normals()[nearest], internal::minus(y, P[nearest])) < 0;
-    const std::int64_t last = std::int64_t(previous.size()) - 1;
-    auto lattice = [&](double x) { return std::uint32_t(std::clamp<std::int64_t>(std::llround(x), 0, last)); };
-    return previous.get(lattice(y[0]), lattice(y[1]), lattice(y[2]));
+    if (best == std::numeric_limits<double>::infinity()) return {at_lattice, at_lattice};
+    return {internal::dot(reference_.normals()[nearest], internal::minus(y, P[nearest])) < 0, at_lattice};
   }
 
 private:
