@@ -79,7 +79,7 @@ inline const std::vector<Subgrid_point>& subgrid_points() {
 // motion of real volumes the lattice one). Of a leaf bit of a child whose corners are all
 // `sign`: 1 + (centre surface prediction == sign) + 2 * (centre lattice prediction == sign)
 //   + 4 * (the corners' surface predictions are all `sign`).
-// (Separate contexts for no-motion blocks, predicted unmoved, cost 2-4% more connectivity on
+// (Separate contexts for no-motion blocks, predicted unmoved, cost 4% more connectivity on
 // the real sequences, gained 3% on a moving blob.)
 constexpr unsigned prediction_contexts = 9;
 
