@@ -281,6 +281,7 @@ struct Sequence {
 struct Sequence_point {
   double step = 0;
   std::size_t bytes = 0, motion_bytes = 0, connectivity_bytes = 0, p_frames = 0, predicted_vertices = 0;
+  std::size_t p_frame_connectivity_bytes = 0, p_frame_bytes = 0;
   double rms = 0, encode_seconds_per_frame = 0, decode_seconds_per_frame = 0;
 };
 
@@ -306,14 +307,11 @@ struct Sequence_references {
   }
 };
 
-Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, double step, ic::Coding_mode mode) {
+Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, const ic::Encoder_options& o) {
   std::vector<ic::Volume_frame> frames;
   for (std::size_t i = 0; i < s.volumes.size(); ++i) frames.push_back({&s.volumes[i], s.isovalues[i]});
-  ic::Encoder_options o;
-  o.normal_step = step;
-  o.mode = mode;
   Sequence_point p;
-  p.step = step;
+  p.step = o.normal_step;
   command_line::Stopwatch enc;
   const ic::Encoded_stream e = ic::encode_isosurfaces(frames, s.inside, o);
   p.encode_seconds_per_frame = enc.seconds() / double(frames.size());
@@ -329,7 +327,11 @@ Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, d
   for (const auto& f : e.frames) {
     p.motion_bytes += f.motion_section_bytes();
     p.connectivity_bytes += f.connectivity_bytes();
-    p.p_frames += f.type == ic::Frame_type::predicted;
+    if (f.type == ic::Frame_type::predicted) {
+      ++p.p_frames;
+      p.p_frame_connectivity_bytes += f.connectivity_bytes();
+      p.p_frame_bytes += f.section_bytes();
+    }
     p.predicted_vertices += f.predicted_vertices;
   }
   p.rms = r.rms(decoded);
@@ -359,7 +361,9 @@ void write_sequence_points(std::ostream& os, const char* name, const std::vector
     os << (i ? "," : "") << "\n        {\"" << (std::string(name) == "draco" ? "quantization_bits" : "normal_step")
        << "\": " << p.step << ", \"bytes\": " << p.bytes << ", \"motion_bytes\": " << p.motion_bytes
        << ", \"connectivity_bytes\": " << p.connectivity_bytes << ", \"p_frames\": " << p.p_frames
-       << ", \"predicted_vertices\": " << p.predicted_vertices << ", \"rms\": " << p.rms
+       << ", \"predicted_vertices\": " << p.predicted_vertices
+       << ", \"p_frame_connectivity_bytes\": " << p.p_frame_connectivity_bytes
+       << ", \"p_frame_section_bytes\": " << p.p_frame_bytes << ", \"rms\": " << p.rms
        << ", \"encode_seconds_per_frame\": " << p.encode_seconds_per_frame
        << ", \"decode_seconds_per_frame\": " << p.decode_seconds_per_frame << "}";
   }
@@ -447,11 +451,19 @@ int run_sequences(const std::string& shared, bool quick, std::ostream& os) {
   for (const Sequence& s : sequences(shared, quick)) {
     std::cerr << "benchmark: sequence " << s.name << "\n";
     const Sequence_references r(s);
-    std::vector<Sequence_point> ff, mp, draco;
+    std::vector<Sequence_point> ff, mp, mp_static_connectivity, draco;
+    ic::Encoder_options o;
     for (double step : {1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128}) {
-      ff.push_back(sequence_point(s, r, step, ic::Coding_mode::frame_by_frame));
-      mp.push_back(sequence_point(s, r, step, ic::Coding_mode::motion_prediction));
+      o.normal_step = step;
+      o.mode = ic::Coding_mode::frame_by_frame;
+      ff.push_back(sequence_point(s, r, o));
+      o.mode = ic::Coding_mode::motion_prediction;
+      mp.push_back(sequence_point(s, r, o));
     }
+    // P-frame connectivity coded statically, as in the text (the median step only, for time).
+    o.normal_step = 1.0 / 32;
+    o.predicted_sign_contexts = false;
+    mp_static_connectivity.push_back(sequence_point(s, r, o));
     for (int bits : {10, 12, 14}) draco.push_back(draco_sequence_point(s, r, bits));
     const auto& d = s.volumes[0].dims;
     os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
@@ -460,6 +472,8 @@ int run_sequences(const std::string& shared, bool quick, std::ostream& os) {
     write_sequence_points(os, "ff", ff);
     os << ",\n";
     write_sequence_points(os, "mp", mp);
+    os << ",\n";
+    write_sequence_points(os, "mp_static_connectivity", mp_static_connectivity);
     os << ",\n";
     write_sequence_points(os, "draco", draco);
     os << "\n    }";

@@ -7,7 +7,9 @@ the same symmetric RMS distortion, interpolated log-log along the peer's curve, 
 the codec's byte count (only where the peer's curve covers that distortion).
 A --sequences results file (time-varying coding) gives the table of FF against MP bytes at
 the median step (1/32) and the MP gain at equal distortion (FF bytes interpolated at each MP
-point's RMS), and rate/distortion curves of FF, MP and Draco per frame."""
+point's RMS), P-frame connectivity coded statically against the predicted-sign contexts
+(MP with static connectivity: a run at 1/32), and rate/distortion curves of FF, MP and Draco
+per frame."""
 import json
 import math
 import sys
@@ -62,12 +64,23 @@ def table(data):
     return "\n".join(lines) + "\n"
 
 
+def static_columns(s, f, m):
+    if "mp_static_connectivity" not in s:
+        return "- | - | -"
+    st = s["mp_static_connectivity"][0]
+    return (f'{st["p_frame_connectivity_bytes"]} / {m["p_frame_connectivity_bytes"]} | '
+            f'{st["bytes"]} ({100 * (1 - st["bytes"] / f["bytes"]):.1f}%) | '
+            f'{100 * (1 - m["bytes"] / st["bytes"]):.1f}%')
+
+
 def sequence_table(data):
     lines = [
         "| sequence | frames | grid | vertices per frame | bytes FF | bytes MP | gain at step 1/32 | "
         "MP gain at equal RMS (range over steps) | P-frames | predicted vertices | motion share of MP | "
-        "RMS FF / MP at 1/32 | MP decode fps | MP encode s/frame |",
-        "|---|---:|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|",
+        "RMS FF / MP at 1/32 | MP decode fps | MP encode s/frame | "
+        "P-frame connectivity bytes static / contexts | bytes MP static connectivity (gain over FF) | "
+        "gain of the contexts |",
+        "|---|---:|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|---:|---:|---:|",
     ]
     for s in data["sequences"]:
         f = min(s["ff"], key=lambda p: abs(p["normal_step"] - 1 / 32))
@@ -80,7 +93,7 @@ def sequence_table(data):
             f'{fmt_range([100 * g for g in gains])}{"%" if gains else ""} | {m["p_frames"]} / {s["frames"] - 1} | '
             f'{100 * m["predicted_vertices"] / s["vertices"]:.0f}% | {100 * m["motion_bytes"] / m["bytes"]:.1f}% | '
             f'{f["rms"]:.2e} / {m["rms"]:.2e} | {1 / m["decode_seconds_per_frame"]:.0f} | '
-            f'{m["encode_seconds_per_frame"]:.2f} |')
+            f'{m["encode_seconds_per_frame"]:.2f} | {static_columns(s, f, m)} |')
     return "\n".join(lines) + "\n"
 
 
