@@ -5,19 +5,23 @@
 // (q + T lies where q's surface was in the previous frame, Motion_estimation.h), gets two
 // predictions of its sign, both from y = q + T:
 // - surface: inside iff n_v . (y - v) < 0, the tangent plane of the previous decoded vertex v
-//   nearest to y among those of the 27 cells around y (the motion-compensated distance of
-//   Vertex_prediction.h); right for true sub-voxel motion, which the nearest lattice point
-//   rounds away;
+//   nearest to y among those of the 8 cells around the lattice point nearest to y (the
+//   motion-compensated distance of Vertex_prediction.h); right for true sub-voxel motion,
+//   which the nearest lattice point rounds away;
 // - lattice: the previous sign at the lattice point nearest to y; exact where the volume
 //   barely changed and the motion is registration noise (real volumes), where the tangent
 //   planes of quantized vertices are not.
-// With no previous vertex around y (more than a cell from the previous surface) both are
-// the lattice one. A block without motion vector is predicted by the previous frame unmoved
-// (the previous sign at q), which is what an isovalue sweep or a slowly evolving volume
-// needs (predicting nothing there costs 12-27% more connectivity on them).
-// Measured on 5-frame sequences at 129^3 and the real ones, P-frame connectivity bytes with
-// static coding / surface only / lattice only / both: moving blobs 2657 / 1384 / 2368 / 1409,
-// pcasl MRI 5858 / 3427 / 2415 / 2452, head isovalue sweep 9783 / 5773 / 4011 / 4105.
+// With no previous vertex there (y is at least half a cell from the previous surface) both
+// are the lattice one. (The 27 cells around y give the same bytes on the generated sequences,
+// 1% more on the real ones, and more than double what the prediction adds to the decoding
+// time: +48% instead of +21% on the moving blobs at 129^3.)
+// A block without motion vector is predicted by the previous frame unmoved (the previous
+// sign at q), which is what an isovalue sweep or a slowly evolving volume needs (predicting
+// nothing there costs 12-27% more connectivity on them).
+// Measured (27 cells) on 5-frame sequences at 129^3 and the real ones, P-frame connectivity
+// bytes with static coding / surface only / lattice only / both: moving blobs
+// 2657 / 1384 / 2368 / 1409, pcasl MRI 5858 / 3427 / 2415 / 2452, head isovalue sweep
+// 9783 / 5773 / 4011 / 4105.
 // The motion is known once the blocks are: they are the blocks holding vertices, and the cells
 // of octree level first_level() (edge s = the largest power of two dividing the block size,
 // so that each cell lies in one block) still to be split are exactly the cells of those blocks.
@@ -25,7 +29,7 @@
 // the finer levels with the predicted signs as contexts. Encoder and decoder compute the
 // prediction from the previous decoded frame and the decoded motion only, with the same
 // floating-point operations, so they agree bit for bit.
-// Cost: 27 cell look-ups and a nearest-vertex search per predicted point.
+// Cost: 8 cell look-ups and a nearest-vertex search per predicted point.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_SIGN_PREDICTION_H
 #define CGAL_ISOSURFACE_COMPRESSION_SIGN_PREDICTION_H
 
@@ -104,10 +108,9 @@ public:
     const auto& P = reference_.surface().points;
     std::uint32_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
-    const std::array<std::int64_t, 3> c{{std::int64_t(std::floor(y[0])), std::int64_t(std::floor(y[1])),
-                                         std::int64_t(std::floor(y[2]))}};
-    for (int i = 0; i < 27; ++i)
-      reference_.table().for_each_vertex({{c[0] + i % 3 - 1, c[1] + (i / 3) % 3 - 1, c[2] + i / 9 - 1}},
+    const std::array<std::int64_t, 3> c{{std::llround(y[0]), std::llround(y[1]), std::llround(y[2])}};
+    for (int i = 0; i < 8; ++i)
+      reference_.table().for_each_vertex({{c[0] - 1 + (i & 1), c[1] - 1 + ((i >> 1) & 1), c[2] - 1 + (i >> 2)}},
                                          [&](std::uint32_t v) {
                                            const double d = internal::squared_distance(y, P[v]);
                                            if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
