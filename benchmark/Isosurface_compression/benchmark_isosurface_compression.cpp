@@ -378,13 +378,26 @@ double quantile(const ic::Scalar_grid& v, double q) {
   return *it;
 }
 
-std::vector<Sequence> sequences(const std::string& shared, bool quick) {
+// Whether `name` contains one of the comma-separated parts of `filter` (empty: all).
+bool selected(const std::string& name, const std::string& filter) {
+  if (filter.empty()) return true;
+  std::size_t from = 0;
+  for (std::size_t comma; from <= filter.size(); from = comma + 1) {
+    comma = std::min(filter.find(',', from), filter.size());
+    const std::string part = filter.substr(from, comma - from);
+    if (!part.empty() && name.find(part) != std::string::npos) return true;
+  }
+  return false;
+}
+
+std::vector<Sequence> sequences(const std::string& shared, bool quick, const std::string& filter) {
   std::vector<Sequence> out;
   const std::size_t frames = quick ? 8 : 20;
   for (std::size_t n : {std::size_t(129), std::size_t(257)}) {
     if (quick && n > 129) continue;
     for (const std::string& name : isocodec::generated_sequence_names()) {
       if (n > 129 && name != "merging" && name != "advected") continue;  // 257^3: two, for time
+      if (!selected(name + " " + std::to_string(n) + "^3", filter)) continue;
       std::cerr << "benchmark: generating " << name << " " << n << "^3\n";
       isocodec::Generated_sequence g = isocodec::generate_sequence(name, n, frames);
       out.push_back({name + " " + std::to_string(n) + "^3", name == "advected" ? "advected level set" : "blobs",
@@ -396,7 +409,7 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
     std::cerr << "benchmark: skipping " << what << " (" << file << " not found)\n";
   };
 #ifdef ISOCODEC_WITH_OPENVDB
-  {
+  if (selected("Enright level set (OpenVDB)", filter)) {
     std::vector<std::string> files;
     for (int i = 0; i < 25; ++i) {
       char name[64];
@@ -416,6 +429,7 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
 #endif
   for (const char* file : {"pcasl.nii.gz", "mpld_asl.nii.gz", "nibabel_example4d.nii.gz"}) {
     const std::string path = v + "mri_4d/" + file;
+    if (!selected(std::string("4-D MRI ") + file, filter)) continue;
     if (!std::filesystem::exists(path)) {
       skip(file, path);
       continue;
@@ -429,6 +443,7 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
                    std::vector<double>(count, iso), ic::Inside::above});
   }
   const std::string head = v + "mri_static/HeadMRVolume.mhd";
+  if (!selected("HeadMRVolume isovalue sweep", filter)) return out;
   if (std::filesystem::exists(head)) {
     auto volume = isocodec::read_volume(head, {});
     volume.resize(1);
@@ -445,10 +460,10 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
   return out;
 }
 
-int run_sequences(const std::string& shared, bool quick, std::ostream& os) {
+int run_sequences(const std::string& shared, bool quick, const std::string& filter, std::ostream& os) {
   os << std::setprecision(6) << "{\n  \"sequences\": [";
   bool first = true;
-  for (const Sequence& s : sequences(shared, quick)) {
+  for (const Sequence& s : sequences(shared, quick, filter)) {
     std::cerr << "benchmark: sequence " << s.name << "\n";
     const Sequence_references r(s);
     std::vector<Sequence_point> ff, mp, mp_static_connectivity, draco;
@@ -493,6 +508,7 @@ int main(int argc, char** argv) {
                               {{"quick", "", "smaller analytic grids, no large head; sequences: 8 frames, 129^3"},
                                {"sequences", "", "benchmark time-varying coding (FF vs MP) instead"},
                                {"dataset", "TEXT", "only the static datasets whose name contains TEXT"},
+                               {"sequence", "A,B", "only the sequences whose name contains A or B"},
                                {"shared", "DIR", "shared data directory (default: the build's)"}});
     a.parse(argc, argv);
     if (a.help_requested()) {
@@ -503,7 +519,8 @@ int main(int argc, char** argv) {
     std::ofstream os(a.get("o"));
     if (a.has("sequences") && a.has("dataset"))
       throw command_line::Bad_input("benchmark: --dataset selects static datasets, not sequences");
-    if (a.has("sequences")) return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), os);
+    if (a.has("sequences"))
+      return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("sequence", ""), os);
     os << std::setprecision(6) << "{\n  \"datasets\": [";
     bool first = true;
     for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("dataset", ""))) {
