@@ -11,6 +11,9 @@
 // separate stream (context: level and sign): 1 = homogeneous leaf, whose whole box is then
 // known to have that sign (so neighbours never send points on it), 0 = split further.
 // Children whose corners differ are split (or, at edge 1, are the crossed grid cells).
+// In a P-frame, the points and leaf bits of the levels finer than a macroblock also have the
+// motion-compensated predicted signs in their context (Sign_prediction.h, the context sets
+// below); I-frames and coarser levels use the static contexts alone.
 // Progressive: after levels 0..L-1 every lattice point of spacing 2^(n-L) is known, and the
 // crossed cells of that spacing are the returned list, so dual contouring applies at any L.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_CONNECTIVITY_CODER_H
