@@ -281,6 +281,7 @@ struct Sequence {
 struct Sequence_point {
   double step = 0;
   std::size_t bytes = 0, motion_bytes = 0, connectivity_bytes = 0, p_frames = 0, predicted_vertices = 0;
+  std::size_t p_frame_connectivity_bytes = 0, p_frame_bytes = 0;
   double rms = 0, encode_seconds_per_frame = 0, decode_seconds_per_frame = 0;
 };
 
@@ -306,14 +307,11 @@ struct Sequence_references {
   }
 };
 
-Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, double step, ic::Coding_mode mode) {
+Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, const ic::Encoder_options& o) {
   std::vector<ic::Volume_frame> frames;
   for (std::size_t i = 0; i < s.volumes.size(); ++i) frames.push_back({&s.volumes[i], s.isovalues[i]});
-  ic::Encoder_options o;
-  o.normal_step = step;
-  o.mode = mode;
   Sequence_point p;
-  p.step = step;
+  p.step = o.normal_step;
   command_line::Stopwatch enc;
   const ic::Encoded_stream e = ic::encode_isosurfaces(frames, s.inside, o);
   p.encode_seconds_per_frame = enc.seconds() / double(frames.size());
@@ -329,7 +327,11 @@ Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, d
   for (const auto& f : e.frames) {
     p.motion_bytes += f.motion_section_bytes();
     p.connectivity_bytes += f.connectivity_bytes();
-    p.p_frames += f.type == ic::Frame_type::predicted;
+    if (f.type == ic::Frame_type::predicted) {
+      ++p.p_frames;
+      p.p_frame_connectivity_bytes += f.connectivity_bytes();
+      p.p_frame_bytes += f.section_bytes();
+    }
     p.predicted_vertices += f.predicted_vertices;
   }
   p.rms = r.rms(decoded);
@@ -359,7 +361,9 @@ void write_sequence_points(std::ostream& os, const char* name, const std::vector
     os << (i ? "," : "") << "\n        {\"" << (std::string(name) == "draco" ? "quantization_bits" : "normal_step")
        << "\": " << p.step << ", \"bytes\": " << p.bytes << ", \"motion_bytes\": " << p.motion_bytes
        << ", \"connectivity_bytes\": " << p.connectivity_bytes << ", \"p_frames\": " << p.p_frames
-       << ", \"predicted_vertices\": " << p.predicted_vertices << ", \"rms\": " << p.rms
+       << ", \"predicted_vertices\": " << p.predicted_vertices
+       << ", \"p_frame_connectivity_bytes\": " << p.p_frame_connectivity_bytes
+       << ", \"p_frame_section_bytes\": " << p.p_frame_bytes << ", \"rms\": " << p.rms
        << ", \"encode_seconds_per_frame\": " << p.encode_seconds_per_frame
        << ", \"decode_seconds_per_frame\": " << p.decode_seconds_per_frame << "}";
   }
@@ -374,13 +378,26 @@ double quantile(const ic::Scalar_grid& v, double q) {
   return *it;
 }
 
-std::vector<Sequence> sequences(const std::string& shared, bool quick) {
+// Whether `name` contains one of the comma-separated parts of `filter` (empty: all).
+bool selected(const std::string& name, const std::string& filter) {
+  if (filter.empty()) return true;
+  std::size_t from = 0;
+  for (std::size_t comma; from <= filter.size(); from = comma + 1) {
+    comma = std::min(filter.find(',', from), filter.size());
+    const std::string part = filter.substr(from, comma - from);
+    if (!part.empty() && name.find(part) != std::string::npos) return true;
+  }
+  return false;
+}
+
+std::vector<Sequence> sequences(const std::string& shared, bool quick, const std::string& filter) {
   std::vector<Sequence> out;
   const std::size_t frames = quick ? 8 : 20;
   for (std::size_t n : {std::size_t(129), std::size_t(257)}) {
     if (quick && n > 129) continue;
     for (const std::string& name : isocodec::generated_sequence_names()) {
       if (n > 129 && name != "merging" && name != "advected") continue;  // 257^3: two, for time
+      if (!selected(name + " " + std::to_string(n) + "^3", filter)) continue;
       std::cerr << "benchmark: generating " << name << " " << n << "^3\n";
       isocodec::Generated_sequence g = isocodec::generate_sequence(name, n, frames);
       out.push_back({name + " " + std::to_string(n) + "^3", name == "advected" ? "advected level set" : "blobs",
@@ -392,7 +409,7 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
     std::cerr << "benchmark: skipping " << what << " (" << file << " not found)\n";
   };
 #ifdef ISOCODEC_WITH_OPENVDB
-  {
+  if (selected("Enright level set (OpenVDB)", filter)) {
     std::vector<std::string> files;
     for (int i = 0; i < 25; ++i) {
       char name[64];
@@ -412,6 +429,7 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
 #endif
   for (const char* file : {"pcasl.nii.gz", "mpld_asl.nii.gz", "nibabel_example4d.nii.gz"}) {
     const std::string path = v + "mri_4d/" + file;
+    if (!selected(std::string("4-D MRI ") + file, filter)) continue;
     if (!std::filesystem::exists(path)) {
       skip(file, path);
       continue;
@@ -425,6 +443,7 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
                    std::vector<double>(count, iso), ic::Inside::above});
   }
   const std::string head = v + "mri_static/HeadMRVolume.mhd";
+  if (!selected("HeadMRVolume isovalue sweep", filter)) return out;
   if (std::filesystem::exists(head)) {
     auto volume = isocodec::read_volume(head, {});
     volume.resize(1);
@@ -441,17 +460,25 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick) {
   return out;
 }
 
-int run_sequences(const std::string& shared, bool quick, std::ostream& os) {
+int run_sequences(const std::string& shared, bool quick, const std::string& filter, std::ostream& os) {
   os << std::setprecision(6) << "{\n  \"sequences\": [";
   bool first = true;
-  for (const Sequence& s : sequences(shared, quick)) {
+  for (const Sequence& s : sequences(shared, quick, filter)) {
     std::cerr << "benchmark: sequence " << s.name << "\n";
     const Sequence_references r(s);
-    std::vector<Sequence_point> ff, mp, draco;
+    std::vector<Sequence_point> ff, mp, mp_static_connectivity, draco;
+    ic::Encoder_options o;
     for (double step : {1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128}) {
-      ff.push_back(sequence_point(s, r, step, ic::Coding_mode::frame_by_frame));
-      mp.push_back(sequence_point(s, r, step, ic::Coding_mode::motion_prediction));
+      o.normal_step = step;
+      o.mode = ic::Coding_mode::frame_by_frame;
+      ff.push_back(sequence_point(s, r, o));
+      o.mode = ic::Coding_mode::motion_prediction;
+      mp.push_back(sequence_point(s, r, o));
     }
+    // P-frame connectivity coded statically, as in the text (the median step only, for time).
+    o.normal_step = 1.0 / 32;
+    o.predicted_sign_contexts = false;
+    mp_static_connectivity.push_back(sequence_point(s, r, o));
     for (int bits : {10, 12, 14}) draco.push_back(draco_sequence_point(s, r, bits));
     const auto& d = s.volumes[0].dims;
     os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
@@ -460,6 +487,8 @@ int run_sequences(const std::string& shared, bool quick, std::ostream& os) {
     write_sequence_points(os, "ff", ff);
     os << ",\n";
     write_sequence_points(os, "mp", mp);
+    os << ",\n";
+    write_sequence_points(os, "mp_static_connectivity", mp_static_connectivity);
     os << ",\n";
     write_sequence_points(os, "draco", draco);
     os << "\n    }";
@@ -479,6 +508,7 @@ int main(int argc, char** argv) {
                               {{"quick", "", "smaller analytic grids, no large head; sequences: 8 frames, 129^3"},
                                {"sequences", "", "benchmark time-varying coding (FF vs MP) instead"},
                                {"dataset", "TEXT", "only the static datasets whose name contains TEXT"},
+                               {"sequence", "A,B", "only the sequences whose name contains A or B"},
                                {"shared", "DIR", "shared data directory (default: the build's)"}});
     a.parse(argc, argv);
     if (a.help_requested()) {
@@ -489,7 +519,8 @@ int main(int argc, char** argv) {
     std::ofstream os(a.get("o"));
     if (a.has("sequences") && a.has("dataset"))
       throw command_line::Bad_input("benchmark: --dataset selects static datasets, not sequences");
-    if (a.has("sequences")) return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), os);
+    if (a.has("sequences"))
+      return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("sequence", ""), os);
     os << std::setprecision(6) << "{\n  \"datasets\": [";
     bool first = true;
     for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("dataset", ""))) {

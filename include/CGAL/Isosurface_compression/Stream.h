@@ -14,7 +14,10 @@
 // A frame type names its sections, so frame types are added without changing the layout.
 // Version 2 added P-frames and codes the tangential residual components before the normal
 // one. Version 3 codes the residuals in frames whose normal is averaged over the
-// neighbouring cells, with the normal component's contexts from decoded neighbours. Every read is bounds-checked; sizes are validated before any allocation that depends
+// neighbouring cells, with the normal component's contexts from decoded neighbours, and adds
+// the P-frame's connectivity coding (u8, first in its prediction parameters: 1 = in the
+// contexts of the motion-compensated predicted signs, decoded after its motion vectors;
+// 0 = static). Every read is bounds-checked; sizes are validated before any allocation that depends
 // on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
