@@ -28,7 +28,7 @@ def prior_table(runs):
     return "\n".join(out) + "\n"
 
 
-DEFAULT_BUDGET = 100  # Matching_options::iterations_per_stage
+DEFAULT_BUDGET = 300  # Matching_options::iterations_per_stage
 
 
 def level_pairs(runs):

@@ -249,6 +249,7 @@ int run_demo(bool quiet) {
   job.target = pair.target;
   job.prior.labels = pair.labels;
   job.prior.name = "articulated";
+  job.options.iterations_per_stage = 100;  // as close to the ground truth as 300, in a third of the time
   // the thumb's 75-degree bend needs the pull of all pairs: 77% of the vertices within 2% of
   // the diagonal, against 49% with nearest neighbourhoods
   job.options.all_pairs_limit = 4e6;
@@ -286,7 +287,7 @@ int main(int argc, char** argv) {
          {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
-         {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 100)"},
+         {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"prealign", "", "align centroids and areas before matching"},
          {"report", "FILE", "write the JSON report there too"},

@@ -72,9 +72,9 @@ struct Matching_options {
   double curvature_weight = 0;     ///< gamma of the curvature-enhanced distance (0 = off)
   /// Explicit steps per stage at most (on the coarsest level). On the armadillo, man (17K and
   /// 28K) and camel pose pairs, 100 ended closer to the ground truth than 300 coarse to fine
-  /// (a long flow on a coarse level settles on the coarse target's sampling), and as close in
-  /// a single level.
-  int iterations_per_stage = 100;
+  /// (a long coarse flow settles on the coarse target's sampling) and as close in a single
+  /// level, but a 25-degree rigid motion of a small ellipsoid (all pairs) needs the 300.
+  int iterations_per_stage = 300;
   /// Explicit steps at most of the last stage on each finer level, which starts close to the
   /// answer: on the armadillo pose pair 300 ended no closer to the ground truth than 100.
   int refinement_iterations = 100;
