@@ -456,14 +456,17 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
     throw Corrupt_stream("a P-frame without its previous frame (decode from an I-frame)");
   Decoded_frame out;
   out.isovalue = record.isovalue;
+  // With predicted-sign contexts the motion is decoded mid-way through the connectivity, for
+  // the blocks of its first predicted level, and reused for the geometry.
   std::vector<Cell_key> predicted_blocks;
+  std::vector<Quantized_motion> motion;
   std::optional<Motion_compensated_signs> sign_prediction;
   out.connectivity = decode_connectivity(
       Connectivity_streams{record.sections[0], record.sections[1]}, n, level, record.vertex_count,
       first_predicted_level, [&](const std::vector<Cell_key>& cells) {
         predicted_blocks = Motion_compensated_signs::blocks_of_cells(cells, p->block_size);
-        sign_prediction.emplace(*previous, p->block_size, p->motion_step, predicted_blocks,
-                                decode_motion(record.sections[3], predicted_blocks, p->motion_limit(n)));
+        motion = decode_motion(record.sections[3], predicted_blocks, p->motion_limit(n));
+        sign_prediction.emplace(*previous, p->block_size, p->motion_step, predicted_blocks, motion);
         return &*sign_prediction;
       });
   const Sign_grid& g = out.connectivity.signs;
@@ -487,7 +490,7 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
   const std::vector<Cell_key> blocks = internal::vertex_blocks(g, crossed, p->block_size, nullptr);
   if (sign_prediction && blocks != predicted_blocks)
     throw Corrupt_stream("the connectivity's macroblocks are not those of its vertices");
-  const std::vector<Quantized_motion> motion = decode_motion(record.sections[3], blocks, p->motion_limit(n));
+  if (!sign_prediction) motion = decode_motion(record.sections[3], blocks, p->motion_limit(n));
   std::vector<internal::Vec3> positions(record.vertex_count, {{0, 0, 0}});
   Bit_decoder predicted_coder{Range_decoder(record.sections[4].data(), record.sections[4].size())};
   Bit_decoder unpredicted_coder{Range_decoder(record.sections[5].data(), record.sections[5].size())};
