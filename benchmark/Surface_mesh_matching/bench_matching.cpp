@@ -86,6 +86,12 @@ std::vector<Case> pose_cases(const std::set<std::string>& wanted) {
                               {SMM::Joint_bend{V(-52, 65, -20), down_z, 45}, SMM::Joint_bend{V(52, 65, -15), down_z, -45},
                                SMM::Joint_bend{V(-32, -25, 11), down_y, 40, x}},
                               0.008, both));
+  // The same joints bent twice as far, a start far from the answer; only when asked for by name.
+  if (wanted.count("armadillo-strong"))
+    cases.push_back(pose_case("armadillo-strong", "armadillo.off",
+                              {SMM::Joint_bend{V(-52, 65, -20), down_z, 90}, SMM::Joint_bend{V(52, 65, -15), down_z, -90},
+                               SMM::Joint_bend{V(-32, -25, 11), down_y, 80, x}},
+                              0.008, both));
   const std::vector<SMM::Joint_bend> man_bends{SMM::Joint_bend{V(-0.185, 0.04, 0.1), down_z, 50, x},
                                                SMM::Joint_bend{V(0.128, -0.09, 0.1), down_z, -40, x},
                                                SMM::Joint_bend{V(-0.123, 0.076, -0.25), down_z, 35, x}};
@@ -95,6 +101,12 @@ std::vector<Case> pose_cases(const std::set<std::string>& wanted) {
   // sampled differently); only when asked for by name.
   if (wanted.count("man-28k"))
     cases.push_back(pose_case("man-28k", "man.off", man_bends, 0.0049, both, SMM::Crop_region(), 0.0048));
+  if (wanted.count("man-strong"))  // the same joints bent about twice as far (both modes get trapped)
+    cases.push_back(pose_case("man-strong", "man.off",
+                              {SMM::Joint_bend{V(-0.185, 0.04, 0.1), down_z, 90, x},
+                               SMM::Joint_bend{V(0.128, -0.09, 0.1), down_z, -80, x},
+                               SMM::Joint_bend{V(-0.123, 0.076, -0.25), down_z, 70, x}},
+                              0.008, both));
   if (want("camel"))  // a front and a hind knee, and the neck
     cases.push_back(pose_case("camel", "camel.off",
                               {SMM::Joint_bend{V(0.035, -0.3, 0.02), down_y, 40, x}, SMM::Joint_bend{V(-0.041, -0.3, -0.45), down_y, -35, x},
@@ -185,6 +197,7 @@ struct Settings {
   std::set<std::string> distances;  // empty: each case's own list
   std::vector<int> levels{0};        // Matching_options::levels: 0 by size, 1 single level
   std::vector<int> budgets{0};       // Matching_options::iterations_per_stage; 0 its default
+  std::vector<int> refinements{-1};  // Matching_options::refinement_iterations; -1 its default
   bool peer = true;
 };
 
@@ -215,13 +228,16 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     if (!settings.distances.empty() && !settings.distances.count(distance)) continue;
     for (const std::string& prior : settings.priors)
     for (int levels : settings.levels)
-    for (int budget : settings.budgets) {
+    for (int budget : settings.budgets)
+    for (int refinement : settings.refinements) {
       if (prior == "articulated" && c.labels.empty()) continue;
+      if (levels == 1 && refinement != settings.refinements.front()) continue;  // no finer level to refine
       Surface_mesh deformed = c.template_mesh;
       SMM::Matching_options options;
       options.distance = matching_choices::distance_named(distance);
       options.levels = levels;
       if (budget > 0) options.iterations_per_stage = budget;
+      if (refinement >= 0) options.refinement_iterations = refinement;
       if (c.use_landmarks)
         for (const auto& [a, b] : c.landmarks)
           options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
@@ -233,6 +249,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       begin("match_meshes", prior, distance);
       json.field("levels_requested", levels);
       json.field("iterations_per_stage", double(options.iterations_per_stage));
+      json.field("refinement_iterations", double(options.refinement_iterations));
       json.field("status", SMF::to_string(result.status));
       json.field("iterations", double(result.iterations));
       json.field("seconds", seconds);
@@ -315,11 +332,12 @@ int main(int argc, char** argv) {
         "bench_matching", "-o RESULTS.json [options]",
         "Matches pose pairs with known correspondence and the bear pair with every prior and\n"
         "distance, and the peer (non-rigid ICP with an ARAP term); writes JSON.",
-        {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all), man-28k"},
+        {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all), man-28k, armadillo-strong, man-strong"},
          {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1"},
          {"distances", "LIST", "only these distances (default: each case's own)"},
          {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
          {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},
+         {"refinements", "LIST", "Matching_options::refinement_iterations values to run (default: its default)"},
          {"no-peer", "", "skip the peer"},
          {"no-scaling", "", "skip the scaling run"}});
     args.parse(argc, argv);
@@ -341,6 +359,10 @@ int main(int argc, char** argv) {
     if (args.has("budgets")) {
       settings.budgets.clear();
       for (const std::string& b : split(args.get("budgets"))) settings.budgets.push_back(std::stoi(b));
+    }
+    if (args.has("refinements")) {
+      settings.refinements.clear();
+      for (const std::string& r : split(args.get("refinements"))) settings.refinements.push_back(std::stoi(r));
     }
     settings.peer = !args.has("no-peer");
     const std::set<std::string> wanted = split(args.get("cases"));

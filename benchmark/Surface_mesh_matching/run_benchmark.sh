@@ -12,7 +12,7 @@ build="${1:-$root/build}"
 cmake --build "$build" --target bench_matching -j "${JOBS:-2}"
 mkdir -p "$here/results" "$root/doc/Surface_mesh_matching"
 "$build/bin/bench_matching" -o "$here/results/priors.json"
-"$build/bin/bench_matching" -o "$here/results/levels.json" --cases armadillo,man,camel,man-28k \
+"$build/bin/bench_matching" -o "$here/results/levels.json" --cases armadillo,armadillo-strong,man,camel,man-28k \
   --priors articulated --distances hausdorff --levels 1,0 --budgets 50,100,300 --no-peer --no-scaling
 python3 "$here/make_report.py" "$here/results/priors.json" "$here/results/levels.json" \
   "$root/doc/Surface_mesh_matching/benchmark_tables.md" "$root/doc/Surface_mesh_matching/time_vs_vertices.svg"

@@ -13,6 +13,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <mutex>
+#include <stdexcept>
+
 namespace SMF = CGAL::Surface_mesh_flows;
 namespace SMM = CGAL::Surface_mesh_matching;
 using SMF::Vertex_matrix;
@@ -150,6 +154,65 @@ TEST(MatchMeshes, CoarseToFineRecoversARigidMotionAndKeepsLandmarks) {
   for (const SMM::Landmark& l : options.landmarks)
     EXPECT_LT((result.row(l.vertex) - l.target).norm(), 0.03 * diagonal) << l.vertex;
   EXPECT_LT(r.final_distance, 0.5 * r.initial_distance);
+}
+
+TEST(MatchMeshes, TargetLevelsFollowTheTemplateLevelsTheRulesReach) {
+  // The template's 300 landmarks outnumber its planned 256-vertex level, which is dropped; the
+  // target, an open strip whose vertices are all on the border, could not be simplified to its
+  // proportional level: the match runs on a single level instead of failing.
+  const fixtures::Matrices rest = ellipsoid(4);
+  fixtures::Matrices strip;
+  const int n = 400;
+  strip.V.resize(2 * n, 3);
+  strip.F.resize(2 * (n - 1), 3);
+  for (int i = 0; i < n; ++i) {
+    strip.V.row(i) << -1.6 + 3.2 * i / (n - 1), 0, 0;
+    strip.V.row(n + i) << -1.6 + 3.2 * i / (n - 1), 0.3, 0;
+  }
+  for (int i = 0; i + 1 < n; ++i) {
+    strip.F.row(2 * i) << i, i + 1, n + i + 1;
+    strip.F.row(2 * i + 1) << i, n + i + 1, n + i;
+  }
+  fixtures::Mesh template_mesh = fixtures::to_mesh(rest), target = fixtures::to_mesh(strip);
+  SMM::Matching_options options;
+  options.iterations_per_stage = 2;
+  options.implicit_iterations = 0;
+  options.hierarchy.minimum_coarse_vertices = 200;  // plans a level of 10%, 256 vertices
+  for (int v = 0; v < 300; ++v) options.landmarks.push_back({v * 8, rest.V.row(v * 8)});
+  SMF::Quasi_rigid_prior prior;
+  SMM::Matching_result r;
+  ASSERT_NO_THROW(r = SMM::match_meshes(template_mesh, target, prior, options));
+  ASSERT_EQ(r.levels.size(), 1u);
+  EXPECT_EQ(r.levels[0].template_vertices, rest.V.rows());
+  EXPECT_EQ(r.levels[0].target_vertices, strip.V.rows());
+  // With levels asked for, the unreachable template level is refused as before.
+  options.levels = 2;
+  EXPECT_THROW(SMM::match_meshes(template_mesh, target, prior, options), SMF::Invalid_input);
+}
+
+TEST(Parallel, InvokeRunsEveryTaskAndRethrowsTheFirstFailure) {
+  // The failure of the first failing task in argument order, whichever thread ran it.
+  std::array<int, 3> ran{};
+  try {
+    SMM::internal::parallel_invoke([&] { ran[0] = 1; },
+                                   [&] {
+                                     ran[1] = 1;
+                                     throw std::runtime_error("second");
+                                   },
+                                   [&] {
+                                     ran[2] = 1;
+                                     throw std::logic_error("third");
+                                   });
+    ADD_FAILURE() << "nothing was rethrown";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "second");
+  }
+  EXPECT_EQ(ran, (std::array<int, 3>{1, 1, 1}));
+  int sum = 0;
+  std::mutex m;
+  SMM::internal::parallel_invoke([&] { std::lock_guard<std::mutex> l(m); sum += 1; },
+                                 [&] { std::lock_guard<std::mutex> l(m); sum += 2; });
+  EXPECT_EQ(sum, 3);
 }
 
 TEST(MatchMeshes, ArticulatedPriorIsRestrictedToEachLevel) {

@@ -10,6 +10,7 @@
 #include <CGAL/Surface_mesh_matching/Prior_on_levels.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_hausdorff_energy.h>
+#include <CGAL/Surface_mesh_matching/internal/parallel_for.h>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -20,6 +21,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <optional>
 #include <vector>
 
@@ -76,8 +78,9 @@ struct Matching_options {
   /// level, but a 25-degree rigid motion of a small ellipsoid (all pairs) needs the 300.
   int iterations_per_stage = 300;
   /// Explicit steps at most of the last stage on each finer level, which starts close to the
-  /// answer: on the armadillo pose pair 300 ended no closer to the ground truth than 100.
-  int refinement_iterations = 100;
+  /// answer: on the armadillo, armadillo-strong, man (17K and 28K) and camel pose pairs 100
+  /// ended within 0.02% of the diagonal of where 50 did (correspondence RMS), in 25% more time.
+  int refinement_iterations = 50;
   double relative_energy_tolerance = 1e-7;
   /// Implicit steps after the last stage on the coarsest level (the only one of a single-level
   /// match), with the distance linearized: fast convergence near the minimum, with a step of
@@ -203,10 +206,12 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& referen
 }
 
 // The levels of the template and of the target: the template's by `options.levels`, the
-// target's of proportional sizes. Single-level matching gets one-level hierarchies.
-inline std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
+// target's of proportional sizes (to the template's planned sizes, so that both are built at
+// once). Single-level matching gets one-level hierarchies. `also` runs beside them.
+template <class Task>
+std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
     const SMF::Discrete_geometry& tmpl, const SMF::Discrete_geometry& target, const Matching_options& options,
-    const std::vector<int>& labels) {
+    const std::vector<int>& labels, const Task& also) {
   if (options.levels < 0) throw SMF::Invalid_input("match_meshes: the number of levels must be >= 0");
   Hierarchy_options h = options.hierarchy;
   h.level_sizes.clear();
@@ -215,6 +220,19 @@ inline std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
   for (const Landmark& l : options.landmarks) h.protected_vertices.push_back(l.vertex);
   h.coarse_levels = std::max(0, options.levels - 1);  // 0: automatic
   if (options.levels == 1) h.minimum_coarse_vertices = std::numeric_limits<int>::max();  // none
+  const double ratio = double(target.number_of_vertices()) / double(tmpl.number_of_vertices());
+  std::vector<int> planned;
+  try {
+    planned = hierarchy_level_sizes(int(tmpl.number_of_vertices()), h);
+  } catch (const SMF::Invalid_input& e) {
+    throw SMF::Invalid_input(std::string("match_meshes: the template's levels: ") + e.what());
+  }
+  auto target_options = [&](const std::vector<int>& template_sizes) {
+    Hierarchy_options o = t;
+    for (int size : template_sizes) o.level_sizes.push_back(std::max(4, int(std::lround(ratio * double(size)))));
+    if (o.level_sizes.empty()) o.minimum_coarse_vertices = std::numeric_limits<int>::max();
+    return o;
+  };
   auto build = [](const SMF::Discrete_geometry& g, const Hierarchy_options& o, const std::vector<int>& l,
                   const char* which) {
     try {
@@ -223,12 +241,26 @@ inline std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
       throw SMF::Invalid_input(std::string("match_meshes: the ") + which + "'s levels: " + e.what());
     }
   };
-  Mesh_hierarchy template_levels = build(tmpl, h, labels, "template");
-  const double ratio = double(target.number_of_vertices()) / double(tmpl.number_of_vertices());
-  for (std::size_t k = 1; k < template_levels.number_of_levels(); ++k)
-    t.level_sizes.push_back(std::max(4, int(std::lround(ratio * double(template_levels.number_of_vertices(k))))));
-  if (t.level_sizes.empty()) t.minimum_coarse_vertices = std::numeric_limits<int>::max();
-  return {std::move(template_levels), build(target, t, {}, "target")};
+  std::optional<Mesh_hierarchy> template_levels, target_levels;
+  std::exception_ptr target_error;
+  parallel_invoke([&] { template_levels.emplace(build(tmpl, h, labels, "template")); },
+                  [&] {
+                    try {
+                      target_levels.emplace(build(target, target_options(planned), {}, "target"));
+                    } catch (...) {
+                      target_error = std::current_exception();
+                    }
+                  },
+                  also);
+  // An automatic choice drops the template levels its rules cannot reach: the target follows.
+  std::vector<int> reached;
+  for (std::size_t k = 1; k < template_levels->number_of_levels(); ++k)
+    reached.push_back(int(template_levels->number_of_vertices(k)));
+  if (reached.size() < planned.size())
+    target_levels.emplace(build(target, target_options(reached), {}, "target"));
+  else if (target_error)
+    std::rethrow_exception(target_error);
+  return {std::move(*template_levels), std::move(*target_levels)};
 }
 
 }  // namespace internal
@@ -277,10 +309,6 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     const double scale = std::sqrt(target_geometry.area() / g.area());
     g.set_positions((scale * (g.positions().rowwise() - g.centroid())).rowwise() + target_geometry.centroid());
   }
-  const std::vector<int> labels = Prior_on_levels<Prior>::labels(prior);
-  const auto [template_levels, target_levels] =
-      internal::matching_hierarchies(g, target_geometry, options, labels);
-
   auto distance_to_target = [&](const SMF::Discrete_geometry& state, const SMF::Discrete_geometry& reference) {
     return internal::with_distance(options, target_geometry, reference, options.stages.back(),
                                    [&](const auto& distance) { return distance.value(state); });
@@ -288,7 +316,9 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
 
   Matching_result result;
   const SMF::Discrete_geometry rest = g;
-  result.initial_distance = distance_to_target(rest, rest);
+  const std::vector<int> labels = Prior_on_levels<Prior>::labels(prior);
+  const auto [template_levels, target_levels] = internal::matching_hierarchies(
+      g, target_geometry, options, labels, [&] { result.initial_distance = distance_to_target(rest, rest); });
   const std::size_t coarsest = template_levels.coarsest_level();
   SMF::Vertex_matrix X = template_levels.positions(coarsest);
   for (std::size_t k = coarsest + 1; k-- > 0;) {
