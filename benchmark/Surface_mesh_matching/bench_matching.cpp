@@ -258,6 +258,8 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
         per_level << (per_level.tellp() > 0 ? ", " : "[") << "[" << l.template_vertices << ", "
                   << l.target_vertices << ", " << l.iterations << ", " << l.seconds << "]";
       json.raw_field("levels", per_level.str() + "]");
+      json.field("preparation_seconds", result.preparation_seconds);
+      json.field("correspondence_seconds", result.correspondence_seconds);
       write_scores(json, score(c, deformed, diagonal));
       json.end_record();
       std::cerr << c.name << " " << prior << " " << distance << " levels " << result.levels.size() << ": "

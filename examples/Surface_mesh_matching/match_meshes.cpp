@@ -220,6 +220,8 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
            << ", \"seconds\": " << l.seconds << "}";
   report.field("levels", levels.str() + "]", false);
   report.field("seconds", seconds);
+  report.field("preparation_seconds", result.preparation_seconds);
+  report.field("correspondence_seconds", result.correspondence_seconds);
   report.field("pseudo_hausdorff_initial", pseudo.value(rest));
   report.field("pseudo_hausdorff_final", pseudo.value(deformed));
   report.field("hausdorff_final", PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(

@@ -128,6 +128,8 @@ struct Matching_result {
   int iterations = 0;                    ///< accepted steps over all stages and levels
   double initial_distance = 0;           ///< the distance with the last stage's parameters, before
   double final_distance = 0;             ///< ... and after the flow
+  double preparation_seconds = 0;        ///< the hierarchies and the initial distance
+  double correspondence_seconds = 0;     ///< the final distance and the closest target points
   std::vector<Surface_location> correspondence;  ///< closest target point per template vertex
   bool ok() const { return status != SMF::Flow_status::stalled && !failed(); }
   /// A flow diverged or a solve failed: the matching stops there.
@@ -315,10 +317,15 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   };
 
   Matching_result result;
+  const auto preparation = std::chrono::steady_clock::now();
+  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   const SMF::Discrete_geometry rest = g;
   const std::vector<int> labels = Prior_on_levels<Prior>::labels(prior);
   const auto [template_levels, target_levels] = internal::matching_hierarchies(
       g, target_geometry, options, labels, [&] { result.initial_distance = distance_to_target(rest, rest); });
+  result.preparation_seconds = seconds_since(preparation);
   const std::size_t coarsest = template_levels.coarsest_level();
   SMF::Vertex_matrix X = template_levels.positions(coarsest);
   for (std::size_t k = coarsest + 1; k-- > 0;) {
@@ -352,11 +359,11 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     else
       Prior_on_levels<Prior>::on_level(prior, template_levels, k, level_reference, run);
     result.levels.push_back({level.number_of_vertices(), level_target.number_of_vertices(),
-                             result.iterations - iterations_before,
-                             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+                             result.iterations - iterations_before, seconds_since(start)});
     if (result.failed()) return result;
     X = k > 0 ? template_levels.refine(k, level.positions()) : level.positions();
   }
+  const auto correspondence = std::chrono::steady_clock::now();
   g.set_positions(X);
   result.final_distance = distance_to_target(g, rest);
   SMF::write_positions(g.positions(), template_mesh, np1);
@@ -380,6 +387,7 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
         {CGAL::to_double(location.second[0]), CGAL::to_double(location.second[1]), CGAL::to_double(location.second[2])},
         Eigen::RowVector3d(CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z()))};
   }
+  result.correspondence_seconds = seconds_since(correspondence);
   return result;
 }
 
