@@ -187,12 +187,13 @@ Rate_point xz_point(const ic::Scalar_grid& v, const ic::Sign_grid& g,
   return out;
 }
 
-Rate_point codec_point(const Dataset& d, double step, const Reference& r, bool hausdorff) {
+Rate_point codec_point(const Dataset& d, double step, double tangential_factor, const Reference& r, bool hausdorff) {
   Rate_point out;
   out.parameter = "normal_step";
   out.value = step;
   ic::Encoder_options o;
   o.normal_step = step;
+  o.tangential_factor = tangential_factor;
   command_line::Stopwatch enc_watch;
   const ic::Encoded_stream s = ic::encode_isosurfaces({{&d.volumes[0], d.isovalue}}, d.inside, o);
   out.encode_seconds = enc_watch.seconds();
@@ -509,6 +510,11 @@ int main(int argc, char** argv) {
                                {"sequences", "", "benchmark time-varying coding (FF vs MP) instead"},
                                {"dataset", "TEXT", "only the static datasets whose name contains TEXT"},
                                {"sequence", "A,B", "only the sequences whose name contains A or B"},
+                               {"codec-only", "",
+                                "static datasets: no Draco and xz points (they do not depend on the codec; "
+                                "make_report.py --peers adds them from an earlier run)"},
+                               {"tangential-factor", "F",
+                                "static datasets: the codec's tangential factor (default: the encoder's)"},
                                {"shared", "DIR", "shared data directory (default: the build's)"}});
     a.parse(argc, argv);
     if (a.help_requested()) {
@@ -521,7 +527,8 @@ int main(int argc, char** argv) {
       throw command_line::Bad_input("benchmark: --dataset selects static datasets, not sequences");
     if (a.has("sequences"))
       return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("sequence", ""), os);
-    os << std::setprecision(6) << "{\n  \"datasets\": [";
+    const double factor = a.get_double("tangential-factor", ic::Encoder_options().tangential_factor);
+    os << std::setprecision(6) << "{\n  \"tangential_factor\": " << factor << ",\n  \"datasets\": [";
     bool first = true;
     for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("dataset", ""))) {
       std::cerr << "benchmark: " << d.name << "\n";
@@ -537,11 +544,14 @@ int main(int argc, char** argv) {
       const bool hausdorff = ref.points.size() < 200000;
       std::vector<Rate_point> codec, draco, baseline;
       for (double step : {0.25, 1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128})
-        codec.push_back(codec_point(d, step, r, hausdorff));
-      for (int bits : {8, 9, 10, 11, 12, 13, 14})
-        draco.push_back(draco_point(ref, bits, r, hausdorff));
-      for (int bits : {2, 3, 4, 5, 6})
-        baseline.push_back(xz_point(vol, f.signs, cells, f.exact_positions, bits, r, false));
+        if (step * factor <= 1)  // tangential steps above a voxel are refused
+          codec.push_back(codec_point(d, step, factor, r, hausdorff));
+      if (!a.has("codec-only")) {
+        for (int bits : {8, 9, 10, 11, 12, 13, 14})
+          draco.push_back(draco_point(ref, bits, r, hausdorff));
+        for (int bits : {2, 3, 4, 5, 6})
+          baseline.push_back(xz_point(vol, f.signs, cells, f.exact_positions, bits, r, false));
+      }
       os << (first ? "" : ",") << "\n    {\"name\": \"" << d.name << "\", \"kind\": \"" << d.kind
          << "\", \"dims\": [" << vol.dims[0] << ", " << vol.dims[1] << ", " << vol.dims[2]
          << "], \"isovalue\": " << d.isovalue << ", \"vertices\": " << ref.points.size()

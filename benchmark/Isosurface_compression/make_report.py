@@ -2,6 +2,14 @@
 """Turns the benchmark JSON into a Markdown table and an SVG rate/distortion plot.
 
 Usage: make_report.py RESULTS.json TABLE.md PLOT.svg
+       make_report.py --merge-peers CODEC.json PEERS.json OUT.json
+       make_report.py --factor-table PEERS.json RUN.json...
+--merge-peers completes a --codec-only run (CODEC.json) with the Draco and xz points of the
+same surfaces from an earlier run (PEERS.json): they do not depend on the codec.
+--factor-table prints, per surface and per run (one per tangential factor), the bytes
+Draco/codec at the RMS / Hausdorff distance of Draco at 10 bits (the codec's curve
+interpolated log-log there; "-" where the curve does not reach it), the Draco points read
+from PEERS.json.
 "Ratio at equal distortion": for each codec point, the Draco (or baseline) byte count at
 the same symmetric RMS distortion, interpolated log-log along the peer's curve, divided by
 the codec's byte count (only where the peer's curve covers that distortion).
@@ -134,7 +142,50 @@ def svg(data, key="datasets", colours=None, labels=None, x="bits_per_vertex", xl
     return "\n".join(out) + "\n"
 
 
+def merge_peers(codec_file, peers_file, out_file):
+    data = json.load(open(codec_file))
+    peers = {d["name"]: d for d in json.load(open(peers_file))["datasets"]}
+    for d in data["datasets"]:
+        for key in ("draco", "xz_baseline"):
+            if not d[key]:
+                d[key] = peers[d["name"]][key]
+    json.dump(data, open(out_file, "w"), indent=1)
+
+
+def ratio_at_draco(codec, draco, bits, metric):
+    peer = min(draco, key=lambda p: abs(p["quantization_bits"] - bits))
+    b = interpolate(codec, peer[metric], metric)
+    return None if b is None or peer[metric] <= 0 else peer["bytes"] / b
+
+
+def factor_table(peers_file, runs, bits=10):
+    peers = {d["name"]: d for d in json.load(open(peers_file))["datasets"]}
+    runs = [json.load(open(r)) for r in runs]
+    names = [d["name"] for d in runs[0]["datasets"]]
+    lines = ["| surface | " + " | ".join(f'factor {r.get("tangential_factor", 4):g}' for r in runs) + " |",
+             "|---|" + "---:|" * len(runs)]
+    fmt = lambda x: "-" if x is None else f"{x:.2f}"
+    for name in names:
+        cells = []
+        for r in runs:
+            d = next((d for d in r["datasets"] if d["name"] == name), None)
+            if d is None:
+                cells.append("n/a")
+                continue
+            draco = peers[name]["draco"]
+            cells.append(f'{fmt(ratio_at_draco(d["codec"], draco, bits, "rms"))} / '
+                         f'{fmt(ratio_at_draco(d["codec"], draco, bits, "hausdorff")) if d["hausdorff_measured"] else "-"}')
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main():
+    if sys.argv[1] == "--merge-peers":
+        merge_peers(*sys.argv[2:5])
+        return
+    if sys.argv[1] == "--factor-table":
+        sys.stdout.write(factor_table(sys.argv[2], sys.argv[3:]))
+        return
     data = json.load(open(sys.argv[1]))
     if "sequences" in data:
         open(sys.argv[2], "w").write(sequence_table(data))
