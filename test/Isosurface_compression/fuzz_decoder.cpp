@@ -35,9 +35,12 @@ void assert_invariant(bool condition, const char* what) {
 }
 
 void assert_valid_mesh(const ic::Triangle_soup& mesh, int exponent) {
-  const double extent = double(1u << exponent) + 1;  // grid box [0, 2^n] plus a margin
+  // The grid box [0, 2^n] plus the decoder's margin (check_inside_grid: at most
+  // sqrt(1.125^2 + 0.5) = 1.33 voxels for steps up to a voxel).
+  const double margin = 1.35, extent = double(1u << exponent) + margin;
   for (const auto& p : mesh.points)
-    for (double x : p) assert_invariant(std::isfinite(x) && x >= -1 && x <= extent, "a point outside the grid box");
+    for (double x : p)
+      assert_invariant(std::isfinite(x) && x >= -margin && x <= extent, "a point outside the grid box");
   for (const auto& t : mesh.triangles) {
     for (std::uint32_t v : t) assert_invariant(v < mesh.points.size(), "a dangling vertex index");
     assert_invariant(t[0] != t[1] && t[1] != t[2] && t[2] != t[0], "a triangle repeating a vertex");

@@ -419,9 +419,78 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
             worst_n = std::max(worst_n, comp(fr.normal));
             worst_t = std::max({worst_t, comp(fr.tangent1), comp(fr.tangent2)});
           });
-      EXPECT_LE(worst_n, 0.5 * f.record.normal_step + 1e-9);
+      // Along the normal: half a step plus the closed-loop correction.
+      EXPECT_LE(worst_n, 0.5 * f.record.normal_step +
+                             ic::internal::max_closed_loop_correction * f.record.tangential_step + 1e-9);
       EXPECT_LE(worst_t, 0.5 * f.record.tangential_step + 1e-9);
     }
+}
+
+TEST(GeometryCoder, ClosedLoopCoordinateMeetsTheTangentPlane) {
+  using V = ic::internal::Vec3;
+  const double s = 1 / std::sqrt(2.0);
+  const V n{{0, 0, 1}}, m{{0, s, s}}, x{{0.1, 0.2, 0.3}};
+  const double ts = 0.25, open_loop = x[2];
+  // The line b + t n through a tangential position off x meets the plane through x.
+  for (double dy : {-0.02, 0.0, 0.025}) {  // corrections -dy, within the clamp ts / 8
+    const V b{{0.15, 0.2 + dy, 0}};
+    const double t = ic::internal::closed_loop_normal_coordinate(x, b, n, m, open_loop, ts);
+    const V p{{b[0], b[1], b[2] + t}};
+    EXPECT_NEAR(ic::internal::dot(ic::internal::minus(p, x), m), 0, 1e-12) << dy;
+  }
+  // The correction is clamped, and the open-loop coordinate kept for planes nearly along
+  // the line or an unknown normal.
+  const V far{{0, 1.2, 0}};
+  EXPECT_DOUBLE_EQ(ic::internal::closed_loop_normal_coordinate(x, far, n, m, open_loop, ts),
+                   open_loop - ic::internal::max_closed_loop_correction * ts);
+  const V steep{{0, std::sin(1.1), std::cos(1.1)}}, zero{{0, 0, 0}}, b{{0, 0.1, 0}};
+  EXPECT_EQ(ic::internal::closed_loop_normal_coordinate(x, b, n, steep, open_loop, ts), open_loop);
+  EXPECT_EQ(ic::internal::closed_loop_normal_coordinate(x, b, n, zero, open_loop, ts), open_loop);
+}
+
+TEST(GeometryCoder, ClosedLoopBringsDecodedVerticesCloserToTheTangentPlanes) {
+  // On a sphere at tangential factor 8: the mean distance of the decoded vertices to the
+  // exact surface's tangent planes (at the exact vertices, normal from the centre) is smaller
+  // when the normal coordinates are closed-loop than when they are open-loop, r . n.
+  const ic::Scalar_grid v = test_volumes::sphere(48, 16.3);
+  const ic::Encoded_frame f = encode(v, 0, ic::Inside::below);
+  ic::internal::Vec3 centre{{0, 0, 0}};
+  for (const auto& p : f.exact_positions)
+    for (int k = 0; k < 3; ++k) centre[k] += p[k] / double(f.exact_positions.size());
+  const ic::Quantization q{1.0 / 32, 8.0 / 32};
+  auto mean_plane_distance = [&](const std::vector<ic::internal::Vec3>* closed_loop, std::size_t& bytes) {
+    std::vector<ic::internal::Vec3> positions = f.exact_positions;
+    ic::Bit_encoder coder;
+    ic::internal::code_geometry(coder, coder, f.signs, f.cells, q, ic::Lloyd_quantizer(),
+                                ic::internal::No_prediction(), positions, nullptr, closed_loop);
+    bytes = coder.coder.finish().size();
+    double sum = 0;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      ic::internal::Vec3 u = ic::internal::minus(f.exact_positions[i], centre);
+      const double length = std::sqrt(ic::internal::dot(u, u));
+      for (double& c : u) c /= length;
+      sum += std::abs(ic::internal::dot(ic::internal::minus(positions[i], f.exact_positions[i]), u));
+    }
+    return sum / double(positions.size());
+  };
+  const auto normals = ic::internal::surface_normals(f.signs, f.cells, f.exact_positions);
+  std::size_t open_bytes = 0, closed_bytes = 0;
+  const double open = mean_plane_distance(nullptr, open_bytes);
+  const double closed = mean_plane_distance(&normals, closed_bytes);
+  // (Measured: 0.0089 voxel open-loop, 0.0077 closed-loop, near the 1/128 voxel = a quarter
+  // normal step of the normal quantization alone.)
+  EXPECT_LT(closed, 0.9 * open) << "open loop " << open << ", closed loop " << closed;
+  // At about the same rate (measured: within 2 %).
+  EXPECT_LT(double(closed_bytes), 1.05 * double(open_bytes));
+  // encode_frame codes closed-loop: its decoded positions are those of the closed loop.
+  ic::Encoder_options o;
+  o.tangential_factor = 8;
+  const ic::Encoded_frame g = encode(v, 0, ic::Inside::below, o);
+  std::vector<ic::internal::Vec3> positions = f.exact_positions;
+  ic::Bit_encoder coder;
+  ic::internal::code_geometry(coder, coder, f.signs, f.cells, q, ic::Lloyd_quantizer(),
+                              ic::internal::No_prediction(), positions, nullptr, &normals);
+  EXPECT_EQ(g.decoded_positions, positions);
 }
 
 TEST(GeometryCoder, AveragedVertexNormalsAreCloserToTheSurfaceNormal) {
@@ -795,8 +864,10 @@ TEST(RealVolumes, ConnectivityRoundTripBitExactAndGeometryBounded) {
             ic::decode_frame(header_of(v, f.signs.exponent(), ic::Inside::above), f.record);
         EXPECT_TRUE(d.connectivity.signs == f.signs);
         ASSERT_EQ(d.mesh.points.size(), f.exact_positions.size());
-        const double bound = 0.5 * std::sqrt(std::pow(f.record.normal_step, 2) +
-                                             2 * std::pow(f.record.tangential_step, 2));
+        // Half a step per frame axis, plus the closed-loop correction along the normal.
+        const double ns = f.record.normal_step, ts = f.record.tangential_step;
+        const double bound =
+            std::sqrt(std::pow(0.5 * ns + ic::internal::max_closed_loop_correction * ts, 2) + 0.5 * ts * ts);
         double worst = 0;
         for (std::size_t i = 0; i < d.mesh.points.size(); ++i)
           worst = std::max(worst, std::sqrt(ic::internal::squared_distance(d.mesh.points[i],

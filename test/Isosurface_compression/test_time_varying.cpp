@@ -202,8 +202,8 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
       const auto& cells = decoded[i].connectivity.cells;
       const auto exact = ic::qef_positions(ic::Signed_field(seq.volumes[i], seq.isovalue, seq.inside), e.signs, cells);
       EXPECT_EQ(decoded[i].mesh.triangles, ic::internal::contour_cells(e.signs, cells, 1, exact).triangles);
-      // Normal components within a step (predicted, Lloyd levels) or half a step (static);
-      // tangential ones within half their step.
+      // Normal components within a step (predicted, Lloyd levels) or half a step (static)
+      // plus the closed-loop correction; tangential ones within half their step.
       const double ns = s.frames[i].normal_step, ts = s.frames[i].tangential_step;
       double worst_n = 0, worst_t = 0;
       std::size_t v = 0;
@@ -218,7 +218,7 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
             worst_t = std::max({worst_t, std::abs(ic::internal::dot(d, fr.tangent1)),
                                 std::abs(ic::internal::dot(d, fr.tangent2))});
           });
-      EXPECT_LE(worst_n, (predicted ? 1.0 : 0.5) * ns + 1e-9);
+      EXPECT_LE(worst_n, (predicted ? 1.0 : 0.5) * ns + ic::internal::max_closed_loop_correction * ts + 1e-9);
       EXPECT_LE(worst_t, 0.5 * ts + 1e-9);
     }
     EXPECT_GE(p_frames, 2u) << "the moving blobs are predicted";

@@ -337,11 +337,12 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   // Lloyd levels from a first pass over the residuals (the thresholds, hence the residual
   // indices, do not depend on the levels), then the real pass.
   std::vector<double> residuals;
+  const std::vector<Vec3> normals = surface_normals(a.signs, a.cells, a.exact_positions);
   {
     std::vector<Vec3> positions = a.exact_positions;
     Bit_encoder u, v;
     Block_predictor predict(reference, p, blocks, motion);
-    code_geometry(u, v, a.signs, a.cells, q, p.lloyd, predict, positions, &residuals);
+    code_geometry(u, v, a.signs, a.cells, q, p.lloyd, predict, positions, &residuals, &normals);
   }
   p.lloyd = Lloyd_quantizer::fit(residuals);
   Encoded_frame out = start_frame(a, isovalue, q);
@@ -349,7 +350,8 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   out.decoded_positions = a.exact_positions;
   Bit_encoder unpredicted, predicted;
   Block_predictor predict(reference, p, blocks, motion);
-  code_geometry(unpredicted, predicted, a.signs, a.cells, q, p.lloyd, predict, out.decoded_positions);
+  code_geometry(unpredicted, predicted, a.signs, a.cells, q, p.lloyd, predict, out.decoded_positions, nullptr,
+                &normals);
   std::vector<std::uint8_t> diagonals = encode_diagonals(a.signs, a.cells, out.decoded_positions, a.exact_diagonals);
   std::vector<std::uint8_t> parameters = p.bytes();
   std::vector<std::uint8_t> predicted_bytes = predicted.coder.finish(), unpredicted_bytes = unpredicted.coder.finish();

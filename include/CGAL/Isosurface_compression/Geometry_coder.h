@@ -6,16 +6,23 @@
 // Cell_tables.h), a normal axis f.normal (the table normal averaged over the neighbouring
 // cells, vertex_normals()) and tangent axes f.tangent1, f.tangent2. The residual
 // r = x - (o + f.origin) is quantized as
-//   q_n = round(r . normal / normal_step),  q_t = round(r . tangent_i / tangential_step),
+//   q_t = round(r . tangent_i / tangential_step),  b = o + f.origin + sum q_t tangential_step tangent_i,
+//   q_n = round(t* / normal_step),  t* = r . normal + clamp(e . m / (normal . m), +- ts / 8),
 // with normal_step <= tangential_step (the normal component carries the shape), and
-// reconstructed as o + f.origin + q_n normal_step normal + sum q_t tangential_step tangent_i
-// (not clamped: each component of the reconstruction error is at most half its step, so a
-// vertex leaves its cell by at most that much). The q are coded with code_integer(), the
+// reconstructed as b + q_n normal_step normal. t* is closed-loop (encoder only: the decoder
+// just reconstructs): e = x - b - (r . normal) normal is the tangential quantization error
+// and m the exact surface's normal at x (surface_normals()), so the decoder's line b + t normal
+// meets the exact surface's tangent plane at t*, and the tangential error slides the vertex
+// along the surface instead of off it (closed_loop_normal_coordinate(); the open-loop
+// r . normal where normal . m < 1/2). Not clamped to the cell: each tangential component of
+// the reconstruction error is at most half its step, the normal one at most half a normal
+// step plus ts / 8 (ts the tangential step), so a vertex leaves its cell by at most that
+// much. The q are coded with code_integer(), the
 // tangential ones first, each in its own context set per configuration c, then the normal one
 // in a context set chosen by the plane of the decoded neighbours (normal_context()).
 // Predicted vertices (P-frames, Vertex_prediction.h) differ in the normal component only:
 // with b the decoded tangential position and s the predicted normal coordinate there,
-//   q_n = round((r . normal - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
+//   q_n = round((t* - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
 // level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
 // context sets chosen by the decoded neighbours' plane relative to s; the predicted vertices' residuals go to their own stream.
 // Triangulation: each quad of the exact surface is split along its shorter diagonal. The
@@ -165,6 +172,52 @@ inline unsigned normal_context(const Vertex_neighbourhoods& neighbourhoods, cons
   return unsigned(7 + (s < 0 ? -k : k));
 }
 
+/// The exact surface's unit normal at each of its vertices (`positions`: the exact
+/// dual-contouring vertices, for_each_cell_vertex order): the sum of the vector areas
+/// (p2 - p0) x (p3 - p1) / 2 of the quads around the vertex, normalized (zero where the sum
+/// vanishes). Either split of a quad has that vector area, so the exact diagonals are not
+/// needed. Encoder only: the decoder does not know the exact surface.
+inline std::vector<Vec3> surface_normals(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                                         const std::vector<Vec3>& positions) {
+  std::vector<Vec3> sum(positions.size(), Vec3{{0, 0, 0}});
+  contour_cells(g, cells, 1, positions, [&](const std::vector<Vec3>& P, const std::array<std::uint32_t, 4>& q) {
+    const Vec3 area = cross(minus(P[q[2]], P[q[0]]), minus(P[q[3]], P[q[1]]));
+    for (std::uint32_t v : q)
+      for (int k = 0; k < 3; ++k) sum[v][k] += area[k];
+    return true;
+  });
+  for (Vec3& m : sum) {
+    const double length = std::sqrt(dot(m, m));
+    if (length > 0)
+      for (double& c : m) c /= length;
+  }
+  return sum;
+}
+
+/// Largest closed-loop correction of a normal coordinate, in tangential steps (see
+/// closed_loop_normal_coordinate()): half a normal step at the default tangential factor 4.
+/// The correction a vertex needs is about tan(angle between n and m) times its tangential
+/// error (at most ts / sqrt(2)); on the smooth shapes 1/8 ts clips little of it, while
+/// 1/4 and 1/2 (measured) let the noisy scans' rough normals push vertices off the surface:
+/// 3-7 % higher Hausdorff distances there at the same RMS.
+constexpr double max_closed_loop_correction = 0.125;
+
+/// The normal coordinate an encoder quantizes (closed loop): with b the decoded tangential
+/// position of the vertex x (so x - b = r . n n + the tangential error e), the coordinate t
+/// at which the decoder's line b + t n meets the exact surface's tangent plane at x (unit
+/// normal m):
+///   t* = (x - b) . m / (n . m) = r . n + e . m / (n . m),
+/// clamped to r . n +- max_closed_loop_correction * tangential_step; the open-loop r . n
+/// where that plane is within 60 degrees of the line (|n . m| < 1/2, m zero included). The
+/// tangential error then slides the decoded vertex along the surface instead of off it.
+inline double closed_loop_normal_coordinate(const Vec3& x, const Vec3& b, const Vec3& n, const Vec3& m,
+                                            double open_loop, double tangential_step) {
+  const double nm = dot(n, m);
+  if (!(std::abs(nm) >= 0.5)) return open_loop;
+  const double limit = max_closed_loop_correction * tangential_step;
+  return open_loop + std::clamp(dot(minus(x, b), m) / nm - open_loop, -limit, limit);
+}
+
 /// Context sets of the residual components.
 struct Geometry_models {
   std::vector<Integer_models> normal = std::vector<Integer_models>(normal_contexts);
@@ -179,11 +232,15 @@ struct Geometry_models {
 /// (Vertex_predictor's interface); predicted vertices go to
 /// `predicted`, the others to `unpredicted` (the same coder in static coding). The residuals
 /// of predicted normal components, in steps, are appended to `predicted_residuals` if given.
+/// An encoder passes the exact surface's normals (surface_normals()) as `closed_loop`: the
+/// normal coordinates are then closed-loop (closed_loop_normal_coordinate()); a decoder, or an
+/// encoder without them (open loop: the normal coordinate r . n), passes null.
 template <class Coder, class Predict>
 void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
                    const std::vector<Cell_key>& cells, const Quantization& q,
                    const Lloyd_quantizer& lloyd, Predict&& predict, std::vector<Vec3>& positions,
-                   std::vector<double>* predicted_residuals = nullptr) {
+                   std::vector<double>* predicted_residuals = nullptr,
+                   const std::vector<Vec3>* closed_loop = nullptr) {
   const Vertex_neighbourhoods neighbourhoods(g, cells);
   const std::vector<Vec3> normals = vertex_normals(g, cells, neighbourhoods);
   Geometry_models models;
@@ -203,10 +260,13 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
     Vec3 b;
     for (int k = 0; k < 3; ++k)
       b[k] = base[k] + q1 * q.tangential_step * f.tangent1[k] + q2 * q.tangential_step * f.tangent2[k];
+    // The coordinate to quantize along the normal (the encoder's; a decoder ignores it).
+    double target = dot(r, f.normal);
+    if (closed_loop) target = closed_loop_normal_coordinate(x, b, f.normal, (*closed_loop)[i], target, q.tangential_step);
     double normal_coordinate;
     if (prediction) {
       const double s = predict.normal_coordinate(*prediction, b, f.normal);
-      const double e = (dot(r, f.normal) - s) / q.normal_step;
+      const double e = (target - s) / q.normal_step;
       if (predicted_residuals) predicted_residuals->push_back(e);
       const std::int32_t qn =
           code_integer(coder, std::int32_t(Lloyd_quantizer::index(e)),
@@ -215,7 +275,7 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
     } else {
       const unsigned context = normal_context(neighbourhoods, o, i, normals, positions, b, q.normal_step, 0);
       const std::int32_t qn =
-          code_integer(coder, std::int32_t(std::lround(dot(r, f.normal) / q.normal_step)), models.normal[context]);
+          code_integer(coder, std::int32_t(std::lround(target / q.normal_step)), models.normal[context]);
       normal_coordinate = qn * q.normal_step;
     }
     for (int k = 0; k < 3; ++k) x[k] = b[k] + normal_coordinate * f.normal[k];
@@ -248,11 +308,13 @@ struct Diagonal_split {
 
 namespace internal {
 
-/// An encoder's vertex lies in its cell up to its reconstruction error (half a step per
-/// frame axis; a full normal step for predicted vertices): anything farther outside the grid
-/// box comes from corrupted residuals.
+/// An encoder's vertex lies in its cell up to its reconstruction error (half a tangential
+/// step per tangent axis; along the normal half a normal step, a full one for predicted
+/// vertices, plus the closed-loop correction of at most max_closed_loop_correction
+/// tangential steps): anything farther outside the grid box comes from corrupted residuals.
 inline void check_inside_grid(const std::vector<Vec3>& positions, const Sign_grid& g, const Quantization& q) {
-  const double slack = std::sqrt(q.normal_step * q.normal_step + 0.5 * q.tangential_step * q.tangential_step);
+  const double normal = q.normal_step + max_closed_loop_correction * q.tangential_step;
+  const double slack = std::sqrt(normal * normal + 0.5 * q.tangential_step * q.tangential_step);
   const double high = double(g.size() - 1) + slack;
   for (const auto& p : positions)
     for (double x : p)
@@ -301,7 +363,9 @@ inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g,
                                                  const Quantization& q,
                                                  std::vector<std::array<double, 3>>& positions) {
   Bit_encoder coder;
-  internal::code_geometry(coder, coder, g, cells, q, Lloyd_quantizer(), internal::No_prediction(), positions);
+  const std::vector<internal::Vec3> normals = internal::surface_normals(g, cells, positions);
+  internal::code_geometry(coder, coder, g, cells, q, Lloyd_quantizer(), internal::No_prediction(), positions,
+                          nullptr, &normals);
   return coder.coder.finish();
 }
 
