@@ -197,9 +197,9 @@ inline std::vector<Vec3> surface_normals(const Sign_grid& g, const std::vector<C
 /// Largest closed-loop correction of a normal coordinate, in tangential steps (see
 /// closed_loop_normal_coordinate()): half a normal step at the default tangential factor 4.
 /// The correction a vertex needs is about tan(angle between n and m) times its tangential
-/// error (at most ts / sqrt(2)); on the smooth shapes 1/8 ts clips little of it, while
-/// 1/4 and 1/2 (measured) let the noisy scans' rough normals push vertices off the surface:
-/// 3-7 % higher Hausdorff distances there at the same RMS.
+/// error (at most ts / sqrt(2)); 1/8 ts keeps most of the smooth shapes' gain, while 1/4
+/// and 1/2 let the noisy scans' rough normals push vertices off the surface (measured: 1-4 %
+/// and 3-7 % more bytes there at Draco's 10-bit Hausdorff distance, see the manual).
 constexpr double max_closed_loop_correction = 0.125;
 
 /// The normal coordinate an encoder quantizes (closed loop): with b the decoded tangential
