@@ -437,10 +437,12 @@ struct Decoded_frame {
   Triangle_soup mesh;
 };
 
-/// Decodes frame `record` of a stream with `header`, up to octree level `level` (-1 = all).
-/// A P-frame decoded in full needs the previous frame's decoded surface, `previous`.
-inline Decoded_frame decode_frame(const Stream_header& header, const Frame_record& record,
-                                  int level = -1, const Reference_surface* previous = nullptr) {
+namespace internal {
+
+/// decode_frame(); at full resolution it also hands the frame's Cell_vertices (built once for
+/// the geometry's contouring) to `cells` if given, for the next frame's Reference_surface.
+inline Decoded_frame decode_frame(const Stream_header& header, const Frame_record& record, int level,
+                                  const Reference_surface* previous, std::optional<Cell_vertices>* cells) {
   const int n = header.exponent;
   if (level < 0) level = n;
   if (level > n)
@@ -480,25 +482,42 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
     out.mesh = internal::contour_cells(g, crossed, size, internal::predicted_positions(g, crossed, size));
     return out;
   }
-  if (internal::vertex_count(g, crossed, 1) != record.vertex_count)
+  Cell_vertices index(g, crossed);
+  if (index.vertex_count() != record.vertex_count)
     throw Corrupt_stream("vertex count does not match the connectivity");
   const Quantization q{record.normal_step, record.tangential_step};
+  // The decoded surface: the positions and the triangulation corrected by the flip stream.
+  auto contour = [&](const std::vector<std::uint8_t>& flips, std::vector<Vec3> positions) {
+    Bit_decoder coder{Range_decoder(flips.data(), flips.size())};
+    Diagonal_split<Bit_decoder> split{coder};
+    out.mesh = contour_cells(index, crossed, std::move(positions), split);
+    if (cells) cells->emplace(std::move(index));
+  };
   if (!predicted) {
-    out.mesh = decode_surface(record.sections[3], g, crossed, decode_geometry(record.sections[2], g, crossed, q));
+    contour(record.sections[3], decode_geometry(record.sections[2], g, crossed, q));
     return out;
   }
-  const std::vector<Cell_key> blocks = internal::vertex_blocks(g, crossed, p->block_size, nullptr);
+  const std::vector<Cell_key> blocks = vertex_blocks(g, crossed, p->block_size, nullptr);
   if (sign_prediction && blocks != predicted_blocks)
     throw Corrupt_stream("the connectivity's macroblocks are not those of its vertices");
   if (!sign_prediction) motion = decode_motion(record.sections[3], blocks, p->motion_limit(n));
-  std::vector<internal::Vec3> positions(record.vertex_count, {{0, 0, 0}});
+  std::vector<Vec3> positions(record.vertex_count, {{0, 0, 0}});
   Bit_decoder predicted_coder{Range_decoder(record.sections[4].data(), record.sections[4].size())};
   Bit_decoder unpredicted_coder{Range_decoder(record.sections[5].data(), record.sections[5].size())};
-  internal::Block_predictor predict(*previous, *p, blocks, motion);
-  internal::code_geometry(unpredicted_coder, predicted_coder, g, crossed, q, p->lloyd, predict, positions);
-  internal::check_inside_grid(positions, g, q);
-  out.mesh = decode_surface(record.sections[6], g, crossed, std::move(positions));
+  Block_predictor predict(*previous, *p, blocks, motion);
+  code_geometry(unpredicted_coder, predicted_coder, g, crossed, q, p->lloyd, predict, positions);
+  check_inside_grid(positions, g, q);
+  contour(record.sections[6], std::move(positions));
   return out;
+}
+
+}  // namespace internal
+
+/// Decodes frame `record` of a stream with `header`, up to octree level `level` (-1 = all).
+/// A P-frame decoded in full needs the previous frame's decoded surface, `previous`.
+inline Decoded_frame decode_frame(const Stream_header& header, const Frame_record& record,
+                                  int level = -1, const Reference_surface* previous = nullptr) {
+  return internal::decode_frame(header, record, level, previous, nullptr);
 }
 
 /// Decodes the frames of a stream in order, keeping what the next P-frame predicts from.
@@ -512,17 +531,19 @@ public:
   /// for the frames after it.
   Decoded_frame decode(const Frame_record& record, int level = -1) {
     std::optional<Reference_surface> previous;
-    if (record.type == Frame_type::predicted && last_)
-      previous.emplace(last_->connectivity.signs, last_->connectivity.cells, last_->mesh);
+    if (record.type == Frame_type::predicted) previous.swap(last_);
     last_.reset();  // after a failure, P-frames are refused until the next I-frame
-    Decoded_frame d = decode_frame(header_, record, -1, previous ? &*previous : nullptr);
-    last_ = d;
-    return level < 0 || level == header_.exponent ? d : decode_frame(header_, record, level, previous ? &*previous : nullptr);
+    const Reference_surface* p = previous ? &*previous : nullptr;
+    std::optional<internal::Cell_vertices> cells;
+    Decoded_frame d = internal::decode_frame(header_, record, -1, p, &cells);
+    last_.emplace(d.connectivity.signs, std::move(*cells), d.mesh);
+    if (level < 0 || level == header_.exponent) return d;
+    return decode_frame(header_, record, level, p);
   }
 
 private:
   Stream_header header_;
-  std::optional<Decoded_frame> last_;  // at full resolution: its cells are the crossed ones
+  std::optional<Reference_surface> last_;  // the last frame decoded in full, what a P-frame predicts from
 };
 
 /// Decodes the frames `first` .. end of a stream to world-coordinate meshes; `first` must be

@@ -60,50 +60,6 @@ struct Vertex_prediction {
 
 namespace internal {
 
-/// Map from grid cells to (first vertex, vertex count): a top-level array over 8^3-cell
-/// tiles, each tile a dense array allocated when first used, so memory follows the surface.
-class Cell_vertex_table {
-public:
-  Cell_vertex_table() = default;
-  explicit Cell_vertex_table(int exponent)
-      : tiles_per_axis_(((std::uint32_t(1) << exponent) + 7) / 8),
-        tile_of_(std::size_t(tiles_per_axis_) * tiles_per_axis_ * tiles_per_axis_, -1) {}
-
-  void insert(const std::array<std::uint32_t, 3>& o, std::uint32_t first, std::uint32_t count) {
-    std::int32_t& t = tile_of_[tile_index(o)];
-    if (t < 0) {
-      t = std::int32_t(tiles_.size());
-      tiles_.emplace_back();
-      tiles_.back().fill(0);
-    }
-    tiles_[std::size_t(t)][entry_index(o)] = (first << 3) | count;  // count <= 4
-  }
-
-  /// Calls visit(vertex) for the vertices of the cell at `o` (any coordinates).
-  template <class Visit>
-  void for_each_vertex(const std::array<std::int64_t, 3>& o, Visit&& visit) const {
-    const std::int64_t cells = std::int64_t(tiles_per_axis_) * 8;
-    for (std::int64_t c : o)
-      if (c < 0 || c >= cells) return;
-    const std::array<std::uint32_t, 3> u{{std::uint32_t(o[0]), std::uint32_t(o[1]), std::uint32_t(o[2])}};
-    const std::int32_t t = tile_of_[tile_index(u)];
-    if (t < 0) return;
-    const std::uint32_t e = tiles_[std::size_t(t)][entry_index(u)];
-    for (std::uint32_t i = 0; i < (e & 7u); ++i) visit((e >> 3) + i);
-  }
-
-private:
-  std::size_t tile_index(const std::array<std::uint32_t, 3>& o) const {
-    return (std::size_t(o[2] / 8) * tiles_per_axis_ + o[1] / 8) * tiles_per_axis_ + o[0] / 8;
-  }
-  static std::size_t entry_index(const std::array<std::uint32_t, 3>& o) {
-    return (o[2] % 8) * 64 + (o[1] % 8) * 8 + o[0] % 8;
-  }
-  std::uint32_t tiles_per_axis_ = 0;
-  std::vector<std::int32_t> tile_of_;
-  std::vector<std::array<std::uint32_t, 512>> tiles_;
-};
-
 inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 inline Vec3 minus(const Vec3& a, const Vec3& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
 inline Vec3 cross(const Vec3& a, const Vec3& b) {
@@ -119,15 +75,11 @@ public:
   /// `cells`: the crossed grid cells of `signs` in stream order; `surface`: the decoded
   /// mesh, one point per (cell, patch) in that order.
   Reference_surface(const Sign_grid& signs, const std::vector<Cell_key>& cells, Triangle_soup surface)
-      : signs_(signs), surface_(std::move(surface)), table_(signs.exponent()) {
+      : Reference_surface(signs, internal::Cell_vertices(signs, cells), std::move(surface)) {}
+  /// The same from the Cell_vertices of those cells (built by the frame's decoder).
+  Reference_surface(Sign_grid signs, internal::Cell_vertices cells, Triangle_soup surface)
+      : signs_(std::move(signs)), surface_(std::move(surface)), cells_(std::move(cells)) {
     using internal::Vec3;
-    std::uint32_t next = 0;
-    for (Cell_key k : cells) {
-      const auto o = cell_origin(k);
-      const std::uint32_t count = internal::cell_tables().patch_count[cell_configuration(signs, o, 1)];
-      table_.insert(o, next, count);
-      next += count;
-    }
     normals_.assign(surface_.points.size(), Vec3{{0, 0, 0}});
     for (const auto& t : surface_.triangles) {
       const Vec3 a = internal::minus(surface_.points[t[1]], surface_.points[t[0]]);
@@ -154,7 +106,7 @@ public:
   const Sign_grid& signs() const { return signs_; }
   const Triangle_soup& surface() const { return surface_; }
   const std::vector<internal::Vec3>& normals() const { return normals_; }
-  const internal::Cell_vertex_table& table() const { return table_; }
+  const internal::Cell_vertex_table& table() const { return cells_.table(); }
   /// Calls visit(triangle) for the triangles incident to vertex v.
   template <class Visit>
   void for_each_incident_triangle(std::uint32_t v, Visit&& visit) const {
@@ -166,7 +118,7 @@ private:
   Triangle_soup surface_;
   std::vector<internal::Vec3> normals_;
   std::vector<std::uint32_t> ring_start_, ring_;
-  internal::Cell_vertex_table table_;
+  internal::Cell_vertices cells_;
 };
 
 /// Predicts vertices of the new frame from a reference surface and a block's motion.
@@ -190,10 +142,8 @@ public:
     const auto& N = reference_.normals();
     candidates_.clear();
     const std::array<std::int64_t, 3> shift{{std::llround(T[0]), std::llround(T[1]), std::llround(T[2])}};
-    for (int i = 0; i < 27; ++i)
-      reference_.table().for_each_vertex(
-          {{o[0] + shift[0] + i % 3 - 1, o[1] + shift[1] + (i / 3) % 3 - 1, o[2] + shift[2] + i / 9 - 1}},
-          [&](std::uint32_t v) { candidates_.push_back(v); });
+    reference_.table().for_each_vertex_around<true>({{o[0] + shift[0], o[1] + shift[1], o[2] + shift[2]}},
+                                                    [&](std::uint32_t v) { candidates_.push_back(v); });
     if (candidates_.empty()) return std::nullopt;
     std::array<double, 8> distance;
     for (unsigned c = 0; c < 8; ++c) {

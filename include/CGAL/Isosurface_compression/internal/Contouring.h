@@ -6,6 +6,7 @@
 
 #include <CGAL/Isosurface_compression/Sign_octree.h>
 #include <CGAL/Isosurface_compression/internal/Cell_tables.h>
+#include <CGAL/Isosurface_compression/internal/Cell_vertex_table.h>
 
 #include <algorithm>
 #include <array>
@@ -49,41 +50,6 @@ inline std::size_t vertex_count(const Sign_grid& g, const std::vector<Cell_key>&
   return n;
 }
 
-/// The cells of a list (edge `size`) sorted by key, with their configuration and first
-/// vertex (for_each_cell_vertex order): finds the vertices of a cell from its lowest corner.
-class Cell_vertex_index {
-public:
-  struct Entry {
-    Cell_key key;
-    std::uint32_t first_vertex;
-    std::uint8_t config;
-  };
-  Cell_vertex_index(const Sign_grid& g, const std::vector<Cell_key>& cells, std::uint32_t size)
-      : size_(size), grid_size_(g.size()) {
-    entries_.reserve(cells.size());
-    std::uint32_t next = 0;
-    for (Cell_key k : cells) {
-      const unsigned config = cell_configuration(g, cell_origin(k), size);
-      entries_.push_back({k, next, std::uint8_t(config)});
-      next += cell_tables().patch_count[config];
-    }
-    std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
-  }
-  /// The listed cell with lowest corner o, or null.
-  const Entry* find(const std::array<std::int64_t, 3>& o) const {
-    for (std::int64_t c : o)
-      if (c < 0 || c + size_ >= grid_size_) return nullptr;
-    const Cell_key k = cell_key(std::uint32_t(o[0]), std::uint32_t(o[1]), std::uint32_t(o[2]));
-    auto it = std::lower_bound(entries_.begin(), entries_.end(), k,
-                               [](const Entry& e, Cell_key key) { return e.key < key; });
-    return it == entries_.end() || it->key != k ? nullptr : &*it;
-  }
-
-private:
-  std::int64_t size_, grid_size_;
-  std::vector<Entry> entries_;
-};
-
 /// Predicted vertex positions (the frames' origins) of the crossed cells: the surface of the
 /// sign grid alone.
 inline std::vector<Vec3> predicted_positions(const Sign_grid& g,
@@ -108,27 +74,26 @@ inline bool shorter_diagonal_02(const std::vector<Vec3>& P, const std::array<std
 /// Dual contouring of the crossed cells `cells` (edge `size`) of a sign grid; `positions`
 /// holds one point per (cell, patch) in for_each_cell_vertex order. Watertight and manifold
 /// as long as every crossed cell of that size is listed. split(points, quad) chooses each
-/// quad's diagonal (true: q0-q2), called once per quad in a fixed order.
+/// quad's diagonal (true: q0-q2), called once per quad in a fixed order. `index` is the
+/// Cell_vertices of `cells` (the decoder builds it once and keeps it for the next frame).
 template <class Split>
-Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_key>& cells,
-                            std::uint32_t size, std::vector<Vec3> positions, Split&& split) {
+Triangle_soup contour_cells(const Cell_vertices& index, const std::vector<Cell_key>& cells,
+                            std::vector<Vec3> positions, Split&& split) {
   const Cell_tables& t = cell_tables();
-  const Cell_vertex_index index(g, cells, size);
-  std::vector<std::uint8_t> configs(cells.size());
-  for (std::size_t i = 0; i < cells.size(); ++i)
-    configs[i] = std::uint8_t(cell_configuration(g, cell_origin(cells[i]), size));
   Triangle_soup soup;
   soup.points = std::move(positions);
-  auto vertex_of = [&](std::array<std::int64_t, 3> o, unsigned edge) -> std::int64_t {
-    const Cell_vertex_index::Entry* e = index.find(o);
-    if (!e) return -1;
-    const int p = t.patch_of_edge[e->config][edge];
-    return p < 0 ? -1 : std::int64_t(e->first_vertex) + p;
+  soup.triangles.reserve(2 * soup.points.size());
+  auto vertex_of = [&](const std::array<std::int64_t, 3>& o, unsigned edge) -> std::int64_t {
+    std::uint32_t first;
+    unsigned config;
+    if (!index.find(o, first, config)) return -1;
+    const int p = t.patch_of_edge[config][edge];
+    return p < 0 ? -1 : std::int64_t(first) + p;
   };
-  const std::int64_t s = size;
+  const std::int64_t s = index.cell_size();
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const auto o = cell_origin(cells[i]);
-    const unsigned config = configs[i];
+    const unsigned config = index.cell_configuration_of(i);
     for (unsigned d = 0; d < 3; ++d) {
       // The edge of this cell along axis d from its lowest corner (local edge 4d).
       const bool start_inside = config & 1u;
@@ -159,6 +124,12 @@ Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_key>& cel
     }
   }
   return soup;
+}
+
+template <class Split>
+Triangle_soup contour_cells(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                            std::uint32_t size, std::vector<Vec3> positions, Split&& split) {
+  return contour_cells(Cell_vertices(g, cells, size), cells, std::move(positions), split);
 }
 
 /// Dual contouring with every quad split along its shorter diagonal.
