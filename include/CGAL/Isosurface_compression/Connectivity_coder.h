@@ -135,7 +135,10 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
       const bool sign = config == 255;
       if (leaves.code(is_leaf(level, key), models.leaf_bit(level, sign, leaf_context(sign)))) {
         const std::array<std::uint32_t, 3> hi{{o[0] + size, o[1] + size, o[2] + size}};
-        signs.fill_box(o, hi, sign);
+        // Of the box, only its corners can have been coded (every earlier level has a spacing
+        // of at least `size`), all with `sign`; the rest still holds the decoder's initial
+        // outside (or the encoder's true signs): an outside leaf changes no sign.
+        if (sign) signs.fill_box(o, hi, true);
         known.fill_box(o, hi, true);
       } else {
         next.push_back(key);

@@ -87,15 +87,20 @@ private:
   std::size_t row(std::uint32_t y, std::uint32_t z) const {
     return (std::size_t(z) * size_ + y) * words_per_row_;
   }
+  // Bits x0 .. x1 of row (y, z): masked first and last words, whole words in between.
   void fill_row(std::uint32_t y, std::uint32_t z, std::uint32_t x0, std::uint32_t x1, bool v) {
     std::uint64_t* w = words_.data() + row(y, z);
-    for (std::uint32_t b = x0 >> 6; b <= (x1 >> 6); ++b) {
-      const std::uint32_t from = std::max(x0, b * 64) - b * 64;
-      const std::uint32_t to = std::min(x1, b * 64 + 63) - b * 64;
-      const std::uint64_t m = (to == 63 ? ~std::uint64_t(0) : ((std::uint64_t(1) << (to + 1)) - 1)) &
-                              ~((std::uint64_t(1) << from) - 1);
-      w[b] = v ? (w[b] | m) : (w[b] & ~m);
+    const std::uint32_t b0 = x0 >> 6, b1 = x1 >> 6;
+    const std::uint64_t all = ~std::uint64_t(0);
+    const std::uint64_t first = all << (x0 & 63), last = all >> (63 - (x1 & 63));
+    auto apply = [&](std::uint64_t& word, std::uint64_t m) { word = v ? (word | m) : (word & ~m); };
+    if (b0 == b1) {
+      apply(w[b0], first & last);
+      return;
     }
+    apply(w[b0], first);
+    for (std::uint32_t b = b0 + 1; b < b1; ++b) w[b] = v ? all : 0;
+    apply(w[b1], last);
   }
   int exponent_ = 0;
   std::uint32_t size_ = 0, words_per_row_ = 0;
