@@ -81,14 +81,9 @@ public:
   /// Calls visit(j, config, patch) for every vertex j of the 26 cells around the cell at o.
   template <class Visit>
   void for_each_neighbour_vertex(const std::array<std::uint32_t, 3>& o, Visit&& visit) const {
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          table_.for_each_vertex({{o[0] + dx, o[1] + dy, o[2] + dz}}, [&](std::uint32_t j) {
-            visit(j, unsigned(frame_[j] / 4), unsigned(frame_[j] % 4));
-          });
-        }
+    table_.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, [&](std::uint32_t j) {
+      visit(j, unsigned(frame_[j] / 4), unsigned(frame_[j] % 4));
+    });
   }
 
 private:

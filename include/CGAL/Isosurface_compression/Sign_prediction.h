@@ -102,19 +102,19 @@ public:
     }
     const internal::Vec3& T = *motion;
     const internal::Vec3 y{{q[0] + T[0], q[1] + T[1], q[2] + T[2]}};
+    // The lattice point nearest y (|y| is far below 2^52: the motion is bounded by the grid).
+    const std::array<std::int64_t, 3> c{
+        {internal::round_to_integer(y[0]), internal::round_to_integer(y[1]), internal::round_to_integer(y[2])}};
     const std::int64_t last = std::int64_t(previous.size()) - 1;
-    auto lattice = [&](double x) { return std::uint32_t(std::clamp<std::int64_t>(std::llround(x), 0, last)); };
-    const bool at_lattice = previous.get(lattice(y[0]), lattice(y[1]), lattice(y[2]));
+    auto lattice = [&](std::int64_t x) { return std::uint32_t(std::clamp<std::int64_t>(x, 0, last)); };
+    const bool at_lattice = previous.get(lattice(c[0]), lattice(c[1]), lattice(c[2]));
     const auto& P = reference_.surface().points;
     std::uint32_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
-    const std::array<std::int64_t, 3> c{{std::llround(y[0]), std::llround(y[1]), std::llround(y[2])}};
-    for (int i = 0; i < 8; ++i)
-      reference_.table().for_each_vertex({{c[0] - 1 + (i & 1), c[1] - 1 + ((i >> 1) & 1), c[2] - 1 + (i >> 2)}},
-                                         [&](std::uint32_t v) {
-                                           const double d = internal::squared_distance(y, P[v]);
-                                           if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
-                                         });
+    reference_.table().for_each_vertex_in_box<2>({{c[0] - 1, c[1] - 1, c[2] - 1}}, [&](std::uint32_t v) {
+      const double d = internal::squared_distance(y, P[v]);
+      if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
+    });
     if (best == std::numeric_limits<double>::infinity()) return {at_lattice, at_lattice};
     return {internal::dot(reference_.normals()[nearest], internal::minus(y, P[nearest])) < 0, at_lattice};
   }

@@ -141,20 +141,25 @@ public:
     const auto& P = reference_.surface().points;
     const auto& N = reference_.normals();
     candidates_.clear();
-    const std::array<std::int64_t, 3> shift{{std::llround(T[0]), std::llround(T[1]), std::llround(T[2])}};
+    points_.clear();
+    const std::array<std::int64_t, 3> shift{
+        {internal::round_to_integer(T[0]), internal::round_to_integer(T[1]), internal::round_to_integer(T[2])}};
     reference_.table().for_each_vertex_around<true>({{o[0] + shift[0], o[1] + shift[1], o[2] + shift[2]}},
-                                                    [&](std::uint32_t v) { candidates_.push_back(v); });
+                                                    [&](std::uint32_t v) {
+                                                      candidates_.push_back(v);
+                                                      points_.push_back(P[v]);
+                                                    });
     if (candidates_.empty()) return std::nullopt;
     std::array<double, 8> distance;
     for (unsigned c = 0; c < 8; ++c) {
       const Vec3 y{{o[0] + (c & 1) + T[0], o[1] + ((c >> 1) & 1) + T[1], o[2] + ((c >> 2) & 1) + T[2]}};
-      std::uint32_t nearest = candidates_[0];
+      std::size_t nearest = 0;
       double best = std::numeric_limits<double>::infinity();
-      for (std::uint32_t v : candidates_) {
-        const double d = internal::squared_distance(y, P[v]);
-        if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
+      for (std::size_t j = 0; j < points_.size(); ++j) {
+        const double d = internal::squared_distance(y, points_[j]);
+        if (d < best) std::tie(best, nearest) = std::make_pair(d, j);
       }
-      distance[c] = internal::dot(N[nearest], internal::minus(y, P[nearest]));
+      distance[c] = internal::dot(N[candidates_[nearest]], internal::minus(y, points_[nearest]));
       const bool inside = (config >> c) & 1u;
       if (inside != (distance[c] < 0) && std::abs(distance[c]) > sign_tolerance) return std::nullopt;
     }
@@ -176,13 +181,13 @@ public:
     const internal::Patch_frame& f = t.frames[config][patch];
     std::optional<std::uint32_t> x2;
     double best = 1;
-    for (std::uint32_t v : candidates_) {
-      const Vec3 d = internal::minus(P[v], x1);
+    for (std::size_t j = 0; j < points_.size(); ++j) {
+      const Vec3 d = internal::minus(points_[j], x1);
       const double a = internal::dot(d, f.normal) / ellipsoid_.normal_radius;
       const double b = internal::dot(d, f.tangent1) / ellipsoid_.tangential_radius;
       const double c = internal::dot(d, f.tangent2) / ellipsoid_.tangential_radius;
       const double m = a * a + b * b + c * c;
-      if (m <= best) std::tie(best, x2) = std::make_pair(m, std::optional<std::uint32_t>(v));
+      if (m <= best) std::tie(best, x2) = std::make_pair(m, std::optional<std::uint32_t>(candidates_[j]));
     }
     if (!x2 || internal::dot(N[*x2], f.normal) < 0.5) return std::nullopt;
     return Vertex_prediction{*x2, T};
@@ -228,7 +233,9 @@ public:
 private:
   const Reference_surface& reference_;
   Likelihood_ellipsoid ellipsoid_;
+  // The candidates of the current query and their positions (buffers kept between queries).
   std::vector<std::uint32_t> candidates_;
+  std::vector<internal::Vec3> points_;
 };
 
 }  // namespace Isosurface_compression

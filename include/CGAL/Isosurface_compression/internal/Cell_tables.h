@@ -24,6 +24,14 @@ namespace internal {
 
 using Vec3 = std::array<double, 3>;
 
+/// std::llround(x) for |x| < 2^52 (round half away from zero), without the library call:
+/// x - trunc(x) is exact there.
+inline std::int64_t round_to_integer(double x) {
+  const double t = double(std::int64_t(x));
+  const double f = x - t;
+  return std::int64_t(t) + (f >= 0.5) - (f <= -0.5);
+}
+
 inline std::array<unsigned, 2> edge_corners(unsigned e) {
   const unsigned d = e / 4, u = e & 1, v = (e >> 1) & 1;
   const unsigned a1 = (d + 1) % 3, a2 = (d + 2) % 3;

@@ -58,35 +58,57 @@ public:
     for (std::uint32_t i = 0; i < (e & 7u); ++i) visit((e >> 3) + i);
   }
 
-  /// Calls visit(vertex) for the vertices of the cells o + {-1, 0, 1}^3, x fastest, then y,
-  /// then z (the order of 27 for_each_vertex calls), without the cell o itself unless
-  /// `with_centre`. Where the 27 cells lie in one tile, a single tile look-up.
-  template <bool with_centre, class Visit>
-  void for_each_vertex_around(const std::array<std::int64_t, 3>& o, Visit&& visit) const {
+  /// Calls visit(vertex) for the vertices of the cells lo + {0 .. extent-1}^3, x fastest, then
+  /// y, then z (the order of extent^3 for_each_vertex calls), without the cell at
+  /// lo + skip (each component in 0 .. extent-1) if skip_cell. Where the cells lie in one
+  /// tile, a single tile look-up.
+  template <int extent, bool skip_cell = false, class Visit>
+  void for_each_vertex_in_box(const std::array<std::int64_t, 3>& lo, Visit&& visit, int skip = 0) const {
     const std::int64_t cells = std::int64_t(tiles_per_axis_) * 8;
     bool one_tile = true;
-    for (std::int64_t c : o) one_tile = one_tile && c >= 1 && c < cells - 1 && (c & 7) != 0 && (c & 7) != 7;
+    for (std::int64_t c : lo) one_tile = one_tile && c >= 0 && c + extent <= cells && (c & 7) + extent <= 8;
+    const int skipped = skip_cell ? skip * (1 + extent + extent * extent) : -1;
     if (one_tile) {
-      const std::array<std::uint32_t, 3> u{{std::uint32_t(o[0]), std::uint32_t(o[1]), std::uint32_t(o[2])}};
+      const std::array<std::uint32_t, 3> u{{std::uint32_t(lo[0]), std::uint32_t(lo[1]), std::uint32_t(lo[2])}};
       const std::int32_t t = tile_of_[tile_index(u)];
       if (t < 0) return;
-      const std::uint32_t* tile = tiles_[std::size_t(t)].data();
-      const std::size_t centre = entry_index(u);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            if (!with_centre && dx == 0 && dy == 0 && dz == 0) continue;
-            const std::uint32_t e = tile[std::ptrdiff_t(centre) + dz * 64 + dy * 8 + dx];
-            for (std::uint32_t i = 0; i < (e & 7u); ++i) visit((e >> 3) + i);
+      const std::uint32_t* tile = tiles_[std::size_t(t)].data() + entry_index(u);
+      for (int z = 0, i = 0; z < extent; ++z)
+        for (int y = 0; y < extent; ++y)
+          for (int x = 0; x < extent; ++x, ++i) {
+            if (i == skipped) continue;
+            const std::uint32_t e = tile[z * 64 + y * 8 + x];
+            for (std::uint32_t k = 0; k < (e & 7u); ++k) visit((e >> 3) + k);
           }
       return;
     }
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          if (!with_centre && dx == 0 && dy == 0 && dz == 0) continue;
-          for_each_vertex({{o[0] + dx, o[1] + dy, o[2] + dz}}, visit);
+    // Per axis, each coordinate's part of the tile index and of the entry index (-1: off
+    // the table).
+    std::array<std::array<std::int64_t, extent>, 3> tile, entry;
+    const std::int64_t tile_stride[3] = {1, tiles_per_axis_, std::int64_t(tiles_per_axis_) * tiles_per_axis_};
+    const std::int64_t entry_stride[3] = {1, 8, 64};
+    for (int a = 0; a < 3; ++a)
+      for (int d = 0; d < extent; ++d) {
+        const std::int64_t c = lo[a] + d;
+        tile[a][d] = c < 0 || c >= cells ? -1 : (c >> 3) * tile_stride[a];
+        entry[a][d] = (c & 7) * entry_stride[a];
+      }
+    for (int z = 0, i = 0; z < extent; ++z)
+      for (int y = 0; y < extent; ++y)
+        for (int x = 0; x < extent; ++x, ++i) {
+          if (i == skipped || tile[0][x] < 0 || tile[1][y] < 0 || tile[2][z] < 0) continue;
+          const std::int32_t t = tile_of_[std::size_t(tile[0][x] + tile[1][y] + tile[2][z])];
+          if (t < 0) continue;
+          const std::uint32_t e = tiles_[std::size_t(t)][std::size_t(entry[0][x] + entry[1][y] + entry[2][z])];
+          for (std::uint32_t k = 0; k < (e & 7u); ++k) visit((e >> 3) + k);
         }
+  }
+
+  /// Calls visit(vertex) for the vertices of the cells o + {-1, 0, 1}^3 (the order of
+  /// for_each_vertex_in_box), without the cell o itself unless `with_centre`.
+  template <bool with_centre, class Visit>
+  void for_each_vertex_around(const std::array<std::int64_t, 3>& o, Visit&& visit) const {
+    for_each_vertex_in_box<3, !with_centre>({{o[0] - 1, o[1] - 1, o[2] - 1}}, visit, 1);
   }
 
 private:
