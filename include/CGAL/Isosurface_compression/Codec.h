@@ -134,23 +134,23 @@ inline void check_options(const Encoder_options& o) {
 
 namespace internal {
 
-/// What both codings of a frame share: signs, connectivity, the exact vertices and diagonals.
+/// What both codings of a frame share: signs, octree, connectivity, the exact vertices and
+/// diagonals.
 struct Frame_analysis {
+  explicit Frame_analysis(const Signed_field& field) : signs(field.sign_grid()), tree(signs) {
+    cells = encode_connectivity(signs, tree, connectivity);
+    exact_positions = qef_positions(field, signs, cells);
+    exact_diagonals = Isosurface_compression::exact_diagonals(signs, cells, exact_positions);
+  }
   Sign_grid signs;
+  Sign_octree tree;  // also codes a P-frame's connectivity in the predicted-sign contexts
   Connectivity_streams connectivity;
   std::vector<Cell_key> cells;
   std::vector<Vec3> exact_positions;
   std::vector<bool> exact_diagonals;
 };
 
-inline Frame_analysis analyse_frame(const Signed_field& field) {
-  Frame_analysis a;
-  a.signs = field.sign_grid();
-  a.cells = encode_connectivity(a.signs, Sign_octree(a.signs), a.connectivity);
-  a.exact_positions = qef_positions(field, a.signs, a.cells);
-  a.exact_diagonals = exact_diagonals(a.signs, a.cells, a.exact_positions);
-  return a;
-}
+inline Frame_analysis analyse_frame(const Signed_field& field) { return Frame_analysis(field); }
 
 inline Encoded_frame start_frame(const Frame_analysis& a, double isovalue, const Quantization& q) {
   Encoded_frame out;
@@ -332,7 +332,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   Connectivity_streams connectivity = a.connectivity;
   if (p.predicted_sign_contexts) {
     const Motion_compensated_signs prediction(reference, p.block_size, p.motion_step, blocks, motion);
-    encode_connectivity(a.signs, Sign_octree(a.signs), connectivity, &prediction);
+    encode_connectivity(a.signs, a.tree, connectivity, &prediction);
   }
   // Lloyd levels from a first pass over the residuals (the thresholds, hence the residual
   // indices, do not depend on the levels), then the real pass.
