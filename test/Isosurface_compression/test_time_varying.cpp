@@ -337,6 +337,120 @@ TEST(TimeVarying, AnUnpredictableFrameFallsBackToIntraCodingAtStaticCost) {
   EXPECT_LE(mp.bytes.size(), ff.bytes.size() + 12 * (frames.size() - 1));
 }
 
+// ---------------------------------------------------------------- decoder look-ups
+// The decoder's shortcuts must reproduce the plain computations exactly (the encoder runs the
+// same code, so a difference would not show in a round trip, only against older streams).
+
+TEST(DecoderLookups, RoundingEqualsLlround) {
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> u(-2000, 2000);
+  std::vector<double> xs = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994,
+                            -0.49999999999999994, 1e15 + 0.5, -(1e15 + 0.5)};
+  for (int i = 0; i < 100000; ++i) {
+    const double x = u(random), half = std::round(2 * x) / 2;
+    xs.insert(xs.end(), {x, half, std::nextafter(half, 1e9), std::nextafter(half, -1e9)});
+  }
+  for (double x : xs) ASSERT_EQ(ic::internal::round_to_integer(x), std::llround(x)) << x;
+}
+
+TEST(DecoderLookups, BoxVisitsEqualOneCellLookUpsInOrder) {
+  std::mt19937 random(3);
+  ic::internal::Cell_vertex_table table(5);  // 32 cells per axis: 4 tiles
+  std::uint32_t next = 0;
+  for (int i = 0; i < 6000; ++i) {
+    const std::array<std::uint32_t, 3> o{{std::uint32_t(random() % 32), std::uint32_t(random() % 32), std::uint32_t(random() % 32)}};
+    const std::uint32_t count = 1 + random() % 4;
+    table.insert(o, next, count);
+    next += count;
+  }
+  for (int i = 0; i < 20000; ++i) {
+    const std::array<std::int64_t, 3> o{{std::int64_t(random() % 36) - 2, std::int64_t(random() % 36) - 2,
+                                         std::int64_t(random() % 36) - 2}};
+    std::vector<std::uint32_t> expected, around, all, box2;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto add = [&](std::uint32_t v) {
+            all.push_back(v);
+            if (dx || dy || dz) expected.push_back(v);
+          };
+          table.for_each_vertex({{o[0] + dx, o[1] + dy, o[2] + dz}}, add);
+        }
+    std::vector<std::uint32_t> expected2;
+    for (int c = 0; c < 8; ++c)
+      table.for_each_vertex({{o[0] + (c & 1), o[1] + ((c >> 1) & 1), o[2] + (c >> 2)}},
+                            [&](std::uint32_t v) { expected2.push_back(v); });
+    std::vector<std::uint32_t> with_centre;
+    table.for_each_vertex_around<false>(o, [&](std::uint32_t v) { around.push_back(v); });
+    table.for_each_vertex_around<true>(o, [&](std::uint32_t v) { with_centre.push_back(v); });
+    table.for_each_vertex_in_box<2>(o, [&](std::uint32_t v) { box2.push_back(v); });
+    ASSERT_EQ(around, expected) << o[0] << " " << o[1] << " " << o[2];
+    ASSERT_EQ(with_centre, all);
+    ASSERT_EQ(box2, expected2);
+  }
+}
+
+TEST(DecoderLookups, BoxFillsEqualPointwiseFills) {
+  std::mt19937 random(5);
+  for (int exponent : {3, 7}) {
+    ic::Sign_grid a(exponent), b(exponent);
+    const std::uint32_t n = a.size();
+    for (int i = 0; i < 300; ++i) {
+      std::array<std::uint32_t, 3> lo, hi;
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = random() % n;
+        hi[k] = lo[k] + random() % (n - lo[k]);
+      }
+      const bool v = random() % 2;
+      a.fill_box(lo, hi, v);
+      for (std::uint32_t z = lo[2]; z <= hi[2]; ++z)
+        for (std::uint32_t y = lo[1]; y <= hi[1]; ++y)
+          for (std::uint32_t x = lo[0]; x <= hi[0]; ++x) b.set(x, y, z, v);
+      ASSERT_TRUE(a == b) << "box " << i;
+    }
+  }
+}
+
+TEST(DecoderLookups, GatheredNeighboursEqualTheCellLookUps) {
+  const Exact_surface e = exact_surface(sphere_at(40, {{17.3, 19.1, 18.4}}, 11), 0, ic::Inside::below);
+  const ic::internal::Vertex_neighbourhoods n(e.signs, e.cells);
+  ic::internal::Cell_vertex_table table(e.signs.exponent());
+  std::uint32_t next = 0;
+  for (ic::Cell_key k : e.cells) {
+    const auto o = ic::cell_origin(k);
+    const std::uint32_t count = ic::internal::cell_tables().patch_count[ic::cell_configuration(e.signs, o, 1)];
+    table.insert(o, next, count);
+    next += count;
+  }
+  auto check = [&](const std::array<std::uint32_t, 3>& o) {
+    std::vector<std::uint32_t> got, expected;
+    n.for_each_neighbour_vertex(o, [&](std::uint32_t j, unsigned, unsigned) { got.push_back(j); });
+    table.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, [&](std::uint32_t j) { expected.push_back(j); });
+    EXPECT_EQ(got, expected);
+  };
+  for (ic::Cell_key k : e.cells) check(ic::cell_origin(k));
+  check({{0, 0, 0}});    // cells without vertices: looked up directly
+  check({{20, 2, 30}});
+}
+
+// The Sequence_decoder hands each frame's cell table to the next frame's reference surface;
+// a reference rebuilt from the decoded frame alone predicts the same frames.
+TEST(DecoderLookups, SharedReferenceTablesDecodeLikeRebuiltOnes) {
+  const auto seq = isocodec::generate_sequence("advected", 49, 4);
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction));
+  const ic::Stream_contents c = ic::read_stream(s.bytes.data(), s.bytes.size());
+  const auto streamed = decode_all(s.bytes);
+  ic::Decoded_frame previous = ic::decode_frame(c.header, c.frames[0]);
+  for (std::size_t i = 1; i < c.frames.size(); ++i) {
+    ASSERT_EQ(c.frames[i].type, ic::Frame_type::predicted);
+    const ic::Reference_surface reference(previous.connectivity.signs, previous.connectivity.cells, previous.mesh);
+    ic::Decoded_frame d = ic::decode_frame(c.header, c.frames[i], -1, &reference);
+    EXPECT_EQ(d.mesh.points, streamed[i].mesh.points) << "frame " << i;
+    EXPECT_EQ(d.mesh.triangles, streamed[i].mesh.triangles) << "frame " << i;
+    previous = std::move(d);
+  }
+}
+
 // ---------------------------------------------------------------- bad input
 
 TEST(TimeVarying, FramesOfDifferentGridSizesAreRefused) {
