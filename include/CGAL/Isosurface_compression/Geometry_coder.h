@@ -65,7 +65,9 @@ struct No_prediction {
 };
 
 /// The vertices of the crossed grid cells by cell (Cell_vertex_table: constant-time lookups)
-/// and the table frame (configuration, patch) of each vertex.
+/// and the table frame (configuration, patch) of each vertex. The vertices of the 26 cells
+/// around each listed cell are gathered once, in look-up order, since the frame normals and
+/// the normal contexts both visit them.
 class Vertex_neighbourhoods {
 public:
   Vertex_neighbourhoods(const Sign_grid& g, const std::vector<Cell_key>& cells) : table_(g.exponent()) {
@@ -76,19 +78,36 @@ public:
       table_.insert(o, std::uint32_t(frame_.size()), t.patch_count[config]);
       for (unsigned p = 0; p < t.patch_count[config]; ++p) frame_.push_back(std::uint16_t(4 * config + p));
     }
+    range_.resize(frame_.size());
+    neighbours_.reserve(16 * cells.size());
+    std::uint32_t v = 0;
+    for (Cell_key k : cells) {
+      const auto o = cell_origin(k);
+      const std::uint32_t begin = std::uint32_t(neighbours_.size());
+      table_.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, [&](std::uint32_t j) { neighbours_.push_back(j); });
+      const std::uint32_t end = std::uint32_t(neighbours_.size());
+      for (std::uint32_t e = table_.entry({{o[0], o[1], o[2]}}) & 7u; e > 0; --e) range_[v++] = {{begin, end}};
+    }
   }
   std::size_t vertex_count() const { return frame_.size(); }
   /// Calls visit(j, config, patch) for every vertex j of the 26 cells around the cell at o.
   template <class Visit>
   void for_each_neighbour_vertex(const std::array<std::uint32_t, 3>& o, Visit&& visit) const {
-    table_.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, [&](std::uint32_t j) {
-      visit(j, unsigned(frame_[j] / 4), unsigned(frame_[j] % 4));
-    });
+    const std::uint32_t e = table_.entry({{o[0], o[1], o[2]}});
+    auto visit_vertex = [&](std::uint32_t j) { visit(j, unsigned(frame_[j] / 4), unsigned(frame_[j] % 4)); };
+    if (e == 0) {  // not a listed cell
+      table_.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, visit_vertex);
+      return;
+    }
+    const std::array<std::uint32_t, 2>& r = range_[e >> 3];
+    for (std::uint32_t i = r[0]; i < r[1]; ++i) visit_vertex(neighbours_[i]);
   }
 
 private:
   Cell_vertex_table table_;
   std::vector<std::uint16_t> frame_;  // 4 config + patch
+  std::vector<std::uint32_t> neighbours_;               // per listed cell, its neighbours' vertices
+  std::vector<std::array<std::uint32_t, 2>> range_;     // per vertex, its cell's range of neighbours_
 };
 
 /// Patches of neighbouring cells whose normals make less than about 73 degrees are taken to
