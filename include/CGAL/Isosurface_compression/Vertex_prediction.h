@@ -140,22 +140,21 @@ public:
     using internal::Vec3;
     const auto& P = reference_.surface().points;
     const auto& N = reference_.normals();
-    candidates_.clear();
-    points_.clear();
+    std::size_t count = 0;  // at most 4 vertices in each of the 27 cells
     const std::array<std::int64_t, 3> shift{
         {internal::round_to_integer(T[0]), internal::round_to_integer(T[1]), internal::round_to_integer(T[2])}};
     reference_.table().for_each_vertex_around<true>({{o[0] + shift[0], o[1] + shift[1], o[2] + shift[2]}},
                                                     [&](std::uint32_t v) {
-                                                      candidates_.push_back(v);
-                                                      points_.push_back(P[v]);
+                                                      candidates_[count] = v;
+                                                      points_[count++] = P[v];
                                                     });
-    if (candidates_.empty()) return std::nullopt;
+    if (count == 0) return std::nullopt;
     std::array<double, 8> distance;
     for (unsigned c = 0; c < 8; ++c) {
       const Vec3 y{{o[0] + (c & 1) + T[0], o[1] + ((c >> 1) & 1) + T[1], o[2] + ((c >> 2) & 1) + T[2]}};
       std::size_t nearest = 0;
       double best = std::numeric_limits<double>::infinity();
-      for (std::size_t j = 0; j < points_.size(); ++j) {
+      for (std::size_t j = 0; j < count; ++j) {
         const double d = internal::squared_distance(y, points_[j]);
         if (d < best) std::tie(best, nearest) = std::make_pair(d, j);
       }
@@ -181,7 +180,7 @@ public:
     const internal::Patch_frame& f = t.frames[config][patch];
     std::optional<std::uint32_t> x2;
     double best = 1;
-    for (std::size_t j = 0; j < points_.size(); ++j) {
+    for (std::size_t j = 0; j < count; ++j) {
       const Vec3 d = internal::minus(points_[j], x1);
       const double a = internal::dot(d, f.normal) / ellipsoid_.normal_radius;
       const double b = internal::dot(d, f.tangent1) / ellipsoid_.tangential_radius;
@@ -233,9 +232,9 @@ public:
 private:
   const Reference_surface& reference_;
   Likelihood_ellipsoid ellipsoid_;
-  // The candidates of the current query and their positions (buffers kept between queries).
-  std::vector<std::uint32_t> candidates_;
-  std::vector<internal::Vec3> points_;
+  // The candidates of the current query and their positions: at most 4 vertices per cell.
+  std::array<std::uint32_t, 27 * 4> candidates_;
+  std::array<internal::Vec3, 27 * 4> points_;
 };
 
 }  // namespace Isosurface_compression
