@@ -67,13 +67,14 @@ def budget_table(runs):
 
 
 def levels_table(runs):
-    out = ["| case | template vertices | levels (template/target vertices: iterations, seconds) | corr. RMS % single / multi | Hausdorff % single / multi | seconds single / multi | speed-up |",
-           "|---|---:|---|---:|---:|---:|---:|"]
+    out = ["| case | template vertices | levels (template/target vertices: iterations, seconds) | before / after the levels, s | corr. RMS % single / multi | Hausdorff % single / multi | seconds single / multi | speed-up |",
+           "|---|---:|---|---:|---:|---:|---:|---:|"]
     for case, single, multi in level_pairs(runs):
         if not single or not multi:
             continue
         per_level = "; ".join(f"{p}/{q}: {i}, {s:.1f} s" for p, q, i, s in multi["levels"])
-        out.append(f'| {case} | {single["template_vertices"]:.0f} | {per_level} | '
+        around = f'{num(multi.get("preparation_seconds"), 1)} / {num(multi.get("correspondence_seconds"), 1)}'
+        out.append(f'| {case} | {single["template_vertices"]:.0f} | {per_level} | {around} | '
                    f'{num(single.get("correspondence_rms_percent"))} / {num(multi.get("correspondence_rms_percent"))} | '
                    f'{num(single["hausdorff_percent"])} / {num(multi["hausdorff_percent"])} | '
                    f'{num(single["seconds"], 1)} / {num(multi["seconds"], 1)} | {single["seconds"] / multi["seconds"]:.1f}x |')
@@ -116,7 +117,8 @@ def panel(ox, w, h, title, xlabel, ylabel, series):
 
 def svg(levels_runs, scaling):
     w, h = 420, 300
-    pairs = [(s, m) for _, s, m in level_pairs(levels_runs) if s and m]
+    # one pair per template size: the cases bent twice as far share their sizes with the others
+    pairs = [(s, m) for c, s, m in level_pairs(levels_runs) if s and m and not c.endswith("-strong")]
     single = [(s["template_vertices"], s["seconds"]) for s, _ in pairs]
     multi = [(m["template_vertices"], m["seconds"]) for _, m in pairs]
     per_iteration = [(s["template_vertices"] + s["target_vertices"], s["seconds_per_iteration"]) for s in scaling]
