@@ -134,23 +134,22 @@ inline void check_options(const Encoder_options& o) {
 
 namespace internal {
 
-/// What both codings of a frame share: signs, octree, connectivity, the exact vertices and
-/// diagonals.
+/// What both codings of a frame share: signs, octree, connectivity, the exact vertices, their
+/// surface normals (for the closed-loop normal coordinates) and diagonals.
 struct Frame_analysis {
   explicit Frame_analysis(const Signed_field& field) : signs(field.sign_grid()), tree(signs) {
     cells = encode_connectivity(signs, tree, connectivity);
     exact_positions = qef_positions(field, signs, cells);
+    exact_normals = surface_normals(signs, cells, exact_positions);
     exact_diagonals = Isosurface_compression::exact_diagonals(signs, cells, exact_positions);
   }
   Sign_grid signs;
   Sign_octree tree;  // also codes a P-frame's connectivity in the predicted-sign contexts
   Connectivity_streams connectivity;
   std::vector<Cell_key> cells;
-  std::vector<Vec3> exact_positions;
+  std::vector<Vec3> exact_positions, exact_normals;
   std::vector<bool> exact_diagonals;
 };
-
-inline Frame_analysis analyse_frame(const Signed_field& field) { return Frame_analysis(field); }
 
 inline Encoded_frame start_frame(const Frame_analysis& a, double isovalue, const Quantization& q) {
   Encoded_frame out;
@@ -180,7 +179,7 @@ inline Encoded_frame encode_intra(const Frame_analysis& a, double isovalue, cons
   auto code = [&](double normal_step, std::vector<std::uint8_t>& bytes) {
     const Quantization q = quantization(options, normal_step);
     decoded = a.exact_positions;
-    bytes = encode_geometry(a.signs, a.cells, q, decoded);
+    bytes = encode_geometry(a.signs, a.cells, q, a.exact_normals, decoded);
     return q;
   };
   std::vector<std::uint8_t> geometry;
@@ -337,12 +336,11 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   // Lloyd levels from a first pass over the residuals (the thresholds, hence the residual
   // indices, do not depend on the levels), then the real pass.
   std::vector<double> residuals;
-  const std::vector<Vec3> normals = surface_normals(a.signs, a.cells, a.exact_positions);
   {
     std::vector<Vec3> positions = a.exact_positions;
     Bit_encoder u, v;
     Block_predictor predict(reference, p, blocks, motion);
-    code_geometry(u, v, a.signs, a.cells, q, p.lloyd, predict, positions, &residuals, &normals);
+    code_geometry(u, v, a.signs, a.cells, q, p.lloyd, predict, positions, &residuals, &a.exact_normals);
   }
   p.lloyd = Lloyd_quantizer::fit(residuals);
   Encoded_frame out = start_frame(a, isovalue, q);
@@ -351,7 +349,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   Bit_encoder unpredicted, predicted;
   Block_predictor predict(reference, p, blocks, motion);
   code_geometry(unpredicted, predicted, a.signs, a.cells, q, p.lloyd, predict, out.decoded_positions, nullptr,
-                &normals);
+                &a.exact_normals);
   std::vector<std::uint8_t> diagonals = encode_diagonals(a.signs, a.cells, out.decoded_positions, a.exact_diagonals);
   std::vector<std::uint8_t> parameters = p.bytes();
   std::vector<std::uint8_t> predicted_bytes = predicted.coder.finish(), unpredicted_bytes = unpredicted.coder.finish();
@@ -379,7 +377,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
 /// Codes one frame statically.
 inline Encoded_frame encode_frame(const Signed_field& field, double isovalue, const Encoder_options& options) {
   check_options(options);
-  return internal::encode_intra(internal::analyse_frame(field), isovalue, options);
+  return internal::encode_intra(internal::Frame_analysis(field), isovalue, options);
 }
 
 struct Encoded_stream {
@@ -407,7 +405,7 @@ Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Insid
       throw Invalid_input("frame " + std::to_string(i) + " has other dimensions than frame 0");
     const Signed_field field(v, frames[i].isovalue, inside);
     s.header.exponent = field.exponent();
-    const internal::Frame_analysis a = internal::analyse_frame(field);
+    const internal::Frame_analysis a(field);
     Encoded_frame f = internal::encode_intra(a, frames[i].isovalue, options);
     const bool forced_intra = options.gop > 0 && i % options.gop == 0;
     if (options.mode == Coding_mode::motion_prediction && !forced_intra && reference) {

@@ -361,25 +361,17 @@ inline std::vector<std::uint8_t> encode_diagonals(const Sign_grid& g,
   return coder.coder.finish();
 }
 
-/// The decoded surface: positions and the triangulation corrected by the flip stream.
-inline Triangle_soup decode_surface(const std::vector<std::uint8_t>& flips, const Sign_grid& g,
-                                    const std::vector<Cell_key>& cells,
-                                    std::vector<std::array<double, 3>> decoded) {
-  Bit_decoder coder{Range_decoder(flips.data(), flips.size())};
-  internal::Diagonal_split<Bit_decoder> split{coder};
-  return internal::contour_cells(g, cells, 1, std::move(decoded), split);
-}
-
-/// Codes the vertices of the crossed grid cells `cells` (stream order); `positions` are
-/// replaced by what the decoder will reconstruct.
+/// Codes the vertices of the crossed grid cells `cells` (stream order), closed-loop with the
+/// exact surface's normals `exact_normals` (internal::surface_normals() of the exact
+/// positions); `positions`, the exact ones, are replaced by what the decoder will reconstruct.
 inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g,
                                                  const std::vector<Cell_key>& cells,
                                                  const Quantization& q,
+                                                 const std::vector<std::array<double, 3>>& exact_normals,
                                                  std::vector<std::array<double, 3>>& positions) {
   Bit_encoder coder;
-  const std::vector<internal::Vec3> normals = internal::surface_normals(g, cells, positions);
   internal::code_geometry(coder, coder, g, cells, q, Lloyd_quantizer(), internal::No_prediction(), positions,
-                          nullptr, &normals);
+                          nullptr, &exact_normals);
   return coder.coder.finish();
 }
 
