@@ -467,7 +467,7 @@ int run_sequences(const std::string& shared, bool quick, const std::string& filt
   for (const Sequence& s : sequences(shared, quick, filter)) {
     std::cerr << "benchmark: sequence " << s.name << "\n";
     const Sequence_references r(s);
-    std::vector<Sequence_point> ff, mp, mp_static_connectivity, draco;
+    std::vector<Sequence_point> ff, mp, mp_static_connectivity, mp_normal_prediction, draco;
     ic::Encoder_options o;
     for (double step : {1.0 / 8, 1.0 / 16, 1.0 / 32, 1.0 / 64, 1.0 / 128}) {
       o.normal_step = step;
@@ -480,6 +480,10 @@ int run_sequences(const std::string& shared, bool quick, const std::string& filt
     o.normal_step = 1.0 / 32;
     o.predicted_sign_contexts = false;
     mp_static_connectivity.push_back(sequence_point(s, r, o));
+    // Only the normal component of a vertex prediction used, as in the text (1/32 only).
+    o.predicted_sign_contexts = true;
+    o.tangential_prediction = false;
+    mp_normal_prediction.push_back(sequence_point(s, r, o));
     for (int bits : {10, 12, 14}) draco.push_back(draco_sequence_point(s, r, bits));
     const auto& d = s.volumes[0].dims;
     os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
@@ -490,6 +494,8 @@ int run_sequences(const std::string& shared, bool quick, const std::string& filt
     write_sequence_points(os, "mp", mp);
     os << ",\n";
     write_sequence_points(os, "mp_static_connectivity", mp_static_connectivity);
+    os << ",\n";
+    write_sequence_points(os, "mp_normal_prediction", mp_normal_prediction);
     os << ",\n";
     write_sequence_points(os, "draco", draco);
     os << "\n    }";

@@ -16,7 +16,8 @@ the codec's byte count (only where the peer's curve covers that distortion).
 A --sequences results file (time-varying coding) gives the table of FF against MP bytes at
 the median step (1/32) and the MP gain at equal distortion (FF bytes interpolated at each MP
 point's RMS), P-frame connectivity coded statically against the predicted-sign contexts
-(MP with static connectivity: a run at 1/32), and rate/distortion curves of FF, MP and Draco
+(MP with static connectivity: a run at 1/32), MP with the normal component of the vertex
+predictions only, as in the text (a run at 1/32), and rate/distortion curves of FF, MP and Draco
 per frame."""
 import json
 import math
@@ -81,14 +82,21 @@ def static_columns(s, f, m):
             f'{100 * (1 - m["bytes"] / st["bytes"]):.1f}%')
 
 
+def normal_prediction_column(s, f):
+    if "mp_normal_prediction" not in s:
+        return "-"
+    n = s["mp_normal_prediction"][0]
+    return f'{n["bytes"]} ({100 * (1 - n["bytes"] / f["bytes"]):.1f}%)'
+
+
 def sequence_table(data):
     lines = [
         "| sequence | frames | grid | vertices per frame | bytes FF | bytes MP | gain at step 1/32 | "
         "MP gain at equal RMS (range over steps) | P-frames | predicted vertices | motion share of MP | "
         "RMS FF / MP at 1/32 | MP decode fps | MP encode s/frame | "
         "P-frame connectivity bytes static / contexts | bytes MP static connectivity (gain over FF) | "
-        "gain of the contexts |",
-        "|---|---:|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|---:|---:|---:|",
+        "gain of the contexts | bytes MP normal-only vertex prediction (gain over FF) |",
+        "|---|---:|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|",
     ]
     for s in data["sequences"]:
         f = min(s["ff"], key=lambda p: abs(p["normal_step"] - 1 / 32))
@@ -101,7 +109,7 @@ def sequence_table(data):
             f'{fmt_range([100 * g for g in gains])}{"%" if gains else ""} | {m["p_frames"]} / {s["frames"] - 1} | '
             f'{100 * m["predicted_vertices"] / s["vertices"]:.0f}% | {100 * m["motion_bytes"] / m["bytes"]:.1f}% | '
             f'{f["rms"]:.2e} / {m["rms"]:.2e} | {1 / m["decode_seconds_per_frame"]:.0f} | '
-            f'{m["encode_seconds_per_frame"]:.2f} | {static_columns(s, f, m)} |')
+            f'{m["encode_seconds_per_frame"]:.2f} | {static_columns(s, f, m)} | {normal_prediction_column(s, f)} |')
     return "\n".join(lines) + "\n"
 
 

@@ -28,7 +28,7 @@ namespace {
 const char* synopsis =
     "extract VOLUME --isovalue A -o MESH\n"
     "       isocodec encode VOLUME... [--isovalue A | --isovalues A1,A2,...] [--step D | --bits B]"
-    " [--mode ff|mp] [--gop N] -o STREAM [--report R.json]\n"
+    " [--mode ff|mp] [--gop N] [--vertex-prediction full|normal] -o STREAM [--report R.json]\n"
     "       isocodec decode STREAM -o PATTERN [--level L]\n"
     "       isocodec info STREAM\n"
     "       isocodec demo [--sequence moving|merging|splitting|advected] [--size N] [--frames F]"
@@ -208,6 +208,10 @@ ic::Encoder_options encoder_options(const Arguments& a) {
   if (block < 2 || block > 128) throw Bad_input("isocodec: --block-size must be in 2..128");
   o.motion.block_size = unsigned(block);
   o.motion_step = a.get_double("motion-step", o.motion_step);
+  const std::string prediction = a.get("vertex-prediction", "full");
+  if (prediction != "full" && prediction != "normal")
+    throw Bad_input("isocodec: --vertex-prediction expects 'full' or 'normal'");
+  o.tangential_prediction = prediction == "full";
   ic::check_options(o);
   return o;
 }
@@ -261,6 +265,7 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
     std::ofstream r(a.get("report"));
     r << std::setprecision(10) << "{\n  \"mode\": \"" << (o.mode == ic::Coding_mode::frame_by_frame ? "ff" : "mp")
       << "\",\n  \"gop\": " << o.gop << ",\n  \"block_size\": " << o.motion.block_size
+      << ",\n  \"vertex_prediction\": \"" << (o.tangential_prediction ? "full" : "normal") << "\""
       << ",\n  \"frames\": " << s.frames.size() << ",\n  \"p_frames\": " << t.p_frames
       << ",\n  \"vertices\": " << t.vertices << ",\n  \"stream_bytes\": " << s.bytes.size()
       << ",\n  \"connectivity_bytes\": " << t.connectivity << ",\n  \"geometry_bytes\": " << t.geometry
@@ -422,6 +427,8 @@ int main(int argc, char** argv) {
                  {"gop", "N", "mp: an I-frame every N frames (default 0: only the first)"},
                  {"block-size", "B", "mp: macroblock edge in voxels (default 8)"},
                  {"motion-step", "D", "mp: motion vector quantization step in voxels (default 1/64)"},
+                 {"vertex-prediction", "full|normal",
+                  "mp: predict every component of a vertex (default), or the normal one only as in the text"},
                  {"sequence", "NAME", "demo: moving, merging (default), splitting or advected"},
                  {"size", "N", "demo: grid size (default 97)"},
                  {"frames", "F", "demo: frame count (default 12)"},

@@ -297,6 +297,62 @@ TEST(TimeVarying, PredictedSignContextsShrinkTheConnectivityOfMovingBlobs) {
   }
 }
 
+// The tangential components of predicted vertices coded relative to the motion-compensated
+// crossings' mass point against the text's normal-only prediction: the same decoded
+// connectivity, the reconstruction error of the tangential components within half their step
+// either way, and on a rigidly moving sphere and the advected level set far fewer bytes of
+// predicted geometry (measured at 65^3, 5 frames: 39% and 22% fewer; asserted: 15%).
+TEST(TimeVarying, TangentialPredictionShrinksThePredictedGeometry) {
+  std::vector<ic::Scalar_grid> sphere;
+  for (int f = 0; f < 5; ++f) sphere.push_back(sphere_at(65, {{28.1 + 0.7 * f, 30.2 - 0.4 * f, 31.3 + 0.2 * f}}, 14));
+  const auto advected = isocodec::generate_sequence("advected", 65, 5);
+  const std::vector<std::pair<std::string, std::vector<ic::Volume_frame>>> cases{
+      {"sphere", [&] {
+         std::vector<ic::Volume_frame> v;
+         for (const auto& g : sphere) v.push_back({&g, 0});
+         return v;
+       }()},
+      {"advected", frames_of(advected)}};
+  for (const auto& [name, frames] : cases) {
+    SCOPED_TRACE(name);
+    const ic::Inside inside = name == "sphere" ? ic::Inside::below : advected.inside;
+    std::size_t predicted_bytes[2] = {0, 0};
+    std::vector<ic::Decoded_frame> decoded[2];
+    for (int tangential = 0; tangential < 2; ++tangential) {
+      ic::Encoder_options o = mode(ic::Coding_mode::motion_prediction);
+      o.tangential_prediction = tangential == 1;
+      const ic::Encoded_stream s = ic::encode_isosurfaces(frames, inside, o);
+      for (const auto& f : s.frames) {
+        EXPECT_EQ(f.type, &f == &s.frames[0] ? ic::Frame_type::intra : ic::Frame_type::predicted);
+        if (&f != &s.frames[0]) EXPECT_GT(f.predicted_vertices, f.vertices / 2);
+        predicted_bytes[tangential] += f.predicted_geometry_bytes;
+      }
+      decoded[tangential] = decode_all(s.bytes);
+      for (std::size_t i = 0; i < frames.size(); ++i) {
+        SCOPED_TRACE("frame " + std::to_string(i));
+        const ic::Signed_field field(*frames[i].volume, frames[i].isovalue, inside);
+        const auto& c = decoded[tangential][i].connectivity;
+        ASSERT_TRUE(c.signs == field.sign_grid());
+        const auto exact = ic::qef_positions(field, c.signs, c.cells);
+        const auto normals = ic::internal::vertex_normals(c.signs, c.cells, ic::internal::Vertex_neighbourhoods(c.signs, c.cells));
+        std::size_t v = 0;
+        double worst = 0;
+        ic::internal::for_each_cell_vertex(
+            c.signs, c.cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
+              const auto fr = ic::internal::vertex_frame(config, p, normals[v]);
+              const auto d = ic::internal::minus(exact[v], decoded[tangential][i].mesh.points[v]);
+              ++v;
+              worst = std::max({worst, std::abs(ic::internal::dot(d, fr.tangent1)), std::abs(ic::internal::dot(d, fr.tangent2))});
+            });
+        EXPECT_LE(worst, 0.5 * o.normal_step * o.tangential_factor + 1e-9);
+      }
+    }
+    for (std::size_t i = 0; i < frames.size(); ++i)
+      EXPECT_EQ(decoded[0][i].mesh.triangles, decoded[1][i].mesh.triangles) << "frame " << i;
+    EXPECT_LT(double(predicted_bytes[1]), 0.85 * double(predicted_bytes[0]));
+  }
+}
+
 // Levels finer than the block size of a P-frame are coded with the predicted signs: decoding
 // them needs the previous frame; coarser ones are decoded without it.
 TEST(TimeVarying, ProgressiveDecodingOfPFramesNeedsThePreviousFrameOnlyBelowTheBlockLevel) {

@@ -60,6 +60,9 @@ struct Encoder_options {
   /// P-frames: code the connectivity in the contexts of the motion-compensated predicted
   /// signs (Sign_prediction.h); false: statically, as the text does.
   bool predicted_sign_contexts = true;
+  /// P-frames: predict the tangential components of the predicted vertices too
+  /// (Vertex_prediction.h); false: the normal component only, as the text does.
+  bool tangential_prediction = true;
   Motion_options motion;
   Likelihood_ellipsoid ellipsoid;
 };
@@ -210,6 +213,7 @@ inline Encoded_frame encode_intra(const Frame_analysis& a, double isovalue, cons
 /// The parameters a P-frame's decoder needs besides the steps (its third section).
 struct Prediction_parameters {
   bool predicted_sign_contexts = true;
+  bool tangential_prediction = true;
   unsigned block_size = 8;
   double motion_step = 1.0 / 64;
   Likelihood_ellipsoid ellipsoid;
@@ -218,6 +222,7 @@ struct Prediction_parameters {
   std::vector<std::uint8_t> bytes() const {
     Byte_writer w;
     w.put(std::uint8_t(predicted_sign_contexts));
+    w.put(std::uint8_t(tangential_prediction));
     w.put(std::uint8_t(block_size));
     w.put(motion_step);
     w.put(ellipsoid.normal_radius);
@@ -230,6 +235,8 @@ struct Prediction_parameters {
     Prediction_parameters p;
     const auto contexts = r.get<std::uint8_t>("the connectivity coding");
     p.predicted_sign_contexts = contexts == 1;
+    const auto tangential = r.get<std::uint8_t>("the vertex prediction");
+    p.tangential_prediction = tangential == 1;
     p.block_size = r.get<std::uint8_t>("the block size");
     p.motion_step = r.get<double>("the motion step");
     p.ellipsoid.normal_radius = r.get<double>("an ellipsoid radius");
@@ -237,7 +244,7 @@ struct Prediction_parameters {
     std::array<std::int8_t, Lloyd_quantizer::levels> offsets;
     for (auto& o : offsets) o = r.get<std::int8_t>("the Lloyd levels");
     p.lloyd = Lloyd_quantizer(offsets);
-    if (r.remaining() != 0 || contexts > 1 || p.block_size < 2 || p.block_size > 128 ||
+    if (r.remaining() != 0 || contexts > 1 || tangential > 1 || p.block_size < 2 || p.block_size > 128 ||
         !(p.motion_step >= min_quantization_step && p.motion_step <= 1) ||
         !(p.ellipsoid.normal_radius > 0 && p.ellipsoid.normal_radius <= 4) ||
         !(p.ellipsoid.tangential_radius > 0 && p.ellipsoid.tangential_radius <= 4) ||
@@ -277,7 +284,7 @@ public:
   Block_predictor(const Reference_surface& reference, const Prediction_parameters& p,
                   const std::vector<Cell_key>& blocks, const std::vector<Quantized_motion>& motion)
       : predictor_(reference, p.ellipsoid), block_size_(p.block_size), motion_step_(p.motion_step),
-        blocks_(blocks), motion_(motion) {}
+        tangential_(p.tangential_prediction), blocks_(blocks), motion_(motion) {}
 
   std::optional<Vertex_prediction> operator()(const std::array<std::uint32_t, 3>& o, unsigned config, unsigned patch) {
     const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), block_of(o, block_size_));
@@ -285,6 +292,7 @@ public:
     if (!m) return std::nullopt;
     const Vec3 T{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
     auto prediction = predictor_.predict(o, config, patch, T);
+    if (prediction && !tangential_) prediction->position.reset();
     predicted_ += prediction.has_value();
     return prediction;
   }
@@ -297,6 +305,7 @@ private:
   Vertex_predictor predictor_;
   unsigned block_size_;
   double motion_step_;
+  bool tangential_;
   const std::vector<Cell_key>& blocks_;
   const std::vector<Quantized_motion>& motion_;
   std::size_t predicted_ = 0;
@@ -309,6 +318,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   const Quantization q = quantization(options, options.normal_step);
   Prediction_parameters p;
   p.predicted_sign_contexts = options.predicted_sign_contexts;
+  p.tangential_prediction = options.tangential_prediction;
   p.block_size = options.motion.block_size;
   p.motion_step = options.motion_step;
   p.ellipsoid = options.ellipsoid;

@@ -20,8 +20,11 @@
 // much. The q are coded with code_integer(), the
 // tangential ones first, each in its own context set per configuration c, then the normal one
 // in a context set chosen by the plane of the decoded neighbours (normal_context()).
-// Predicted vertices (P-frames, Vertex_prediction.h) differ in the normal component only:
-// with b the decoded tangential position and s the predicted normal coordinate there,
+// Predicted vertices (P-frames, Vertex_prediction.h) code the tangential components relative
+// to the predicted position x1 (when the prediction has one; the text's method has not),
+//   q_t = round((r - d) . tangent_i / tangential_step),  d = x1 - (o + f.origin),
+//   b = o + f.origin + sum (d . tangent_i + q_t tangential_step) tangent_i,
+// in their own context sets per configuration, and with s the predicted normal coordinate at b
 //   q_n = round((t* - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
 // level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
 // context sets chosen by the decoded neighbours' plane relative to s; the predicted vertices' residuals go to their own stream.
@@ -237,6 +240,7 @@ struct Geometry_models {
   std::vector<Integer_models> normal = std::vector<Integer_models>(normal_contexts);
   std::vector<Integer_models> tangential = std::vector<Integer_models>(512);  // [config][component]
   std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(normal_contexts);
+  std::vector<Integer_models> predicted_tangential = std::vector<Integer_models>(512);
 };
 
 /// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
@@ -267,13 +271,22 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
     const Vec3 r{{x[0] - base[0], x[1] - base[1], x[2] - base[2]}};
     const std::optional<Vertex_prediction> prediction = predict(o, config, patch);
     Coder& coder = prediction ? predicted : unpredicted;
-    const std::int32_t q1 = code_integer(
-        coder, std::int32_t(std::lround(dot(r, f.tangent1) / q.tangential_step)), models.tangential[2 * config]);
-    const std::int32_t q2 = code_integer(
-        coder, std::int32_t(std::lround(dot(r, f.tangent2) / q.tangential_step)), models.tangential[2 * config + 1]);
+    // The tangential offsets the residuals are relative to, and their context sets.
+    double d1 = 0, d2 = 0;
+    std::vector<Integer_models>* tangential_models = &models.tangential;
+    if (prediction && prediction->position) {
+      const Vec3 d = minus(*prediction->position, base);
+      d1 = dot(d, f.tangent1);
+      d2 = dot(d, f.tangent2);
+      tangential_models = &models.predicted_tangential;
+    }
+    const std::int32_t q1 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent1) - d1) / q.tangential_step)),
+                                         (*tangential_models)[2 * config]);
+    const std::int32_t q2 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent2) - d2) / q.tangential_step)),
+                                         (*tangential_models)[2 * config + 1]);
     Vec3 b;
     for (int k = 0; k < 3; ++k)
-      b[k] = base[k] + q1 * q.tangential_step * f.tangent1[k] + q2 * q.tangential_step * f.tangent2[k];
+      b[k] = base[k] + (d1 + q1 * q.tangential_step) * f.tangent1[k] + (d2 + q2 * q.tangential_step) * f.tangent2[k];
     // The coordinate to quantize along the normal (the encoder's; a decoder ignores it).
     double target = dot(r, f.normal);
     if (closed_loop) target = closed_loop_normal_coordinate(x, b, f.normal, (*closed_loop)[i], target, q.tangential_step);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The stream container of the isosurface codec (all integers little-endian).
 //
-//   header   "ISOC"  u16 version (3)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//   header   "ISOC"  u16 version (4)  u8 grid exponent n  u8 inside (0 above, 1 below)
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
 //   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
 //            previous frame)  f64 isovalue  f64 normal step  f64 tangential step
@@ -17,7 +17,8 @@
 // neighbouring cells, with the normal component's contexts from decoded neighbours, and adds
 // the P-frame's connectivity coding (u8, first in its prediction parameters: 1 = in the
 // contexts of the motion-compensated predicted signs, decoded after its motion vectors;
-// 0 = static). Every read is bounds-checked; sizes are validated before any allocation that depends
+// 0 = static). Version 4 adds the P-frame's vertex prediction (u8, second in its
+// prediction parameters: 1 = tangential and normal components, 0 = normal only). Every read is bounds-checked; sizes are validated before any allocation that depends
 // on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
@@ -38,7 +39,7 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-constexpr std::uint16_t stream_version = 3;
+constexpr std::uint16_t stream_version = 4;
 
 enum class Frame_type : std::uint8_t { intra = 0, predicted = 1 };
 

@@ -17,8 +17,12 @@
 //    likelihood ellipsoid of the patch's local frame,
 //       ((d.n / r_n)^2 + (d.t1 / r_t)^2 + (d.t2 / r_t)^2 <= 1,  d = x2 - (x1 + T)),
 //    and no prediction if there is none, or if n_x2 . n < 1/2 (opposite orientation).
-// 4. Only the normal component is predicted: the geometry coder codes the tangential
-//    components statically, then predicts the normal coordinate s where the frame's normal
+// 4. The tangential components are predicted by x1 (in the new frame): a dual-contouring
+//    vertex of a smooth patch sits at its crossings' mass point along the surface (the QEF
+//    constrains only the normal direction there), which the motion-compensated crossings
+//    predict; the geometry coder codes the tangential residual to it (Geometry_coder.h).
+//    The text predicts the normal component only; Prediction_parameters can ask for that.
+//    The normal coordinate s is predicted where the frame's normal
 //    line through the decoded tangential position b, b + T + s n, meets the previous surface:
 //    the hit on the triangles around x2 nearest to the hit on the tangent plane of x2, or, if
 //    the line misses them, the plane's hit  s = n_x2 . (x2 - T - b) / (n_x2 . n); clamped to
@@ -52,10 +56,13 @@ struct Likelihood_ellipsoid {
   double tangential_radius = 1.0;
 };
 
-/// A vertex prediction: the previous vertex x2 it rests on and the block's motion T.
+/// A vertex prediction: the previous vertex x2 it rests on, the block's motion T and the
+/// predicted position x1 in the new frame, whose tangential components the geometry coder
+/// uses (none: the tangential components are coded statically, as in the text).
 struct Vertex_prediction {
   std::uint32_t previous_vertex;
   internal::Vec3 motion;
+  std::optional<internal::Vec3> position;
 };
 
 namespace internal {
@@ -189,7 +196,7 @@ public:
       if (m <= best) std::tie(best, x2) = std::make_pair(m, std::optional<std::uint32_t>(candidates_[j]));
     }
     if (!x2 || internal::dot(N[*x2], f.normal) < 0.5) return std::nullopt;
-    return Vertex_prediction{*x2, T};
+    return Vertex_prediction{*x2, T, Vec3{{x1[0] - T[0], x1[1] - T[1], x1[2] - T[2]}}};
   }
 
   /// The predicted normal coordinate s of a vertex at b + s n (b: the decoded tangential
