@@ -68,6 +68,30 @@ std::vector<ic::Decoded_frame> decode_all(const std::vector<std::uint8_t>& bytes
   return out;
 }
 
+// The largest reconstruction errors of decoded vertices along the normal and the tangents
+// of their frames (lattice units), against the exact dual-contouring positions.
+struct Component_errors {
+  double normal = 0, tangential = 0;
+};
+
+Component_errors component_errors(const ic::Signed_field& field, const ic::Decoded_frame& decoded) {
+  const auto& c = decoded.connectivity;
+  const auto exact = ic::qef_positions(field, c.signs, c.cells);
+  const auto normals = ic::internal::vertex_normals(c.signs, c.cells, ic::internal::Vertex_neighbourhoods(c.signs, c.cells));
+  Component_errors worst;
+  std::size_t v = 0;
+  ic::internal::for_each_cell_vertex(
+      c.signs, c.cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
+        const auto fr = ic::internal::vertex_frame(config, p, normals[v]);
+        const auto d = ic::internal::minus(exact[v], decoded.mesh.points[v]);
+        ++v;
+        worst.normal = std::max(worst.normal, std::abs(ic::internal::dot(d, fr.normal)));
+        worst.tangential = std::max(
+            {worst.tangential, std::abs(ic::internal::dot(d, fr.tangent1)), std::abs(ic::internal::dot(d, fr.tangent2))});
+      });
+  return worst;
+}
+
 std::vector<std::uint8_t> with_checksum(std::vector<std::uint8_t> bytes) {
   const std::uint32_t crc = ic::internal::crc32_of(bytes.data(), bytes.size() - 4);
   std::memcpy(bytes.data() + bytes.size() - 4, &crc, 4);
@@ -199,27 +223,16 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
       p_frames += predicted;
       const Exact_surface e = exact_surface(seq.volumes[i], seq.isovalue, seq.inside);
       ASSERT_TRUE(decoded[i].connectivity.signs == e.signs) << "connectivity is not bit-exact";
+      const ic::Signed_field field(seq.volumes[i], seq.isovalue, seq.inside);
       const auto& cells = decoded[i].connectivity.cells;
-      const auto exact = ic::qef_positions(ic::Signed_field(seq.volumes[i], seq.isovalue, seq.inside), e.signs, cells);
-      EXPECT_EQ(decoded[i].mesh.triangles, ic::internal::contour_cells(e.signs, cells, 1, exact).triangles);
+      EXPECT_EQ(decoded[i].mesh.triangles,
+                ic::internal::contour_cells(e.signs, cells, 1, ic::qef_positions(field, e.signs, cells)).triangles);
       // Normal components within a step (predicted, Lloyd levels) or half a step (static)
       // plus the closed-loop correction; tangential ones within half their step.
       const double ns = s.frames[i].normal_step, ts = s.frames[i].tangential_step;
-      double worst_n = 0, worst_t = 0;
-      std::size_t v = 0;
-      const auto normals =
-          ic::internal::vertex_normals(e.signs, cells, ic::internal::Vertex_neighbourhoods(e.signs, cells));
-      ic::internal::for_each_cell_vertex(
-          e.signs, cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
-            const auto fr = ic::internal::vertex_frame(config, p, normals[v]);
-            const auto d = ic::internal::minus(exact[v], decoded[i].mesh.points[v]);
-            ++v;
-            worst_n = std::max(worst_n, std::abs(ic::internal::dot(d, fr.normal)));
-            worst_t = std::max({worst_t, std::abs(ic::internal::dot(d, fr.tangent1)),
-                                std::abs(ic::internal::dot(d, fr.tangent2))});
-          });
-      EXPECT_LE(worst_n, (predicted ? 1.0 : 0.5) * ns + ic::internal::max_closed_loop_correction * ts + 1e-9);
-      EXPECT_LE(worst_t, 0.5 * ts + 1e-9);
+      const Component_errors worst = component_errors(field, decoded[i]);
+      EXPECT_LE(worst.normal, (predicted ? 1.0 : 0.5) * ns + ic::internal::max_closed_loop_correction * ts + 1e-9);
+      EXPECT_LE(worst.tangential, 0.5 * ts + 1e-9);
     }
     EXPECT_GE(p_frames, 2u) << "the moving blobs are predicted";
   }
@@ -331,20 +344,9 @@ TEST(TimeVarying, TangentialPredictionShrinksThePredictedGeometry) {
       for (std::size_t i = 0; i < frames.size(); ++i) {
         SCOPED_TRACE("frame " + std::to_string(i));
         const ic::Signed_field field(*frames[i].volume, frames[i].isovalue, inside);
-        const auto& c = decoded[tangential][i].connectivity;
-        ASSERT_TRUE(c.signs == field.sign_grid());
-        const auto exact = ic::qef_positions(field, c.signs, c.cells);
-        const auto normals = ic::internal::vertex_normals(c.signs, c.cells, ic::internal::Vertex_neighbourhoods(c.signs, c.cells));
-        std::size_t v = 0;
-        double worst = 0;
-        ic::internal::for_each_cell_vertex(
-            c.signs, c.cells, 1, [&](std::size_t, const std::array<std::uint32_t, 3>&, unsigned config, unsigned p) {
-              const auto fr = ic::internal::vertex_frame(config, p, normals[v]);
-              const auto d = ic::internal::minus(exact[v], decoded[tangential][i].mesh.points[v]);
-              ++v;
-              worst = std::max({worst, std::abs(ic::internal::dot(d, fr.tangent1)), std::abs(ic::internal::dot(d, fr.tangent2))});
-            });
-        EXPECT_LE(worst, 0.5 * o.normal_step * o.tangential_factor + 1e-9);
+        ASSERT_TRUE(decoded[tangential][i].connectivity.signs == field.sign_grid());
+        EXPECT_LE(component_errors(field, decoded[tangential][i]).tangential,
+                  0.5 * o.normal_step * o.tangential_factor + 1e-9);
       }
     }
     for (std::size_t i = 0; i < frames.size(); ++i)

@@ -24,7 +24,8 @@
 // to the predicted position x1 (when the prediction has one; the text's method has not),
 //   q_t = round((r - d) . tangent_i / tangential_step),  d = x1 - (o + f.origin),
 //   b = o + f.origin + sum (d . tangent_i + q_t tangential_step) tangent_i,
-// in their own context sets per configuration, and with s the predicted normal coordinate at b
+// in the context sets of static coding (own sets per configuration learned less on the noisy
+// 4-D MRI series: 0.3-0.8 % more bytes), and with s the predicted normal coordinate at b
 //   q_n = round((t* - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
 // level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
 // context sets chosen by the decoded neighbours' plane relative to s; the predicted vertices' residuals go to their own stream.
@@ -240,7 +241,6 @@ struct Geometry_models {
   std::vector<Integer_models> normal = std::vector<Integer_models>(normal_contexts);
   std::vector<Integer_models> tangential = std::vector<Integer_models>(512);  // [config][component]
   std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(normal_contexts);
-  std::vector<Integer_models> predicted_tangential = std::vector<Integer_models>(512);
 };
 
 /// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
@@ -271,19 +271,17 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
     const Vec3 r{{x[0] - base[0], x[1] - base[1], x[2] - base[2]}};
     const std::optional<Vertex_prediction> prediction = predict(o, config, patch);
     Coder& coder = prediction ? predicted : unpredicted;
-    // The tangential offsets the residuals are relative to, and their context sets.
+    // The tangential offsets the residuals are relative to.
     double d1 = 0, d2 = 0;
-    std::vector<Integer_models>* tangential_models = &models.tangential;
     if (prediction && prediction->position) {
       const Vec3 d = minus(*prediction->position, base);
       d1 = dot(d, f.tangent1);
       d2 = dot(d, f.tangent2);
-      tangential_models = &models.predicted_tangential;
     }
     const std::int32_t q1 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent1) - d1) / q.tangential_step)),
-                                         (*tangential_models)[2 * config]);
+                                         models.tangential[2 * config]);
     const std::int32_t q2 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent2) - d2) / q.tangential_step)),
-                                         (*tangential_models)[2 * config + 1]);
+                                         models.tangential[2 * config + 1]);
     Vec3 b;
     for (int k = 0; k < 3; ++k)
       b[k] = base[k] + (d1 + q1 * q.tangential_step) * f.tangent1[k] + (d2 + q2 * q.tangential_step) * f.tangent2[k];
