@@ -24,8 +24,10 @@
 // to the predicted position x1 (when the prediction has one; the text's method has not),
 //   q_t = round((r - d) . tangent_i / tangential_step),  d = x1 - (o + f.origin),
 //   b = o + f.origin + sum (d . tangent_i + q_t tangential_step) tangent_i,
-// in the context sets of static coding (own sets per configuration learned less on the noisy
-// 4-D MRI series: 0.3-0.8 % more bytes), and with s the predicted normal coordinate at b
+// in the context sets of static coding (own sets per configuration: 0.1-1.9 % fewer bytes on
+// the generated sequences and Enright, 0.1-0.8 % more on the 4-D MRI series at step 1/32,
+// from 2.5 % more to 2.5 % fewer over the steps on the moving blobs; the simpler model is
+// kept), and with s the predicted normal coordinate at b
 //   q_n = round((t* - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
 // level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
 // context sets chosen by the decoded neighbours' plane relative to s; the predicted vertices' residuals go to their own stream.
