@@ -393,6 +393,13 @@ int demo(const Arguments& a) {
     for (std::size_t k = 0; k < decoded[i].points.size(); ++k)
       worst = std::max(worst, std::sqrt(ic::internal::squared_distance(decoded[i].points[k], reference[i].points[k])));
   }
+  // Each decoding is within half a tangential step per tangent axis of the exact vertices, and
+  // along the normal within a normal step (predicted vertices) plus the closed-loop correction.
+  const double ts = o.normal_step * o.tangential_factor;
+  const double along_normal = o.normal_step + ic::internal::max_closed_loop_correction * ts;
+  const double bound = 2 * std::sqrt(0.5 * ts * ts + along_normal * along_normal);
+  if (worst > bound)
+    throw Failure("isocodec: demo: decoded vertices differ by more than the quantization bounds allow");
   const Totals t(mp.frames);
   std::cout << "isocodec demo: generated sequence '" << name << "', " << frames << " frames of " << size
             << "^3, " << t.vertices / std::size_t(frames) << " vertices per frame, normal step " << o.normal_step
@@ -403,7 +410,7 @@ int demo(const Arguments& a) {
             << 100.0 * (1 - double(mp.bytes.size()) / double(ff.bytes.size())) << "%; encoded in " << encode_seconds
             << " s, decoded at " << double(frames) / decode_seconds
             << " frames/s\n  decoded frames: the frame-by-frame triangles, vertices within " << worst
-            << " voxel of the frame-by-frame ones\n";
+            << " voxel of the frame-by-frame ones (their quantization bounds allow " << bound << ")\n";
   if (a.has("o")) {
     std::ofstream os(a.get("o"), std::ios::binary);
     os.write(reinterpret_cast<const char*>(mp.bytes.data()), std::streamsize(mp.bytes.size()));
