@@ -461,8 +461,9 @@ TEST(GeometryCoder, ClosedLoopBringsDecodedVerticesCloserToTheTangentPlanes) {
   auto mean_plane_distance = [&](const std::vector<ic::internal::Vec3>* closed_loop, std::size_t& bytes) {
     std::vector<ic::internal::Vec3> positions = f.exact_positions;
     ic::Bit_encoder coder;
-    ic::internal::code_geometry(coder, coder, f.signs, f.cells, q, ic::Lloyd_quantizer(),
-                                ic::internal::No_prediction(), positions, nullptr, closed_loop);
+    ic::internal::code_geometry(coder, coder, f.signs, f.cells, ic::internal::Vertex_neighbourhoods(f.signs, f.cells),
+                                q, ic::Lloyd_quantizer(), ic::internal::No_prediction(), positions, nullptr,
+                                closed_loop);
     bytes = coder.coder.finish().size();
     double sum = 0;
     for (std::size_t i = 0; i < positions.size(); ++i) {
@@ -488,8 +489,8 @@ TEST(GeometryCoder, ClosedLoopBringsDecodedVerticesCloserToTheTangentPlanes) {
   const ic::Encoded_frame g = encode(v, 0, ic::Inside::below, o);
   std::vector<ic::internal::Vec3> positions = f.exact_positions;
   ic::Bit_encoder coder;
-  ic::internal::code_geometry(coder, coder, f.signs, f.cells, q, ic::Lloyd_quantizer(),
-                              ic::internal::No_prediction(), positions, nullptr, &normals);
+  ic::internal::code_geometry(coder, coder, f.signs, f.cells, ic::internal::Vertex_neighbourhoods(f.signs, f.cells), q,
+                              ic::Lloyd_quantizer(), ic::internal::No_prediction(), positions, nullptr, &normals);
   EXPECT_EQ(g.decoded_positions, positions);
 }
 

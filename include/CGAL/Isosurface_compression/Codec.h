@@ -137,11 +137,13 @@ inline void check_options(const Encoder_options& o) {
 
 namespace internal {
 
-/// What both codings of a frame share: signs, octree, connectivity, the exact vertices, their
-/// surface normals (for the closed-loop normal coordinates) and diagonals.
+/// What both codings of a frame share: signs, octree, connectivity, the vertex neighbourhoods,
+/// the exact vertices, their surface normals (for the closed-loop normal coordinates) and
+/// diagonals.
 struct Frame_analysis {
-  explicit Frame_analysis(const Signed_field& field) : signs(field.sign_grid()), tree(signs) {
-    cells = encode_connectivity(signs, tree, connectivity);
+  explicit Frame_analysis(const Signed_field& field)
+      : signs(field.sign_grid()), tree(signs), cells(encode_connectivity(signs, tree, connectivity)),
+        neighbourhoods(signs, cells) {
     exact_positions = qef_positions(field, signs, cells);
     exact_normals = surface_normals(signs, cells, exact_positions);
     exact_diagonals = Isosurface_compression::exact_diagonals(signs, cells, exact_positions);
@@ -150,6 +152,7 @@ struct Frame_analysis {
   Sign_octree tree;  // also codes a P-frame's connectivity in the predicted-sign contexts
   Connectivity_streams connectivity;
   std::vector<Cell_key> cells;
+  Vertex_neighbourhoods neighbourhoods;
   std::vector<Vec3> exact_positions, exact_normals;
   std::vector<bool> exact_diagonals;
 };
@@ -182,7 +185,7 @@ inline Encoded_frame encode_intra(const Frame_analysis& a, double isovalue, cons
   auto code = [&](double normal_step, std::vector<std::uint8_t>& bytes) {
     const Quantization q = quantization(options, normal_step);
     decoded = a.exact_positions;
-    bytes = encode_geometry(a.signs, a.cells, q, a.exact_normals, decoded);
+    bytes = encode_geometry(a.signs, a.cells, a.neighbourhoods, q, a.exact_normals, decoded);
     return q;
   };
   std::vector<std::uint8_t> geometry;
@@ -350,7 +353,8 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
     std::vector<Vec3> positions = a.exact_positions;
     Bit_encoder u, v;
     Block_predictor predict(reference, p, blocks, motion);
-    code_geometry(u, v, a.signs, a.cells, q, p.lloyd, predict, positions, &residuals, &a.exact_normals);
+    code_geometry(u, v, a.signs, a.cells, a.neighbourhoods, q, p.lloyd, predict, positions, &residuals,
+                  &a.exact_normals);
   }
   p.lloyd = Lloyd_quantizer::fit(residuals);
   Encoded_frame out = start_frame(a, isovalue, q);
@@ -358,8 +362,8 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   out.decoded_positions = a.exact_positions;
   Bit_encoder unpredicted, predicted;
   Block_predictor predict(reference, p, blocks, motion);
-  code_geometry(unpredicted, predicted, a.signs, a.cells, q, p.lloyd, predict, out.decoded_positions, nullptr,
-                &a.exact_normals);
+  code_geometry(unpredicted, predicted, a.signs, a.cells, a.neighbourhoods, q, p.lloyd, predict,
+                out.decoded_positions, nullptr, &a.exact_normals);
   std::vector<std::uint8_t> diagonals = encode_diagonals(a.signs, a.cells, out.decoded_positions, a.exact_diagonals);
   std::vector<std::uint8_t> parameters = p.bytes();
   std::vector<std::uint8_t> predicted_bytes = predicted.coder.finish(), unpredicted_bytes = unpredicted.coder.finish();
@@ -495,16 +499,17 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
   Cell_vertices index(g, crossed);
   if (index.vertex_count() != record.vertex_count)
     throw Corrupt_stream("vertex count does not match the connectivity");
+  Vertex_neighbourhoods neighbourhoods(std::move(index), crossed);
   const Quantization q{record.normal_step, record.tangential_step};
   // The decoded surface: the positions and the triangulation corrected by the flip stream.
   auto contour = [&](const std::vector<std::uint8_t>& flips, std::vector<Vec3> positions) {
     Bit_decoder coder{Range_decoder(flips.data(), flips.size())};
     Diagonal_split<Bit_decoder> split{coder};
-    out.mesh = contour_cells(index, crossed, std::move(positions), split);
-    if (cells) cells->emplace(std::move(index));
+    out.mesh = contour_cells(neighbourhoods.index(), crossed, std::move(positions), split);
+    if (cells) cells->emplace(neighbourhoods.take_index());
   };
   if (!predicted) {
-    contour(record.sections[3], decode_geometry(record.sections[2], g, crossed, q));
+    contour(record.sections[3], decode_geometry(record.sections[2], g, crossed, neighbourhoods, q));
     return out;
   }
   const std::vector<Cell_key> blocks = vertex_blocks(g, crossed, p->block_size, nullptr);
@@ -515,7 +520,7 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
   Bit_decoder predicted_coder{Range_decoder(record.sections[4].data(), record.sections[4].size())};
   Bit_decoder unpredicted_coder{Range_decoder(record.sections[5].data(), record.sections[5].size())};
   Block_predictor predict(*previous, *p, blocks, motion);
-  code_geometry(unpredicted_coder, predicted_coder, g, crossed, q, p->lloyd, predict, positions);
+  code_geometry(unpredicted_coder, predicted_coder, g, crossed, neighbourhoods, q, p->lloyd, predict, positions);
   check_inside_grid(positions, g, q);
   contour(record.sections[6], std::move(positions));
   return out;

@@ -52,6 +52,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -77,39 +78,41 @@ struct No_prediction {
   double normal_coordinate(const Vertex_prediction&, const Vec3&, const Vec3&) const { return 0; }
 };
 
-/// The vertices of the crossed grid cells by cell (Cell_vertex_table: constant-time lookups)
-/// and the table frame (configuration, patch) of each vertex. The vertices of the 26 cells
-/// around each listed cell are gathered once, in look-up order, since the frame normals and
-/// the normal contexts both visit them.
+/// The vertices of the crossed grid cells by cell (their Cell_vertices: constant-time
+/// lookups, each vertex's configuration and patch) and, gathered once in look-up order, the
+/// vertices of the 26 cells around each listed cell, which the frame normals and the normal
+/// contexts both visit. Built once per frame: the encoder's codings of a frame and the
+/// decoder's contouring share it.
 class Vertex_neighbourhoods {
 public:
-  Vertex_neighbourhoods(const Sign_grid& g, const std::vector<Cell_key>& cells) : table_(g.exponent()) {
-    const Cell_tables& t = cell_tables();
-    for (Cell_key k : cells) {
-      const auto o = cell_origin(k);
-      const unsigned config = cell_configuration(g, o, 1);
-      table_.insert(o, std::uint32_t(frame_.size()), t.patch_count[config]);
-      for (unsigned p = 0; p < t.patch_count[config]; ++p) frame_.push_back(std::uint16_t(4 * config + p));
-    }
-    range_.resize(frame_.size());
+  /// `index`: the Cell_vertices of the unit cells `cells`.
+  Vertex_neighbourhoods(Cell_vertices index, const std::vector<Cell_key>& cells) : index_(std::move(index)) {
+    const Cell_vertex_table& table = index_.table();
+    range_.resize(index_.vertex_count());
     neighbours_.reserve(16 * cells.size());
     std::uint32_t v = 0;
     for (Cell_key k : cells) {
       const auto o = cell_origin(k);
       const std::uint32_t begin = std::uint32_t(neighbours_.size());
-      table_.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, [&](std::uint32_t j) { neighbours_.push_back(j); });
+      table.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, [&](std::uint32_t j) { neighbours_.push_back(j); });
       const std::uint32_t end = std::uint32_t(neighbours_.size());
-      for (std::uint32_t e = table_.entry({{o[0], o[1], o[2]}}) & 7u; e > 0; --e) range_[v++] = {{begin, end}};
+      for (std::uint32_t e = table.entry({{o[0], o[1], o[2]}}) & 7u; e > 0; --e) range_[v++] = {{begin, end}};
     }
   }
-  std::size_t vertex_count() const { return frame_.size(); }
+  Vertex_neighbourhoods(const Sign_grid& g, const std::vector<Cell_key>& cells)
+      : Vertex_neighbourhoods(Cell_vertices(g, cells), cells) {}
+  std::size_t vertex_count() const { return index_.vertex_count(); }
+  const Cell_vertices& index() const { return index_; }
+  /// Hands the Cell_vertices on (a decoder keeps them for the next frame's reference).
+  Cell_vertices take_index() { return std::move(index_); }
   /// Calls visit(j, config, patch) for every vertex j of the 26 cells around the cell at o.
   template <class Visit>
   void for_each_neighbour_vertex(const std::array<std::uint32_t, 3>& o, Visit&& visit) const {
-    const std::uint32_t e = table_.entry({{o[0], o[1], o[2]}});
-    auto visit_vertex = [&](std::uint32_t j) { visit(j, unsigned(frame_[j] / 4), unsigned(frame_[j] % 4)); };
+    const Cell_vertex_table& table = index_.table();
+    const std::uint32_t e = table.entry({{o[0], o[1], o[2]}});
+    auto visit_vertex = [&](std::uint32_t j) { visit(j, index_.configuration_of_vertex(j), index_.patch_of_vertex(j)); };
     if (e == 0) {  // not a listed cell
-      table_.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, visit_vertex);
+      table.for_each_vertex_around<false>({{o[0], o[1], o[2]}}, visit_vertex);
       return;
     }
     const std::array<std::uint32_t, 2>& r = range_[e >> 3];
@@ -117,8 +120,7 @@ public:
   }
 
 private:
-  Cell_vertex_table table_;
-  std::vector<std::uint16_t> frame_;  // 4 config + patch
+  Cell_vertices index_;
   std::vector<std::uint32_t> neighbours_;               // per listed cell, its neighbours' vertices
   std::vector<std::array<std::uint32_t, 2>> range_;     // per vertex, its cell's range of neighbours_
 };
@@ -257,11 +259,10 @@ struct Geometry_models {
 /// encoder without them (open loop: the normal coordinate r . n), passes null.
 template <class Coder, class Predict>
 void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
-                   const std::vector<Cell_key>& cells, const Quantization& q,
-                   const Lloyd_quantizer& lloyd, Predict&& predict, std::vector<Vec3>& positions,
-                   std::vector<double>* predicted_residuals = nullptr,
+                   const std::vector<Cell_key>& cells, const Vertex_neighbourhoods& neighbourhoods,
+                   const Quantization& q, const Lloyd_quantizer& lloyd, Predict&& predict,
+                   std::vector<Vec3>& positions, std::vector<double>* predicted_residuals = nullptr,
                    const std::vector<Vec3>* closed_loop = nullptr) {
-  const Vertex_neighbourhoods neighbourhoods(g, cells);
   const std::vector<Vec3> normals = vertex_normals(g, cells, neighbourhoods);
   Geometry_models models;
   std::size_t i = 0;
@@ -374,6 +375,31 @@ inline std::vector<std::uint8_t> encode_diagonals(const Sign_grid& g,
   return coder.coder.finish();
 }
 
+namespace internal {
+
+/// encode_geometry() with the frame's neighbourhoods built by the caller.
+inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g, const std::vector<Cell_key>& cells,
+                                                 const Vertex_neighbourhoods& neighbourhoods, const Quantization& q,
+                                                 const std::vector<Vec3>& exact_normals, std::vector<Vec3>& positions) {
+  Bit_encoder coder;
+  code_geometry(coder, coder, g, cells, neighbourhoods, q, Lloyd_quantizer(), No_prediction(), positions, nullptr,
+                &exact_normals);
+  return coder.coder.finish();
+}
+
+/// decode_geometry() with the frame's neighbourhoods built by the caller.
+inline std::vector<Vec3> decode_geometry(const std::vector<std::uint8_t>& bytes, const Sign_grid& g,
+                                         const std::vector<Cell_key>& cells,
+                                         const Vertex_neighbourhoods& neighbourhoods, const Quantization& q) {
+  std::vector<Vec3> positions(neighbourhoods.vertex_count(), {{0, 0, 0}});
+  Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
+  code_geometry(coder, coder, g, cells, neighbourhoods, q, Lloyd_quantizer(), No_prediction(), positions);
+  check_inside_grid(positions, g, q);
+  return positions;
+}
+
+}  // namespace internal
+
 /// Codes the vertices of the crossed grid cells `cells` (stream order), closed-loop with the
 /// exact surface's normals `exact_normals` (internal::surface_normals() of the exact
 /// positions); `positions`, the exact ones, are replaced by what the decoder will reconstruct.
@@ -382,10 +408,7 @@ inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g,
                                                  const Quantization& q,
                                                  const std::vector<std::array<double, 3>>& exact_normals,
                                                  std::vector<std::array<double, 3>>& positions) {
-  Bit_encoder coder;
-  internal::code_geometry(coder, coder, g, cells, q, Lloyd_quantizer(), internal::No_prediction(), positions,
-                          nullptr, &exact_normals);
-  return coder.coder.finish();
+  return internal::encode_geometry(g, cells, internal::Vertex_neighbourhoods(g, cells), q, exact_normals, positions);
 }
 
 /// Decodes the vertices of the crossed grid cells `cells` (stream order).
@@ -393,12 +416,7 @@ inline std::vector<std::array<double, 3>> decode_geometry(const std::vector<std:
                                                           const Sign_grid& g,
                                                           const std::vector<Cell_key>& cells,
                                                           const Quantization& q) {
-  std::vector<std::array<double, 3>> positions(internal::vertex_count(g, cells, 1),
-                                               {{0, 0, 0}});
-  Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
-  internal::code_geometry(coder, coder, g, cells, q, Lloyd_quantizer(), internal::No_prediction(), positions);
-  internal::check_inside_grid(positions, g, q);
-  return positions;
+  return internal::decode_geometry(bytes, g, cells, internal::Vertex_neighbourhoods(g, cells), q);
 }
 
 }  // namespace Isosurface_compression

@@ -246,7 +246,7 @@ std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
   std::optional<Mesh_hierarchy> template_levels, target_levels;
   std::exception_ptr target_error;
   parallel_invoke([&] { template_levels.emplace(build(tmpl, h, labels, "template")); },
-                  [&] {
+                  [&] {  // its failure counts only if the template reaches its planned levels
                     try {
                       target_levels.emplace(build(target, target_options(planned), {}, "target"));
                     } catch (...) {

@@ -124,8 +124,8 @@ private:
 };
 
 /// The cells of a list (edge `size`, a power of two) with their vertices in
-/// for_each_cell_vertex order: each cell's configuration and a Cell_vertex_table over the
-/// cells' lowest corners divided by `size`.
+/// for_each_cell_vertex order: each cell's configuration, each vertex's configuration and
+/// patch, and a Cell_vertex_table over the cells' lowest corners divided by `size`.
 class Cell_vertices {
 public:
   Cell_vertices() = default;
@@ -141,17 +141,18 @@ public:
       const std::uint32_t count = t.patch_count[config];
       cell_config_.push_back(std::uint8_t(config));
       if (count > 0) table_.insert({{o[0] >> shift_, o[1] >> shift_, o[2] >> shift_}}, next, count);
-      vertex_config_.insert(vertex_config_.end(), count, std::uint8_t(config));
+      for (std::uint32_t p = 0; p < count; ++p) vertex_frame_.push_back(std::uint16_t(4 * config + p));
       next += count;
     }
   }
 
   std::uint32_t cell_size() const { return size_; }
-  std::size_t vertex_count() const { return vertex_config_.size(); }
+  std::size_t vertex_count() const { return vertex_frame_.size(); }
   /// The configuration of the i-th cell of the list.
   unsigned cell_configuration_of(std::size_t i) const { return cell_config_[i]; }
-  /// The configuration of the cell holding vertex v.
-  unsigned configuration_of_vertex(std::uint32_t v) const { return vertex_config_[v]; }
+  /// The configuration of the cell holding vertex v, and v's patch in it.
+  unsigned configuration_of_vertex(std::uint32_t v) const { return vertex_frame_[v] / 4u; }
+  unsigned patch_of_vertex(std::uint32_t v) const { return vertex_frame_[v] % 4u; }
   /// The table over cell coordinates divided by cell_size() (for size 1: grid cell origins).
   const Cell_vertex_table& table() const { return table_; }
   /// The first vertex of the listed cell with lowest corner `o` (lattice coordinates, a
@@ -162,7 +163,7 @@ public:
     const std::uint32_t e = table_.entry({{o[0] >> shift_, o[1] >> shift_, o[2] >> shift_}});
     if (e == 0) return false;
     first = e >> 3;
-    config = vertex_config_[first];
+    config = configuration_of_vertex(first);
     return true;
   }
 
@@ -170,7 +171,8 @@ private:
   std::uint32_t size_ = 1;
   int shift_ = 0;
   Cell_vertex_table table_;
-  std::vector<std::uint8_t> cell_config_, vertex_config_;
+  std::vector<std::uint8_t> cell_config_;
+  std::vector<std::uint16_t> vertex_frame_;  // 4 config + patch
 };
 
 }  // namespace internal
