@@ -106,6 +106,22 @@ SMF::Discrete_geometry checked_geometry(const Surface_mesh& mesh, const std::str
   }
 }
 
+// One part per connected component of each label, with a warning for each label split.
+std::vector<int> connected_parts(const std::vector<int>& labels, const Surface_mesh& mesh, const std::string& path) {
+  std::vector<SMF::Split_part> splits;
+  std::vector<int> parts = SMF::split_disconnected_parts(checked_geometry(mesh, "the template"), labels, &splits);
+  for (const SMF::Split_part& s : splits) {
+    std::ostringstream text;
+    text << "warning: " << path << ": label " << s.label << " covers " << s.sizes.size()
+         << " separate regions (";
+    for (std::size_t k = 0; k < s.sizes.size(); ++k) text << (k ? ", " : "") << s.sizes[k];
+    text << " vertices); each becomes its own part: the largest keeps label " << s.label << ", the others get";
+    for (int l : s.new_labels) text << " " << l;
+    std::cerr << text.str() << "\n";
+  }
+  return parts;
+}
+
 // Refuses far-apart or wildly scaled inputs unless asked to prealign them.
 void check_placement(const SMF::Discrete_geometry& a, const SMF::Discrete_geometry& b, bool prealign) {
   if (prealign) return;
@@ -284,7 +300,7 @@ int main(int argc, char** argv) {
         "Deforms TEMPLATE onto TARGET (any sampling) by the gradient flow of a soft distance\n"
         "under a prior; OUT has TEMPLATE's connectivity.",
         {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default rigid)"},
-         {"segmentation", "LABELS", "one integer part label per template vertex (articulated)"},
+         {"segmentation", "LABELS", "one integer part label per template vertex (articulated; a label on separate regions gives one part each)"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
          {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
@@ -323,6 +339,8 @@ int main(int argc, char** argv) {
     if (args.has("segmentation"))
       job.prior.labels = read_labels(args.get("segmentation"), num_vertices(job.template_mesh));
     if (args.has("part-tree")) job.prior.part_tree = read_part_tree(args.get("part-tree"));
+    else if (!job.prior.labels.empty())  // a given tree names labels: there a split label stays refused
+      job.prior.labels = connected_parts(job.prior.labels, job.template_mesh, args.get("segmentation"));
     if (args.has("landmarks"))
       job.options.landmarks = read_landmarks(args.get("landmarks"), job.template_mesh, job.target);
     const std::string report = run(job, args.get("o"), args.get("correspondence"));

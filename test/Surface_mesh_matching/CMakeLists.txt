@@ -15,6 +15,11 @@ add_tool_test(match_meshes_articulated_without_labels match_meshes 1 "needs --se
               ${good} ${good} -o ${out} --prior articulated)
 add_tool_test(match_meshes_label_count match_meshes 1 "labels for a template of 3 vertices"
               ${good} ${good} -o ${out} --prior articulated --segmentation ${bad}/two_labels.txt)
+# A label on two separate regions (both ends of a capsule): split into one part each, with a warning.
+add_tool_test(match_meshes_label_on_separate_regions match_meshes 0 "hausdorff_final.*label 0 covers 2 separate regions"
+              ${PROJECT_SOURCE_DIR}/data/matching/capsule.off ${PROJECT_SOURCE_DIR}/data/matching/capsule.off
+              -o ${out} --prior articulated --quiet
+              --segmentation ${PROJECT_SOURCE_DIR}/data/matching/capsule_both_ends_one_label.txt)
 add_tool_test(match_meshes_levels_out_of_reach match_meshes 1 "levels" ${good} ${good} -o ${out} --levels 3)
 add_tool_test(match_meshes_negative_levels match_meshes 1 "must be >= 0" ${good} ${good} -o ${out} --levels -1)
 add_tool_test(match_meshes_missing_landmarks match_meshes 1 "cannot open" ${good} ${good} -o ${out}

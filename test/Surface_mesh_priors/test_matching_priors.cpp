@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -225,6 +226,37 @@ TEST(PartSegmentation, RejectsBadLabelsAndTreesWithClearMessages) {
   Discrete_geometry other = limb_geometry(2);
   SMF::Quasi_articulated_prior prior{Part_segmentation(g, labels)};
   expect_invalid([&] { prior.update(other); }, "vertices but the mesh has");
+}
+
+TEST(PartSegmentation, SplitsALabelOnSeveralComponentsIntoOnePartEach) {
+  Discrete_geometry g = limb_geometry(3);
+  const std::vector<int> labels = slab_labels(g, {-1.2, 1.2});
+  // Both end caps labelled 10: two components, which the segmentation alone refuses.
+  std::vector<int> caps = labels;
+  for (int& l : caps) l = l == 30 ? 10 : l;
+  std::vector<SMF::Split_part> splits;
+  const std::vector<int> split = SMF::split_disconnected_parts(g, caps, &splits);
+  ASSERT_EQ(splits.size(), 1u);
+  EXPECT_EQ(splits[0].label, 10);
+  ASSERT_EQ(splits[0].new_labels.size(), 1u);
+  EXPECT_EQ(splits[0].new_labels[0], 21);  // above the largest input label, 20
+  ASSERT_EQ(splits[0].sizes.size(), 2u);
+  EXPECT_GE(splits[0].sizes[0], splits[0].sizes[1]);
+  // The split labels are the slab labels up to renaming: each cap is one part again.
+  std::map<int, int> renaming;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    auto [it, inserted] = renaming.emplace(labels[i], split[i]);
+    EXPECT_EQ(it->second, split[i]) << "vertex " << i;
+  }
+  EXPECT_EQ(renaming.size(), 3u);
+  EXPECT_EQ(renaming.at(20), 20);  // the connected middle label is kept
+  const Part_segmentation s(g, split);
+  EXPECT_EQ(s.number_of_parts(), 3);
+  // Connected labels are returned unchanged and nothing is reported.
+  splits.clear();
+  EXPECT_EQ(SMF::split_disconnected_parts(g, labels, &splits), labels);
+  EXPECT_TRUE(splits.empty());
+  expect_invalid([&] { SMF::split_disconnected_parts(g, std::vector<int>(3, 0)); }, "labels but the mesh has");
 }
 
 // ---------------------------------------------------------------- quasi-articulated

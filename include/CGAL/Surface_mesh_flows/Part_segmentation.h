@@ -54,6 +54,8 @@ struct Part_segmentation_options {
 /// Throws `Invalid_input` naming the problem: wrong label count, disconnected part, empty or
 /// unknown part in a given tree, a tree with a cycle, several roots or a repeated child, a
 /// child that shares no edge with its parent, parts not all reachable from the root.
+/// A label on several components (both legs given one label) is what `split_disconnected_parts()`
+/// turns into one part per component.
 class Part_segmentation {
 public:
   using Tree = std::vector<std::pair<int, int>>;  ///< (child label, parent label) pairs
@@ -355,6 +357,70 @@ private:
   const std::vector<std::vector<int>>* rings_ = nullptr;
   const std::vector<std::pair<int, int>>* edges_ = nullptr;
 };
+
+/// A label whose vertices form several edge-connected components, as split by
+/// `split_disconnected_parts()`.
+struct Split_part {
+  int label;                    ///< the input label, kept by its largest component
+  std::vector<int> new_labels;  ///< the labels given to its other components, largest first
+  std::vector<int> sizes;       ///< vertex counts of all its components, largest (kept) first
+};
+
+/// Labels in which every part is connected through its own edges: each component of a label
+/// other than its largest gets a new label, counting up from the largest input label (ties in
+/// size: the component with the smaller first vertex keeps the label). To a user a label means
+/// "these vertices move alike", so two legs given one label become two parts, each with its own
+/// joint. `splits` (optional) receives what was split, in increasing label order.
+/// Cost O(P + E): one flood fill over the edges.
+/// \throws Invalid_input when the label count differs from the vertex count
+inline std::vector<int> split_disconnected_parts(const Discrete_geometry& g, const std::vector<int>& labels,
+                                                 std::vector<Split_part>* splits = nullptr) {
+  const auto P = static_cast<std::size_t>(g.number_of_vertices());
+  if (labels.size() != P)
+    throw Invalid_input("segmentation has " + std::to_string(labels.size()) + " labels but the mesh has " +
+                        std::to_string(P) + " vertices");
+  // Components of equal label, in order of their first vertex.
+  std::vector<int> component(P, -1);
+  std::vector<int> component_label, component_size;
+  const auto& rings = g.one_rings();
+  for (std::size_t s = 0; s < P; ++s) {
+    if (component[s] >= 0) continue;
+    const int c = static_cast<int>(component_label.size());
+    component_label.push_back(labels[s]);
+    component_size.push_back(0);
+    std::vector<std::size_t> stack{s};
+    component[s] = c;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      ++component_size[static_cast<std::size_t>(c)];
+      for (int j : rings[i])
+        if (component[j] < 0 && labels[j] == labels[i]) component[j] = c, stack.push_back(static_cast<std::size_t>(j));
+    }
+  }
+  std::map<int, std::vector<int>> components_of_label;
+  for (int c = 0; c < static_cast<int>(component_label.size()); ++c)
+    components_of_label[component_label[static_cast<std::size_t>(c)]].push_back(c);
+  int next_label = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end());
+  std::vector<int> new_label_of_component(component_label);
+  for (auto& [label, cs] : components_of_label) {
+    if (cs.size() < 2) continue;
+    std::stable_sort(cs.begin(), cs.end(), [&](int a, int b) {
+      return component_size[static_cast<std::size_t>(a)] > component_size[static_cast<std::size_t>(b)];
+    });
+    Split_part split{label, {}, {}};
+    for (std::size_t n = 0; n < cs.size(); ++n) {
+      split.sizes.push_back(component_size[static_cast<std::size_t>(cs[n])]);
+      if (n == 0) continue;
+      new_label_of_component[static_cast<std::size_t>(cs[n])] = ++next_label;
+      split.new_labels.push_back(next_label);
+    }
+    if (splits) splits->push_back(std::move(split));
+  }
+  std::vector<int> result(P);
+  for (std::size_t i = 0; i < P; ++i) result[i] = new_label_of_component[static_cast<std::size_t>(component[i])];
+  return result;
+}
 
 }  // namespace Surface_mesh_flows
 }  // namespace CGAL
