@@ -32,6 +32,7 @@ struct Fairing_report {
        << "  \"time_step\": " << options.time_step << ",\n"
        << "  \"volume_control\": " << options.volume_control << ",\n"
        << "  \"higher_order\": " << options.higher_order << ",\n"
+       << "  \"iterations_requested\": " << iterations_requested << ",\n"
        << "  \"iterations\": " << result.iterations << ",\n"
        << "  \"rejected_steps\": " << result.rejected_steps << ",\n"
        << "  \"status\": \"" << SMF::to_string(result.status) << "\",\n"
@@ -131,7 +132,11 @@ int main(int argc, char** argv) {
     } catch (const SMF::Invalid_input& e) {
       throw Bad_input(input + ": " + e.what());
     }
-    if (!report.result.ok())
+    if (report.result.status == SMF::Flow_status::stalled)
+      std::cerr << "warning: fair_mesh: the fairing stalled after " << report.result.iterations << " of "
+                << iterations << " steps (no shortened step kept every face from collapsing); OUT is the "
+                   "last accepted state\n";
+    else if (!report.result.ok())
       throw Failure("fair_mesh: the flow failed (" + std::string(SMF::to_string(report.result.status)) + ")");
     write_mesh(args.get("o"), mesh);
     if (args.has("report")) {

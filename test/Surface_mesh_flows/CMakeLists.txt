@@ -22,3 +22,7 @@ add_tool_test(fair_mesh_unknown_option fair_mesh 1 "unknown option" ${bad}/open_
 add_tool_test(fair_mesh_missing_output fair_mesh 1 "missing -o" ${bad}/open_triangle.off)
 add_tool_test(fair_mesh_help fair_mesh 0 "--volume-control" --help)
 add_tool_test(fair_mesh_open_mesh_plain fair_mesh 0 "volume_after" ${bad}/open_triangle.off -o ${out})
+# A fairing that stalls (CGAL's bull: a thin feature collapses after a few steps) writes its last
+# accepted state with a warning and exits 0.
+add_tool_test(fair_mesh_stalled_fairing_writes_last_state fair_mesh 0 "\"status\": \"stalled\".*stalled after [1-9] of 10 steps"
+              ${CGAL_SAMPLE_MESH_DIR}/bull.off -o ${out} --quiet)

@@ -188,6 +188,30 @@ TEST(Fairing, SphereShrinksAtTheAnalyticMeanCurvatureFlowRate) {
   EXPECT_NEAR(mean_radius, std::sqrt(r0 * r0 - 4 * T), 5e-3);
 }
 
+TEST(Fairing, AStalledFairingReturnsItsLastAcceptedState) {
+  // CGAL's bull: after a few steps of 1e-4 its thin features collapse to needle triangles, and
+  // no shortened step avoids a collapsed face. The mesh must still get the smoothest state
+  // reached, which is the state after the accepted steps.
+  const std::string path = fixtures::cgal_sample_mesh("bull.off");
+  if (path.empty()) GTEST_SKIP() << "CGAL sample meshes (libcgal-demo) not installed";
+  fixtures::Mesh mesh;
+  ASSERT_TRUE(CGAL::IO::read_polygon_mesh(path, mesh));
+  const fixtures::Mesh input = mesh;
+  SMF::Fairing_options options;
+  const SMF::Flow_result r = SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(10));
+  ASSERT_EQ(r.status, SMF::Flow_status::stalled);
+  ASSERT_GE(r.iterations, 1);
+  ASSERT_LT(r.iterations, 10);
+  const double area = Discrete_geometry::from_mesh(mesh).area();
+  EXPECT_LT(area, Discrete_geometry::from_mesh(input).area());
+  EXPECT_NEAR(area, r.final_energy, 1e-9 * area);
+  // The same number of steps, asked for exactly, ends at the same state.
+  fixtures::Mesh again = input;
+  ASSERT_TRUE(SMF::implicit_fairing(again, options, CGAL::parameters::number_of_iterations(r.iterations)).ok());
+  const auto X = Discrete_geometry::from_mesh(mesh).positions(), Y = Discrete_geometry::from_mesh(again).positions();
+  EXPECT_LE((X - Y).cwiseAbs().maxCoeff(), 1e-12 * Discrete_geometry::from_mesh(input).bounding_box_diagonal());
+}
+
 TEST(Fairing, VolumeControlKeepsVolumeWherePlainFairingShrinks) {
   fixtures::Mesh noisy = fixtures::to_mesh(fixtures::icosphere(4));
   command_line::add_normal_noise(noisy, 0.003, 5);

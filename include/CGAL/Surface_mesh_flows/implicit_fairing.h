@@ -30,7 +30,11 @@ struct Fairing_options {
 ///   higher order (mu > 0):          (M - dt L_d + mu L_d M^-1 L_d) X' = (M + mu L_d M^-1 L_d) X
 ///   volume-controlled (lambda < 1): (Id - dt L_VP^-1 M^-1 L_d) X' = X
 /// for `number_of_iterations` steps (default 1). The cotangent weights, masses and normals are
-/// those of the current step. On failure the mesh is left untouched.
+/// those of the current step. A step that would collapse a face or increase the area is
+/// shortened; when no shortened step helps (status `stalled`: on CGAL's bull, camel and man a
+/// thin feature collapses to needle triangles after a few steps of 1e-4) the mesh gets the last
+/// accepted state, the smoothest one reached, and `iterations` says how many steps it took. On
+/// failure (`diverged`, `solver_failed`) the mesh is left untouched.
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` (triangles only)
 /// \param np `number_of_iterations` (1), `vertex_point_map`, `vertex_index_map`, `visitor`,
@@ -77,7 +81,7 @@ Flow_result implicit_fairing(TriangleMesh& mesh, const Fairing_options& options 
     L2_prior prior;
     result = implicit_euler_flow(geometry, area_energy, prior, flow, flow_np);
   }
-  if (result.ok()) write_positions(geometry.positions(), mesh, np);
+  if (result.ok() || result.status == Flow_status::stalled) write_positions(geometry.positions(), mesh, np);
   return result;
 }
 
