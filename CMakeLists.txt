@@ -30,9 +30,12 @@ require_package(TetGen "libtet1.5-dev")
 require_package(CGAL "libcgal-dev" CONFIG)
 find_package(TBB CONFIG QUIET)
 
+# The library: one interface target for the header-only packages, and one for the component
+# that needs TetGen (the volumetric prior), so that only its users depend on TetGen.
 add_library(deformable_shapes INTERFACE)
-target_include_directories(deformable_shapes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(deformable_shapes INTERFACE CGAL::CGAL Eigen3::Eigen TetGen::TetGen)
+target_include_directories(deformable_shapes INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                       $<INSTALL_INTERFACE:include>)
+target_link_libraries(deformable_shapes INTERFACE CGAL::CGAL Eigen3::Eigen)
 if(TBB_FOUND)
   target_link_libraries(deformable_shapes INTERFACE TBB::tbb)
   target_compile_definitions(deformable_shapes INTERFACE CGAL_LINKED_WITH_TBB)
@@ -40,6 +43,11 @@ if(TBB_FOUND)
 else()
   message(STATUS "TBB not found (libtbb-dev): loops run sequentially")
 endif()
+add_library(deformable_shapes_volumetric INTERFACE)
+target_link_libraries(deformable_shapes_volumetric INTERFACE deformable_shapes TetGen::TetGen)
+set_target_properties(deformable_shapes PROPERTIES EXPORT_NAME Deformable_shape_analysis)
+set_target_properties(deformable_shapes_volumetric PROPERTIES EXPORT_NAME Volumetric)
+include(Package_install)
 
 # CGAL's sample meshes (Debian's libcgal-demo) are unpacked into the build tree for tests,
 # the demo and benchmarks; code that needs them skips cleanly when they are absent.

@@ -3,14 +3,14 @@
 # add_package_executable(NAME SOURCES...): a tool, example or benchmark linked to the library.
 function(add_package_executable name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE deformable_shapes deformable_shapes_data_paths)
+  target_link_libraries(${name} PRIVATE deformable_shapes_volumetric deformable_shapes_data_paths)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
 endfunction()
 
 # add_package_test(NAME SOURCES...): a GoogleTest executable; each test case becomes a CTest test.
 function(add_package_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE deformable_shapes deformable_shapes_data_paths
+  target_link_libraries(${name} PRIVATE deformable_shapes_volumetric deformable_shapes_data_paths
                         GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test/common
                              ${PROJECT_SOURCE_DIR}/examples/common)

@@ -1,0 +1,36 @@
+# cmake -DBUILD_DIR=... -DWORK_DIR=... -DSOURCE_DIR=... [-DCXX_LAUNCHER=ccache] -P install_and_build.cmake
+# Installs the library from BUILD_DIR into WORK_DIR/prefix, configures and builds the downstream
+# project SOURCE_DIR against it, and runs its programs; fails on any step.
+function(run_step what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT code EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${code})\n${out}\n${err}")
+  endif()
+  set(step_output "${out}" PARENT_SCOPE)
+endfunction()
+
+file(REMOVE_RECURSE ${WORK_DIR})
+set(prefix ${WORK_DIR}/prefix)
+run_step("installing" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
+foreach(file include/CGAL/Surface_mesh_flows/implicit_fairing.h
+             lib/cmake/Deformable_shape_analysis/Deformable_shape_analysisConfig.cmake)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "the install lacks ${file}")
+  endif()
+endforeach()
+set(launcher "")
+if(CXX_LAUNCHER)
+  set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_LAUNCHER})
+endif()
+run_step("configuring the downstream project" ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build
+         -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} ${launcher})
+run_step("building the downstream project" ${CMAKE_COMMAND} --build ${WORK_DIR}/build)
+run_step("running the downstream fairing program" ${WORK_DIR}/build/downstream_fairing)
+if(NOT step_output MATCHES "area decreased")
+  message(FATAL_ERROR "unexpected output of downstream_fairing: ${step_output}")
+endif()
+run_step("running the downstream TetGen program" ${WORK_DIR}/build/downstream_volumetric)
+if(NOT step_output MATCHES "tetrahedra [1-9]")
+  message(FATAL_ERROR "unexpected output of downstream_volumetric: ${step_output}")
+endif()
+message(STATUS "installed, found and used from a downstream project")
