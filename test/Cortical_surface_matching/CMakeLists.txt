@@ -1,0 +1,3 @@
+include(${PROJECT_SOURCE_DIR}/cmake/Cortical_surface_io.cmake)
+add_package_test(test_cortical_surface_matching test_cortical_io.cpp)
+target_link_libraries(test_cortical_surface_matching PRIVATE cortical_surface_io)
