@@ -6,6 +6,8 @@
 #include <CGAL/Cortical_surface_matching/IO/Cortical_data.h>
 #include <CGAL/Cortical_surface_matching/IO/internal/File_bytes.h>
 
+#include <cctype>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -56,7 +58,9 @@ inline Surface parse_mni_obj(const std::string& bytes, const std::string& path) 
   in.word();
   for (int k = 0; k < 5; ++k) in.number("surface property");
   const double n = in.number("point count");
-  if (!(n > 0) || n != std::floor(n) || n > 1e9) in.fail("invalid point count");
+  // Each point takes at least 6 characters ("0 0 0 "): bounds the allocation on hostile input.
+  if (!(n > 0) || n != std::floor(n) || n * 6 > static_cast<double>(bytes.size()))
+    in.fail("invalid point count " + std::to_string(n) + " for a file of " + std::to_string(bytes.size()) + " bytes");
   const auto nv = static_cast<Eigen::Index>(n);
   Surface s;
   s.vertices.resize(nv, 3);
@@ -64,7 +68,8 @@ inline Surface parse_mni_obj(const std::string& bytes, const std::string& path) 
     for (int c = 0; c < 3; ++c) s.vertices(i, c) = in.number("point coordinate");
   for (Eigen::Index i = 0; i < 3 * nv; ++i) in.number("normal");
   const double m = in.number("item count");
-  if (!(m > 0) || m != std::floor(m) || m > 1e9) in.fail("invalid item count");
+  if (!(m > 0) || m != std::floor(m) || m * 6 > static_cast<double>(bytes.size()))
+    in.fail("invalid item count " + std::to_string(m));
   const auto nf = static_cast<Eigen::Index>(m);
   const double flag = in.number("colour flag");
   const Eigen::Index colours = flag == 0 ? 1 : flag == 1 ? nf : flag == 2 ? nv : -1;
