@@ -497,7 +497,9 @@ TEST(CorticalIo, BadBinaryFiles) {
   cio::write_freesurfer_surface(tmp("lh.white.gz"), sphere_surface(3));
   const std::string gz = file_bytes(tmp("lh.white.gz"));
   put_bytes(tmp("cut.white.gz"), gz.substr(0, gz.size() / 2));
-  EXPECT_IO_ERROR(cio::read_surface(tmp("cut.white.gz")), "cut.white.gz", "");
+  EXPECT_IO_ERROR(cio::read_surface(tmp("cut.white.gz")), "cut.white.gz", "truncated compressed data");
+  put_bytes(tmp("bad.white.gz"), std::string("\x1f\x8b") + "garbage after a gzip magic");
+  EXPECT_IO_ERROR(cio::read_surface(tmp("bad.white.gz")), "bad.white.gz", "corrupt compressed data");
   // Missing and empty files.
   EXPECT_IO_ERROR(cio::read_surface(tmp("missing.white")), "missing.white", "no such file");
   put_bytes(tmp("empty.off"), "");
@@ -663,6 +665,8 @@ TEST(CorticalIoRealData, FsaverageAnnotationsCurvAndLabels) {
   cio::Per_vertex_options first;
   first.first_values = 10242;
   EXPECT_EQ(cio::read_labels(annot, first).values, cio::read_labels(cortex("off/fsaverage5_lh.aparc.txt")).values);
+  EXPECT_EQ(cio::read_labels(cortex("fsaverage/lh.aparc.a2009s.annot"), first).values,
+            cio::read_labels(cortex("off/fsaverage5_lh.a2009s.txt")).values);
   // BrainSpace's fsa5 DK codes (lh then rh) agree at 96.7% of vertices (README).
   const cio::Labels bs = cio::read_labels(cortex("fsaverage5/aparc_fsa5_lh_rh.brainspace.csv"), first);
   const std::vector<int> fsa5 = cio::read_labels(annot, first).values;
