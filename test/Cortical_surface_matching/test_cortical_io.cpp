@@ -364,6 +364,35 @@ TEST(CorticalIo, RepairReorientsFlippedFacesKeepingVertices) {
   EXPECT_FALSE(consistently_oriented(untouched.faces));
 }
 
+TEST(CorticalIo, RepairReportsTheMappingOfDuplicatedPinchedVertices) {
+  // Two outward tetrahedra sharing vertex 0 only: a pinched (non-manifold) vertex.
+  cio::Surface s;
+  s.vertices.resize(7, 3);
+  s.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, -1, 0, 0, 0, -1, 0, 0, 0, -1;
+  s.faces.resize(8, 3);
+  s.faces << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 0, 4, 5, 0, 6, 4, 0, 5, 6, 4, 6, 5;
+  ASSERT_GT(signed_volume(s), 0);
+  const cio::Surface before = s;
+  cio::Repair_options check_only;
+  check_only.orient = false;
+  cio::Surface untouched = s;
+  EXPECT_FALSE(cio::repair_surface(untouched, check_only).polygon_mesh);
+  const cio::Repair_report r = cio::repair_surface(s);
+  ASSERT_EQ(r.duplicated_vertices.size(), 1u);
+  EXPECT_EQ(r.duplicated_vertices[0], std::make_pair(7, 0));
+  EXPECT_FALSE(r.vertex_indexing_kept());
+  EXPECT_EQ(s.number_of_vertices(), 8u);
+  EXPECT_EQ(s.vertices.row(7), before.vertices.row(0));
+  EXPECT_EQ(s.vertices.topRows(7), before.vertices);  // the original rows are unchanged
+  EXPECT_TRUE(r.polygon_mesh);
+  EXPECT_TRUE(r.closed);
+  EXPECT_EQ(r.connected_components, 2u);
+  EXPECT_EQ(r.euler_characteristic, 4);
+  bool said = false;
+  for (const std::string& m : r.messages) said = said || m.find("duplicated 1 pinched vertices") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 /// Splits edge (a, b) of a closed surface by a new vertex placed exactly on a: two zero-area
 /// faces from a coincident pair, as on the fsaverage white surface.
 cio::Surface with_coincident_vertex(const cio::Surface& s, int& added) {
