@@ -630,6 +630,29 @@ TEST(CorticalIo, BadTextAndXmlFiles) {
   o.expected_vertices = 13;
   EXPECT_IO_ERROR(cio::read_scalars(tmp("s.shape.gii"), o), "s.shape.gii", "holds 12 values but the surface has 13");
   EXPECT_IO_ERROR(cio::read_labels(tmp("s.shape.gii"), o), "s.shape.gii", "12 labels");
+  // Data whose size disagrees with the declared dimensions or type (libgiftiio would warn and
+  // return a partly filled array), and external data files.
+  const std::pair<std::string, std::string> edits[] = {
+      {"Dim0=\"42\"", "Dim0=\"50\""},
+      {"Dim0=\"42\"", "Dim0=\"40\""},
+      {"DataType=\"NIFTI_TYPE_FLOAT32\"", "DataType=\"NIFTI_TYPE_FLOAT64\""},
+      {"Encoding=\"GZipBase64Binary\"", "Encoding=\"Base64Binary\""},
+      {"Encoding=\"GZipBase64Binary\"", "Encoding=\"ExternalFileBinary\""},
+      {"Dimensionality=\"2\"", "Dimensionality=\"9\""}};
+  const char* expected[] = {"holds 504 bytes of data but its dimensions and DataType declare 600",
+                            "holds more than 480 bytes",
+                            "declare 1008",
+                            "bytes of data but its dimensions and DataType declare 504",
+                            "ExternalFileBinary) is not supported",
+                            "invalid Dimensionality \"9\""};
+  for (int k = 0; k < 6; ++k) {
+    std::string edited = xml;
+    const std::size_t at = edited.find(edits[k].first);
+    ASSERT_NE(at, std::string::npos) << edits[k].first;
+    edited.replace(at, edits[k].first.size(), edits[k].second);
+    put_bytes(tmp("edited.surf.gii"), edited);
+    EXPECT_IO_ERROR(cio::read_surface(tmp("edited.surf.gii")), "edited.surf.gii: GIfTI data array 0", expected[k]);
+  }
   const std::size_t tri = xml.find("NIFTI_INTENT_TRIANGLE");
   ASSERT_NE(tri, std::string::npos);
   xml.replace(tri, std::strlen("NIFTI_INTENT_TRIANGLE"), "NIFTI_INTENT_NONE");

@@ -24,7 +24,10 @@ extern "C" {  // libgiftiio's header has no C++ linkage guard
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace CGAL {
@@ -80,23 +83,181 @@ inline bool is_gifti(const std::string& bytes) {
   return bytes.compare(p, 5, "<?xml") == 0 || bytes.compare(p, 6, "<GIFTI") == 0;
 }
 
+/// Checks, with expat (which libgiftiio uses too), that the XML is well formed and that every
+/// DataArray's data has exactly the size its Dimensionality, Dim0..Dim5 and DataType declare
+/// (ASCII: the number of values; Base64Binary and GZipBase64Binary: the decoded and inflated
+/// bytes). libgiftiio warns on stderr about a size mismatch and keeps going with a partly
+/// filled array, and prints parse errors whatever its verbosity: so the file is refused here
+/// first, with a precise message, and libgiftiio only ever sees consistent files.
+class Gifti_validator {
+public:
+  Gifti_validator(std::string path) : path_(std::move(path)) {}
+
+  void run(const std::string& bytes) {
+    XML_Parser parser = XML_ParserCreate(nullptr);
+    if (!parser) throw Io_error(path_, "cannot create an XML parser");
+    parser_ = parser;
+    XML_SetUserData(parser, this);
+    XML_SetElementHandler(parser, &Gifti_validator::start, &Gifti_validator::end);
+    XML_SetCharacterDataHandler(parser, &Gifti_validator::text);
+    const bool ok = bytes.size() < static_cast<std::size_t>(std::numeric_limits<int>::max()) &&
+                    XML_Parse(parser, bytes.data(), static_cast<int>(bytes.size()), 1) == XML_STATUS_OK;
+    const std::string message = ok ? "" : XML_ErrorString(XML_GetErrorCode(parser));
+    const unsigned long line = ok ? 0 : static_cast<unsigned long>(XML_GetCurrentLineNumber(parser));
+    XML_ParserFree(parser);
+    if (!error_.empty()) throw Io_error(path_, error_);
+    if (!ok)
+      throw Io_error(path_, "cannot be read as GIfTI: malformed XML (" + message + " at line " +
+                                std::to_string(line) + ")");
+  }
+
+private:
+  static void start(void* self, const XML_Char* name, const XML_Char** attributes) {
+    auto* v = static_cast<Gifti_validator*>(self);
+    const std::string element = name;
+    if (element == "DataArray") {
+      v->array_ = {};
+      ++v->arrays_;
+      for (int k = 0; attributes[k]; k += 2) v->array_.attributes[attributes[k]] = attributes[k + 1];
+    } else if (element == "Data") {
+      v->in_data_ = true;
+      v->data_.clear();
+    }
+  }
+  static void text(void* self, const XML_Char* s, int length) {
+    auto* v = static_cast<Gifti_validator*>(self);
+    if (v->in_data_) v->data_.append(s, static_cast<std::size_t>(length));
+  }
+  static void end(void* self, const XML_Char* name) {
+    auto* v = static_cast<Gifti_validator*>(self);
+    if (std::string(name) != "Data" || !v->in_data_) return;
+    v->in_data_ = false;
+    v->check_array();
+    if (!v->error_.empty()) XML_StopParser(v->parser_, XML_FALSE);
+  }
+
+  std::string attribute(const char* key) const {
+    auto it = array_.attributes.find(key);
+    return it == array_.attributes.end() ? std::string() : it->second;
+  }
+  void fail(const std::string& problem) {
+    if (error_.empty()) error_ = "GIfTI data array " + std::to_string(arrays_ - 1) + ": " + problem;
+  }
+
+  void check_array() {
+    char* end = nullptr;
+    const std::string dimensionality = attribute("Dimensionality");
+    const long k = std::strtol(dimensionality.c_str(), &end, 10);
+    if (dimensionality.empty() || *end || k < 1 || k > 6) return fail("invalid Dimensionality \"" + dimensionality + "\"");
+    unsigned long long values = 1;
+    for (long d = 0; d < k; ++d) {
+      const std::string text = attribute(("Dim" + std::to_string(d)).c_str());
+      const long long n = std::strtoll(text.c_str(), &end, 10);
+      if (text.empty() || *end || n < 1) return fail("invalid Dim" + std::to_string(d) + " \"" + text + "\"");
+      values *= static_cast<unsigned long long>(n);
+      if (values > (1ull << 31)) return fail("more than 2^31 values");
+    }
+    static const std::map<std::string, int> sizes = {
+        {"NIFTI_TYPE_FLOAT32", 4}, {"NIFTI_TYPE_FLOAT64", 8}, {"NIFTI_TYPE_INT32", 4},
+        {"NIFTI_TYPE_UINT32", 4},  {"NIFTI_TYPE_INT16", 2},   {"NIFTI_TYPE_UINT16", 2},
+        {"NIFTI_TYPE_INT8", 1},    {"NIFTI_TYPE_UINT8", 1},   {"NIFTI_TYPE_INT64", 8}};
+    const auto size = sizes.find(attribute("DataType"));
+    if (size == sizes.end()) return fail("unsupported DataType \"" + attribute("DataType") + "\"");
+    const unsigned long long bytes = values * static_cast<unsigned long long>(size->second);
+    const std::string encoding = attribute("Encoding");
+    if (encoding == "ASCII") {
+      unsigned long long tokens = 0;
+      bool in_token = false;
+      for (char c : data_) {
+        const bool space = std::isspace(static_cast<unsigned char>(c));
+        if (!space && !in_token) ++tokens;
+        in_token = !space;
+      }
+      if (tokens != values)
+        fail("holds " + std::to_string(tokens) + " values but its dimensions declare " + std::to_string(values));
+    } else if (encoding == "Base64Binary" || encoding == "GZipBase64Binary") {
+      std::string decoded;
+      if (!decode_base64(decoded)) return fail("invalid base64 data");
+      unsigned long long got = decoded.size();
+      if (encoding == "GZipBase64Binary" && !inflated_size(decoded, bytes, got))
+        return fail("corrupt compressed data");
+      if (got != bytes)
+        fail(std::string(got > bytes ? "holds more than " : "holds ") + std::to_string(got > bytes ? bytes : got) +
+             " bytes of data but its dimensions and DataType declare " + std::to_string(bytes));
+    } else if (encoding == "ExternalFileBinary") {
+      fail("data in an external file (ExternalFileBinary) is not supported");
+    } else {
+      fail("unknown Encoding \"" + encoding + "\"");
+    }
+  }
+
+  bool decode_base64(std::string& out) const {
+    unsigned buffer = 0;
+    int bits = 0;
+    bool padding = false;
+    out.reserve(data_.size() * 3 / 4);
+    for (char c : data_) {
+      int value;
+      if (c >= 'A' && c <= 'Z') value = c - 'A';
+      else if (c >= 'a' && c <= 'z') value = c - 'a' + 26;
+      else if (c >= '0' && c <= '9') value = c - '0' + 52;
+      else if (c == '+') value = 62;
+      else if (c == '/') value = 63;
+      else if (c == '=') { padding = true; continue; }
+      else if (std::isspace(static_cast<unsigned char>(c))) continue;
+      else return false;
+      if (padding) return false;  // data after the padding
+      buffer = (buffer << 6) | static_cast<unsigned>(value);
+      bits += 6;
+      if (bits >= 8) {
+        bits -= 8;
+        out.push_back(static_cast<char>((buffer >> bits) & 0xFF));
+      }
+    }
+    return true;
+  }
+
+  /// Inflates zlib or gzip data, counting the bytes (stops past `limit` + 1).
+  static bool inflated_size(const std::string& in, unsigned long long limit, unsigned long long& size) {
+    z_stream z{};
+    if (inflateInit2(&z, 15 + 32) != Z_OK) return false;
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+    z.avail_in = static_cast<uInt>(in.size());
+    std::vector<unsigned char> scratch(1 << 16);
+    size = 0;
+    int rc = Z_OK;
+    while (rc == Z_OK && size <= limit) {
+      z.next_out = scratch.data();
+      z.avail_out = static_cast<uInt>(scratch.size());
+      rc = inflate(&z, Z_NO_FLUSH);
+      size += scratch.size() - z.avail_out;
+      if (rc == Z_BUF_ERROR && z.avail_in == 0) break;
+    }
+    inflateEnd(&z);
+    return rc == Z_STREAM_END || size > limit;
+  }
+
+  struct Array {
+    std::map<std::string, std::string> attributes;
+  };
+  std::string path_;
+  XML_Parser parser_ = nullptr;
+  Array array_;
+  int arrays_ = 0;
+  bool in_data_ = false;
+  std::string data_;
+  std::string error_;
+};
+
+inline void validate_gifti_xml(const std::string& bytes, const std::string& path) {
+  Gifti_validator(path).run(bytes);
+}
+
 /// Reads the GIfTI file `path` (gzip-compressed or not) into `holder`.
 inline void read_gifti(const std::string& path, Gifti_image& holder) {
   const std::string bytes = read_file_bytes(path);
   if (!is_gifti(bytes)) throw Io_error(path, "not a GIfTI file (no XML header)");
-  // Well-formedness first, with expat (which libgiftiio uses too): a precise message, and
-  // libgiftiio, which prints parse errors to stderr whatever its verbosity, never sees bad XML.
-  {
-    XML_Parser parser = XML_ParserCreate(nullptr);
-    if (!parser) throw Io_error(path, "cannot create an XML parser");
-    const bool ok = XML_Parse(parser, bytes.data(), static_cast<int>(bytes.size()), 1) == XML_STATUS_OK;
-    const std::string message = ok ? "" : XML_ErrorString(XML_GetErrorCode(parser));
-    const unsigned long line = ok ? 0 : static_cast<unsigned long>(XML_GetCurrentLineNumber(parser));
-    XML_ParserFree(parser);
-    if (!ok)
-      throw Io_error(path, "cannot be read as GIfTI: malformed XML (" + message + " at line " +
-                               std::to_string(line) + ")");
-  }
+  validate_gifti_xml(bytes, path);
   Quiet_gifti quiet;
   std::FILE* probe = std::fopen(path.c_str(), "rb");
   unsigned char head[2] = {0, 0};
