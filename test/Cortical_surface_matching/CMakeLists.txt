@@ -11,7 +11,8 @@ if(CLANGXX_PROGRAM)
   add_custom_command(OUTPUT ${fuzzer}
     COMMAND ${CLANGXX_PROGRAM} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
             -fno-sanitize-recover=undefined -I${PROJECT_SOURCE_DIR}/include
-            -I${eigen_includes} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_parsers.cpp -o ${fuzzer} -lz
+            -I${eigen_includes} -I${GIFTIIO_INCLUDE_DIR} -I${NIFTI1_IO_INCLUDE_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_parsers.cpp -o ${fuzzer} -lexpat -lz
     DEPENDS fuzz_parsers.cpp ${io_headers}
     COMMENT "Building the cortical parser fuzzer with clang")
   add_custom_target(fuzz_cortical_parsers ALL DEPENDS ${fuzzer})

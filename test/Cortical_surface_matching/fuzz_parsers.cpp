@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // libFuzzer target of the binary and text parsers of the cortical formats (FreeSurfer surface,
-// curv and .annot, .mz3, MNI .obj, one-value-per-line text). Every input is given to every
+// curv and .annot, .mz3, MNI .obj, one-value-per-line text) and of the GIfTI check that runs
+// before libgiftiio (XML well-formedness and the size of every data array). Every input is given to every
 // parser. Each must either refuse it with `Io_error` (any other exception, a crash, a
 // sanitizer report or a huge allocation is a failure) or return data satisfying the format's
 // invariants, checked here with aborts (never compiled out):
 // - a surface has finite coordinates and face indices in range;
 // - per-vertex data has as many values as the header declares, labels are -1 or table indices.
 #include <CGAL/Cortical_surface_matching/IO/freesurfer_io.h>
+#include <CGAL/Cortical_surface_matching/IO/gifti_io.h>
 #include <CGAL/Cortical_surface_matching/IO/mni_obj_io.h>
 #include <CGAL/Cortical_surface_matching/IO/mz3_io.h>
 #include <CGAL/Cortical_surface_matching/IO/text_io.h>
@@ -64,6 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const auto& layer : d.layers) assert_invariant(!layer.empty(), "an empty layer");
   });
   run([&] { assert_valid_surface(cio::parse_mni_obj(bytes, "fuzz")); });
+  run([&] { cio::internal::validate_gifti_xml(bytes, "fuzz"); });
   run([&] {
     for (double v : cio::parse_text_scalars(bytes, "fuzz")) assert_invariant(std::isfinite(v), "a non-finite value");
   });
