@@ -17,7 +17,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -122,7 +125,6 @@ TEST(CorticalIo, FreesurferSurfaceRoundTripPlainAndGzip) {
   const cio::Surface s = sphere_surface();
   for (const std::string name : {"lh.white", "lh.white.gz"}) {
     cio::write_freesurfer_surface(tmp(name), s);
-    cio::Surface formats;
     cio::Surface_format format;
     const cio::Surface r = cio::read_surface(tmp(name), &format);
     EXPECT_EQ(format, cio::Surface_format::freesurfer);
