@@ -461,9 +461,7 @@ int main(int argc, char** argv) {
       if (command == "decode") return decode(a, p);
       if (command == "info") return info(p);
       if (command == "demo") return demo(a);
-    } catch (const ic::Invalid_input& e) {
-      throw Bad_input(std::string("isocodec: ") + e.what());
-    } catch (const ic::Corrupt_stream& e) {
+    } catch (const ic::Invalid_input& e) {  // Corrupt_stream too
       throw Bad_input(std::string("isocodec: ") + e.what());
     }
     throw Bad_input("isocodec: unknown command '" + command + "' (see --help)");

@@ -34,6 +34,7 @@
 #include <map>
 #include <random>
 #include <string>
+#include <type_traits>
 
 namespace ic = CGAL::Isosurface_compression;
 namespace PMP = CGAL::Polygon_mesh_processing;
@@ -213,6 +214,19 @@ TEST(ArithmeticCoder, EmptyStreamAndTruncation) {
         ic::Corrupt_stream)
         << "cut at " << cut;
   }
+}
+
+TEST(Errors, ACorruptStreamIsTheLibrarysOneInvalidInputType) {
+  static_assert(std::is_same_v<ic::Invalid_input, CGAL::Deformable_shape_analysis::Invalid_input>);
+  // A truncated stream, caught by the handler every package's invalid input shares.
+  const std::uint8_t bytes[] = {0x49, 0x53};
+  bool caught = false;
+  try {
+    ic::read_stream(bytes, sizeof bytes);
+  } catch (const CGAL::Deformable_shape_analysis::Invalid_input& e) {
+    caught = dynamic_cast<const ic::Corrupt_stream*>(&e) != nullptr;
+  }
+  EXPECT_TRUE(caught);
 }
 
 TEST(ArithmeticCoder, IntegersRoundTrip) {

@@ -4,6 +4,8 @@
 #ifndef CGAL_SURFACE_MESH_FLOWS_FLOW_TYPES_H
 #define CGAL_SURFACE_MESH_FLOWS_FLOW_TYPES_H
 
+#include <CGAL/Deformable_shape_analysis/Invalid_input.h>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
@@ -23,10 +25,8 @@ using Vector = Eigen::VectorXd;
 
 /// Thrown when an input violates a documented precondition (empty mesh, non-triangle face,
 /// NaN coordinate, zero-area face, open mesh where a closed one is required, size mismatch).
-/// The message names the problem.
-struct Invalid_input : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
+/// The message names the problem. The library's one invalid-input type.
+using Invalid_input = Deformable_shape_analysis::Invalid_input;
 
 /// Why a flow stopped.
 enum class Flow_status {
