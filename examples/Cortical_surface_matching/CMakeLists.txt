@@ -1,0 +1,1 @@
+add_package_executable(match_cortex match_cortex.cpp)

@@ -1,0 +1,394 @@
+// match_cortex: maps a template cortical surface onto a subject (partial flattening, the
+// pseudo-Hausdorff flow under the rigid + H1 prior, correspondence through the flattened
+// surfaces) and carries labels between them; with no arguments, a demo on a synthetic folded
+// surface and a warped copy with known correspondence.
+#include <CGAL/Cortical_surface_matching/cortical_metrics.h>
+#include <CGAL/Cortical_surface_matching/folded_sphere.h>
+#include <CGAL/Cortical_surface_matching/label_boundary.h>
+#include <CGAL/Cortical_surface_matching/match_cortical_surfaces.h>
+#include <CGAL/Cortical_surface_matching/transfer_fields.h>
+
+#include "Command_line.h"
+#include "Mesh_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace CSM = CGAL::Cortical_surface_matching;
+namespace SMF = CGAL::Surface_mesh_flows;
+using namespace command_line;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+struct Surface {
+  std::string name;
+  SMF::Vertex_matrix V;
+  SMF::Face_matrix F;
+  std::vector<int> labels;  // empty without a label file
+};
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Bad_input(path + ": cannot open");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#') lines.push_back(line);
+  }
+  return lines;
+}
+
+// Numbers of one line, all integers (or all numbers with `real`); throws naming the line.
+std::vector<double> numbers_of(const std::string& path, std::size_t line_number, const std::string& line, bool real) {
+  std::istringstream is(line);
+  std::vector<double> v;
+  std::string word;
+  while (is >> word) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = real ? std::stod(word, &used) : double(std::stol(word, &used));
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != word.size() || !std::isfinite(x))
+      throw Bad_input(path + ": line " + std::to_string(line_number) + ": '" + word + "' is not " +
+                      (real ? "a number" : "an integer"));
+    v.push_back(x);
+  }
+  return v;
+}
+
+// The reading of surfaces and per-vertex values, in one place so that other formats
+// (FreeSurfer, GIfTI) can be added here: any mesh format of CGAL, and text files with one value
+// per line in vertex order.
+Surface read_surface(const std::string& path, const std::string& labels_path) {
+  Surface s;
+  s.name = path;
+  const Surface_mesh mesh = read_mesh(path);
+  try {
+    SMF::extract_mesh_matrices(mesh, s.V, s.F);
+  } catch (const SMF::Invalid_input& e) {
+    throw Bad_input(path + ": " + e.what());
+  }
+  if (!labels_path.empty()) {
+    const std::vector<std::string> lines = lines_of(labels_path);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const std::vector<double> v = numbers_of(labels_path, k + 1, lines[k], false);
+      if (v.size() != 1) throw Bad_input(labels_path + ": line " + std::to_string(k + 1) + ": expected one label");
+      s.labels.push_back(int(v[0]));
+    }
+    if (s.labels.size() != std::size_t(s.V.rows()))
+      throw Bad_input(labels_path + ": " + std::to_string(s.labels.size()) + " labels for " + path + ", which has " +
+                      std::to_string(s.V.rows()) + " vertices (one label per vertex, in vertex order)");
+  }
+  return s;
+}
+
+SMF::Vertex_matrix rows_of(const SMF::Vertex_matrix& X, const std::vector<int>& rows) {
+  SMF::Vertex_matrix out(Eigen::Index(rows.size()), 3);
+  for (std::size_t k = 0; k < rows.size(); ++k) out.row(Eigen::Index(k)) = X.row(rows[k]);
+  return out;
+}
+
+std::vector<int> vertex_list(const std::string& path, std::size_t line_number, const std::vector<double>& v,
+                             Eigen::Index vertices) {
+  std::vector<int> out;
+  for (double x : v) {
+    if (x < 0 || x >= double(vertices))
+      throw Bad_input(path + ": line " + std::to_string(line_number) + ": vertex " + std::to_string(long(x)) +
+                      " does not exist (the surface has " + std::to_string(vertices) + " vertices)");
+    out.push_back(int(x));
+  }
+  return out;
+}
+
+// Template curves: one curve a line, template vertex indices. Subject curves: the same number of
+// lines, each either subject vertex indices or "xyz x1 y1 z1 x2 y2 z2 ..." (points on the subject).
+std::vector<CSM::Curve_pair> read_curves(const std::string& template_path, const std::string& subject_path,
+                                         const Surface& S, const Surface& T, double weight) {
+  const std::vector<std::string> a = lines_of(template_path), b = lines_of(subject_path);
+  if (a.empty()) throw Bad_input(template_path + ": no curve");
+  if (a.size() != b.size())
+    throw Bad_input(template_path + " has " + std::to_string(a.size()) + " curves but " + subject_path + " has " +
+                    std::to_string(b.size()) + " (one curve a line, in the same order)");
+  std::vector<CSM::Curve_pair> curves;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    CSM::Curve_pair c;
+    c.weight = weight;
+    c.template_vertices = vertex_list(template_path, k + 1, numbers_of(template_path, k + 1, a[k], false), S.V.rows());
+    if (c.template_vertices.empty()) throw Bad_input(template_path + ": line " + std::to_string(k + 1) + ": an empty curve");
+    std::istringstream is(b[k]);
+    std::string first;
+    is >> first;
+    if (first == "xyz") {
+      const std::vector<double> v = numbers_of(subject_path, k + 1, b[k].substr(b[k].find("xyz") + 3), true);
+      if (v.empty() || v.size() % 3 != 0)
+        throw Bad_input(subject_path + ": line " + std::to_string(k + 1) + ": 'xyz' needs a positive multiple of 3 numbers");
+      c.subject_points.resize(Eigen::Index(v.size() / 3), 3);
+      for (std::size_t i = 0; i < v.size(); ++i) c.subject_points(Eigen::Index(i / 3), Eigen::Index(i % 3)) = v[i];
+    } else {
+      const std::vector<int> vertices =
+          vertex_list(subject_path, k + 1, numbers_of(subject_path, k + 1, b[k], false), T.V.rows());
+      if (vertices.empty()) throw Bad_input(subject_path + ": line " + std::to_string(k + 1) + ": an empty curve");
+      c.subject_points = rows_of(T.V, vertices);
+    }
+    curves.push_back(std::move(c));
+  }
+  return curves;
+}
+
+// "a:b,c:d": the boundary of labels a and b on each surface.
+std::vector<CSM::Curve_pair> curves_from_labels(const std::string& pairs, const Surface& S, const Surface& T, double weight) {
+  if (S.labels.empty() || T.labels.empty())
+    throw Bad_input("--curves-from-labels needs --template-labels and --subject-labels");
+  std::vector<CSM::Curve_pair> curves;
+  std::istringstream is(pairs);
+  for (std::string pair; std::getline(is, pair, ',');) {
+    int a = 0, b = 0;
+    char colon = 0, rest = 0;
+    std::istringstream ps(pair);
+    if (!(ps >> a >> colon >> b) || colon != ':' || (ps >> rest))
+      throw Bad_input("--curves-from-labels: '" + pair + "' is not a label pair a:b");
+    CSM::Curve_pair c;
+    c.weight = weight;
+    try {
+      c.template_vertices = CSM::label_boundary(S.F, S.labels, a, b);
+    } catch (const SMF::Invalid_input& e) {
+      throw Bad_input("--curves-from-labels: on the template " + S.name + ": " + e.what());
+    }
+    try {
+      c.subject_points = rows_of(T.V, CSM::label_boundary(T.F, T.labels, a, b));
+    } catch (const SMF::Invalid_input& e) {
+      throw Bad_input("--curves-from-labels: on the subject " + T.name + ": " + e.what());
+    }
+    curves.push_back(std::move(c));
+  }
+  if (curves.empty()) throw Bad_input("--curves-from-labels: no label pair given");
+  return curves;
+}
+
+// "template_vertex subject_vertex" lines.
+std::vector<CGAL::Surface_mesh_matching::Landmark> read_landmarks(const std::string& path, const Surface& S, const Surface& T) {
+  std::vector<CGAL::Surface_mesh_matching::Landmark> out;
+  const std::vector<std::string> lines = lines_of(path);
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    const std::vector<double> v = numbers_of(path, k + 1, lines[k], false);
+    if (v.size() != 2) throw Bad_input(path + ": line " + std::to_string(k + 1) + ": expected 'template_vertex subject_vertex'");
+    const int s = vertex_list(path, k + 1, {v[0]}, S.V.rows())[0], t = vertex_list(path, k + 1, {v[1]}, T.V.rows())[0];
+    out.push_back({s, T.V.row(t)});
+  }
+  return out;
+}
+
+Json dice_json(const CSM::Dice_scores& d) {
+  Json per = Json::object();
+  for (const auto& [label, v] : d.per_label) per[std::to_string(label)] = v;
+  return Json{{"mean", d.mean}, {"per_label", per}};
+}
+
+struct Settings {
+  CSM::Cortical_matching_options options;
+  std::vector<CSM::Curve_pair> curves;
+  bool quiet = false;
+  bool self_intersection_tests = false;
+  std::string curve_pairs;  // --curves-from-labels (the demo's curves)
+};
+
+// Matches, returns the report (and the match).
+Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_match& match) {
+  Progress_bar bar("matching", settings.quiet);
+  int steps = 0;
+  const int expected = int(settings.options.matching.stages.size()) * settings.options.matching.iterations_per_stage +
+                       settings.options.refinement_iterations;
+  auto visitor = [&](const SMF::Flow_step& s) {
+    std::ostringstream text;
+    text << "energy " << std::setprecision(5) << s.energy;
+    bar.update(std::min(1.0, double(++steps) / expected), text.str());
+    return true;
+  };
+  Stopwatch clock;
+  try {
+    const CSM::internal::Mesh sm = CSM::internal::mesh_from_matrices(S.V, S.F, S.name),
+                              tm = CSM::internal::mesh_from_matrices(T.V, T.F, T.name);
+    match = CSM::match_cortical_surfaces(sm, tm, settings.curves, settings.options,
+                                          CGAL::parameters::visitor(visitor).do_self_intersection_tests(
+                                              settings.self_intersection_tests));
+  } catch (const SMF::Invalid_input& e) {
+    throw Bad_input(std::string("match_cortex: ") + e.what());
+  }
+  bar.finish();
+  const double seconds = clock.seconds();
+  if (match.failed()) throw Failure("match_cortex: the flow failed (" + std::string(SMF::to_string(match.status)) + ")");
+
+  Json report;
+  report["template"] = S.name;
+  report["subject"] = T.name;
+  report["template_vertices"] = S.V.rows();
+  report["subject_vertices"] = T.V.rows();
+  report["flatten"] = settings.options.flatten;
+  report["status"] = SMF::to_string(match.status);
+  report["iterations"] = match.iterations;
+  report["seconds"] = {{"flattening", match.flattening_seconds},
+                       {"matching", match.matching_seconds},
+                       {"mapping", match.mapping_seconds},
+                       {"total", seconds}};
+  const CSM::Surface_distances before = CSM::surface_distances(S.V, S.F, T.V, T.F);
+  const CSM::Surface_distances after = CSM::surface_distances(match.mapped, S.F, T.V, T.F);
+  const CSM::Surface_distances flattened =
+      CSM::surface_distances(match.deformed_template, S.F, match.flattened_subject, T.F);
+  report["hausdorff_before"] = before.hausdorff;
+  report["mean_distance_before"] = before.mean;
+  report["hausdorff_after"] = after.hausdorff;
+  report["mean_distance_after"] = after.mean;
+  report["flattened_hausdorff_after"] = flattened.hausdorff;
+  report["flattened_mean_distance_after"] = flattened.mean;
+  if (!S.labels.empty() && !T.labels.empty()) {
+    // before: each template vertex takes the label at its closest subject point (no registration)
+    const std::vector<CSM::Surface_point> unregistered = CSM::locate_points(S.V, T.V, T.F);
+    report["dice_before"] = dice_json(CSM::dice_scores(S.labels, CSM::transfer_labels(unregistered, T.labels)));
+    report["dice_after"] = dice_json(CSM::dice_scores(S.labels, CSM::transfer_labels(match.on_subject, T.labels)));
+    report["dice_subject_after"] =
+        dice_json(CSM::dice_scores(T.labels, CSM::transfer_labels_by_nearest_point(match.mapped, S.labels, T.V)));
+  }
+  if (!settings.curves.empty()) {
+    double b = 0, a = 0;
+    for (const CSM::Curve_pair& c : settings.curves) {
+      b += CSM::mean_curve_distance(rows_of(S.V, c.template_vertices), c.subject_points) / double(settings.curves.size());
+      a += CSM::mean_curve_distance(rows_of(match.mapped, c.template_vertices), c.subject_points) /
+           double(settings.curves.size());
+    }
+    report["curves"] = settings.curves.size();
+    report["mean_curve_distance_before"] = b;
+    report["mean_curve_distance_after"] = a;
+  }
+  return report;
+}
+
+void write_output(const std::string& path, const SMF::Vertex_matrix& V, const SMF::Face_matrix& F) {
+  write_mesh(path, CSM::internal::mesh_from_matrices(V, F, path));
+}
+
+// The options of the flags (those that do not need the surfaces).
+Settings settings_of(const Arguments& args) {
+  Settings settings;
+  settings.quiet = args.has("quiet");
+  CSM::Cortical_matching_options& o = settings.options;
+  o.flatten = !args.has("no-flatten");
+  const long steps = args.get_int("flatten-steps", o.flattening.steps);
+  if (steps < 1) throw Bad_input("match_cortex: --flatten-steps must be >= 1");
+  o.flattening.steps = int(steps);
+  o.flattening.time_step = args.get_double("flatten-time-step", o.flattening.time_step);
+  if (!(o.flattening.time_step > 0)) throw Bad_input("match_cortex: --flatten-time-step must be positive");
+  o.flattening.volume_control = args.get_double("volume-control", o.flattening.volume_control);
+  if (!(o.flattening.volume_control > 0 && o.flattening.volume_control <= 1))
+    throw Bad_input("match_cortex: --volume-control must be in (0, 1]");
+  const long levels = args.get_int("levels", 0);
+  if (levels < 0) throw Bad_input("match_cortex: --levels must be >= 0 (0 chooses by size)");
+  o.matching.levels = int(levels);
+  const long iterations = args.get_int("iterations", o.matching.iterations_per_stage);
+  if (iterations < 1) throw Bad_input("match_cortex: --iterations must be positive");
+  o.matching.iterations_per_stage = int(iterations);
+  const long refinement = args.get_int("refinement-iterations", o.refinement_iterations);
+  if (refinement < 0) throw Bad_input("match_cortex: --refinement-iterations must be >= 0");
+  o.refinement_iterations = int(refinement);
+  settings.self_intersection_tests = args.has("self-intersection-tests");
+  settings.curve_pairs = args.get("curves-from-labels");
+  return settings;
+}
+
+int run_demo(Settings settings) {
+  CSM::Folded_sphere_options fo;
+  const CSM::Folded_sphere folded = CSM::make_folded_sphere(fo);
+  Surface S{"folded sphere", folded.positions, folded.faces, folded.labels};
+  Surface T{"its warped copy", CSM::warped(folded.positions, 8, 3, 1.5, 120), folded.faces, folded.labels};
+  std::cout << "Demo: a synthetic folded surface (" << S.V.rows() << " vertices, " << fo.grooves
+            << " grooves, radius " << fo.radius << ") and a copy rotated by 8 degrees, translated by 3 and\n"
+               "warped by a smooth field of amplitude 1.5; vertex i of the copy is where vertex i went.\n\n";
+  if (!settings.curve_pairs.empty()) settings.curves = curves_from_labels(settings.curve_pairs, S, T, 1.0);
+  CSM::Cortical_match match;
+  Json report = run(S, T, settings, match);
+  report["mean_vertex_error_before"] = (S.V - T.V).rowwise().norm().mean();
+  report["mean_vertex_error_after"] = (match.mapped - T.V).rowwise().norm().mean();
+  std::cout << report.dump(2) << "\n";
+  return exit_ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_tool("match_cortex", [&] {
+    Arguments args(
+        "match_cortex", "TEMPLATE SUBJECT -o OUT [options]   (no arguments: run the built-in demo)",
+        "Maps the template cortical surface onto the subject: both are partially flattened by\n"
+        "implicit mean-curvature fairing, the flattened template flows onto the flattened subject\n"
+        "(pseudo-Hausdorff distance, rigid + H1 prior, coarse to fine, then plain H1 with the curve\n"
+        "constraints), and each template vertex is carried to the subject through its closest point\n"
+        "on the flattened subject. OUT is the template mapped onto the subject (the template's\n"
+        "connectivity). Surfaces: OFF, OBJ, PLY, STL. Label files: one integer per line in vertex\n"
+        "order (0 = unknown/medial wall, left out of Dice).",
+        {{"template-labels", "FILE", "labels of the template's vertices (for Dice, --curves-from-labels)"},
+         {"subject-labels", "FILE", "labels of the subject's vertices (for Dice, --transfer, --curves-from-labels)"},
+         {"template-curves", "FILE", "one curve a line: template vertex indices (with --subject-curves)"},
+         {"subject-curves", "FILE", "one curve a line, same order: subject vertex indices, or 'xyz x y z x y z ...'"},
+         {"curves-from-labels", "A:B,...", "curves = the vertices labelled A next to label B, on both surfaces"},
+         {"curve-weight", "W", "weight of each curve term relative to the surface distance (default 1)"},
+         {"landmarks", "FILE", "'template_vertex subject_vertex' lines"},
+         {"no-flatten", "", "match the surfaces themselves, without partial flattening"},
+         {"flatten-steps", "N", "implicit fairing steps of the flattening (default 3)"},
+         {"flatten-time-step", "T", "step of the flattening relative to the area (default 1e-4)"},
+         {"volume-control", "L", "lambda of the volume-controlled flattening, (0, 1] (default 1: off)"},
+         {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
+         {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
+         {"refinement-iterations", "N", "explicit H1 steps on the full surfaces after the match (default 30)"},
+         {"self-intersection-tests", "", "refuse flow steps that make the flattened template self-intersect"},
+         {"report", "FILE", "write the JSON report there too"},
+         {"transfer", "FILE", "write the subject's labels carried to the template (one per line)"}});
+    args.parse(argc, argv);
+    if (args.help_requested()) {
+      args.print_help(std::cout);
+      return int(exit_ok);
+    }
+    Settings settings = settings_of(args);
+    if (args.positional().empty() && !args.has("o")) return run_demo(settings);
+    if (args.positional().size() != 2) throw Bad_input("match_cortex: expected TEMPLATE and SUBJECT (see --help)");
+    if (!args.has("o")) throw Bad_input("match_cortex: missing -o OUT");
+    if (args.has("template-curves") != args.has("subject-curves"))
+      throw Bad_input("match_cortex: --template-curves and --subject-curves go together");
+    if (args.has("template-curves") && args.has("curves-from-labels"))
+      throw Bad_input("match_cortex: give curves either as files or by --curves-from-labels, not both");
+    if (args.has("transfer") && !args.has("subject-labels"))
+      throw Bad_input("match_cortex: --transfer needs --subject-labels");
+    const Surface S = read_surface(args.positional()[0], args.get("template-labels"));
+    const Surface T = read_surface(args.positional()[1], args.get("subject-labels"));
+    CSM::Cortical_matching_options& o = settings.options;
+
+    const double curve_weight = args.get_double("curve-weight", 1.0);
+    if (!(curve_weight > 0)) throw Bad_input("match_cortex: --curve-weight must be positive");
+    if (args.has("template-curves"))
+      settings.curves = read_curves(args.get("template-curves"), args.get("subject-curves"), S, T, curve_weight);
+    if (args.has("curves-from-labels")) settings.curves = curves_from_labels(args.get("curves-from-labels"), S, T, curve_weight);
+    if (args.has("landmarks")) o.matching.landmarks = read_landmarks(args.get("landmarks"), S, T);
+    CSM::Cortical_match match;
+    const Json report = run(S, T, settings, match);
+    write_output(args.get("o"), match.mapped, S.F);
+    if (args.has("transfer")) {
+      std::ofstream out(args.get("transfer"));
+      if (!out) throw Failure("cannot write " + args.get("transfer"));
+      for (int l : CSM::transfer_labels(match.on_subject, T.labels)) out << l << "\n";
+    }
+    const std::string text = report.dump(2) + "\n";
+    if (args.has("report")) {
+      std::ofstream out(args.get("report"));
+      if (!out) throw Failure("cannot write " + args.get("report"));
+      out << text;
+    }
+    std::cout << text;
+    return int(exit_ok);
+  });
+}

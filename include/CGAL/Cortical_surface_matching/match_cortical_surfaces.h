@@ -1,0 +1,208 @@
+// SPDX-License-Identifier: LGPL-3.0-or-later
+#ifndef CGAL_CORTICAL_SURFACE_MATCHING_MATCH_CORTICAL_SURFACES_H
+#define CGAL_CORTICAL_SURFACE_MATCHING_MATCH_CORTICAL_SURFACES_H
+
+#include <CGAL/Cortical_surface_matching/Curve_constraint_energy.h>
+#include <CGAL/Cortical_surface_matching/Surface_map.h>
+#include <CGAL/Cortical_surface_matching/partial_flattening.h>
+#include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
+#include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_matching/match_meshes.h>
+
+#include <chrono>
+#include <vector>
+
+namespace CGAL {
+namespace Cortical_surface_matching {
+
+/// A curve pair as the user gives it: a chain of template vertices and the subject curve as
+/// points on (or near) the original subject surface T.
+struct Curve_pair {
+  std::vector<int> template_vertices;
+  Surface_mesh_flows::Vertex_matrix subject_points;  ///< m x 3, on T
+  double weight = 1;                                 ///< relative to the surface distance term
+};
+
+/// Settings of `match_cortical_surfaces()`; every field has a working default.
+struct Cortical_matching_options {
+  /// Flatten both surfaces before matching (step 1); false matches S and T themselves.
+  bool flatten = true;
+  Flattening_options flattening;
+  /// The coarse-to-fine pseudo-Hausdorff match of S' onto T' (step 2): continuation stages,
+  /// levels, landmarks (targets on T; carried to T' here), etc. See `Matching_options`.
+  Surface_mesh_matching::Matching_options matching;
+  double rigid_penalty = 1e-3;  ///< lR of the rigid + H1 prior (< 1 favours rigid motion)
+  double smoothness = 1e-2;     ///< lambda of the H1 part, relative to the template's area
+  /// After the coarse-to-fine match, the flow continues on the full-resolution pair under the
+  /// plain H1 prior (the rigid component has vanished; text 4.3.2) with the curve constraints:
+  /// at most this many explicit steps, then `refinement_implicit_iterations` implicit ones.
+  int refinement_iterations = 30;
+  int refinement_implicit_iterations = 5;
+  double curve_alpha = 2;        ///< alpha of the curve terms
+  double curve_epsilon = 0.002;  ///< eps of the curve terms, relative to T's bounding-box diagonal
+};
+
+/// What `match_cortical_surfaces()` returns.
+struct Cortical_match {
+  /// P_S x 3: each template vertex mapped onto the subject T (S's connectivity with these
+  /// positions is the template mapped onto T).
+  Surface_mesh_flows::Vertex_matrix mapped;
+  /// Per template vertex, its point on T (face, corners, barycentric weights); the same point
+  /// on T' located the deformed S' vertex. For field transfer (`transfer_labels()`).
+  std::vector<Surface_point> on_subject;
+  Surface_mesh_flows::Vertex_matrix flattened_template, flattened_subject;  ///< S', T'
+  Surface_mesh_flows::Vertex_matrix deformed_template;  ///< S' after the flow (near T')
+  Surface_mesh_matching::Matching_result matching;       ///< the coarse-to-fine stage
+  Surface_mesh_flows::Flow_result refinement, implicit_refinement;  ///< the H1 stage with the curves
+  Surface_mesh_flows::Flow_status status = Surface_mesh_flows::Flow_status::max_iterations;
+  int iterations = 0;  ///< accepted flow steps, all stages
+  double flattening_seconds = 0, matching_seconds = 0, mapping_seconds = 0;
+  bool failed() const {
+    return status == Surface_mesh_flows::Flow_status::diverged || status == Surface_mesh_flows::Flow_status::solver_failed;
+  }
+};
+
+/// Cortical surface matching (SPEC 5, text chapter 4): template S (P vertices) onto subject T.
+/// 1. S' = partially_flatten(S), T' = partially_flatten(T) (same connectivity as S, T);
+/// 2. S' flows onto T' by the pseudo-Hausdorff distance under the rigid + H1 prior
+///    (SPEC 2.5), coarse to fine (`Surface_mesh_matching::match_meshes()`), landmarks as point
+///    constraints; then on the full-resolution pair under plain H1, with the curve constraints
+///    E = d_H(S', T') + sum_k w_k D_k(chain_k, curve_k) + landmarks, explicit then implicit steps;
+/// 3. each deformed S' vertex is located on T' (closest point: face, barycentric weights) and
+///    evaluated at the same face and weights on T: `mapped`.
+/// Subject curves and landmark targets are given on T and carried to T' the same way.
+/// \tparam TriangleMesh a model of `FaceListGraph` (closed triangle surfaces for volume control)
+/// \param np1 for S: `vertex_point_map`, `vertex_index_map`, `visitor` (each accepted flow step of
+///        every stage), `do_self_intersection_tests` (false; the guard of the flow on S')
+/// \param np2 for T: `vertex_point_map`, `vertex_index_map`
+/// \throws Surface_mesh_flows::Invalid_input on invalid meshes, curves or landmarks out of range
+/// A failed flow (diverged, failed solve) returns with `failed()` true and `mapped` from the last
+/// good state. Cost: dominated by the matching (see `match_meshes()`), O(P log) for the mapping.
+template <class TriangleMesh, class NamedParameters1 = parameters::Default_named_parameters,
+          class NamedParameters2 = parameters::Default_named_parameters>
+Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, const TriangleMesh& subject,
+                                       const std::vector<Curve_pair>& curves = {},
+                                       const Cortical_matching_options& options = Cortical_matching_options(),
+                                       const NamedParameters1& np1 = parameters::default_values(),
+                                       const NamedParameters2& np2 = parameters::default_values()) {
+  namespace SMF = Surface_mesh_flows;
+  namespace SMM = Surface_mesh_matching;
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  auto visitor = parameters::choose_parameter(parameters::get_parameter(np1, internal_np::visitor),
+                                              [](const SMF::Flow_step&) { return true; });
+  const bool guard = parameters::choose_parameter(
+      parameters::get_parameter(np1, internal_np::do_self_intersection_tests), false);
+  const auto np = parameters::visitor(visitor).do_self_intersection_tests(guard);
+
+  SMF::Vertex_matrix VS, VT;
+  SMF::Face_matrix FS, FT;
+  SMF::extract_mesh_matrices(template_surface, VS, FS, {}, np1);
+  SMF::extract_mesh_matrices(subject, VT, FT, {}, np2);
+  for (std::size_t k = 0; k < curves.size(); ++k)
+    for (int v : curves[k].template_vertices)
+      if (v < 0 || v >= VS.rows())
+        throw SMF::Invalid_input("curve " + std::to_string(k) + ": template vertex " + std::to_string(v) +
+                                 " is out of range (the template has " + std::to_string(VS.rows()) + " vertices)");
+  if (options.refinement_iterations < 0 || options.refinement_implicit_iterations < 0)
+    throw SMF::Invalid_input("cortical matching: refinement iterations must be >= 0");
+
+  Cortical_match result;
+  // 1. flattening
+  auto start = Clock::now();
+  internal::Mesh S = internal::mesh_from_matrices(VS, FS, "the template"), T = internal::mesh_from_matrices(VT, FT, "the subject");
+  if (options.flatten) {
+    for (auto [mesh, name] : {std::pair<internal::Mesh*, const char*>{&S, "the template"}, {&T, "the subject"}}) {
+      SMF::Flow_result r;
+      try {
+        r = partially_flatten(*mesh, options.flattening);
+      } catch (const SMF::Invalid_input& e) {
+        throw SMF::Invalid_input(std::string("flattening ") + name + ": " + e.what());
+      }
+      if (!r.ok()) {
+        result.status = r.status;
+        return result;
+      }
+    }
+  }
+  result.flattened_template = SMF::Discrete_geometry::from_mesh(S).positions();
+  result.flattened_subject = SMF::Discrete_geometry::from_mesh(T).positions();
+  result.flattening_seconds = seconds_since(start);
+
+  // 2. matching S' -> T'; targets on T carried to T'
+  start = Clock::now();
+  const internal::Located_mesh subject_surface(VT, FT, "the subject");
+  auto to_flattened = [&](const SMF::Vertex_matrix& points_on_T) {
+    std::vector<Surface_point> located(std::size_t(points_on_T.rows()));
+    for (Eigen::Index i = 0; i < points_on_T.rows(); ++i) {
+      Surface_point& s = located[std::size_t(i)];
+      subject_surface.locate(points_on_T.row(i), s.face, s.corners, s.weights);
+    }
+    return evaluate_points(located, result.flattened_subject);
+  };
+  SMM::Matching_options matching = options.matching;
+  for (SMM::Landmark& l : matching.landmarks) {
+    SMF::Vertex_matrix p(1, 3);
+    p.row(0) = l.target;
+    l.target = to_flattened(p).row(0);
+  }
+  SMF::Rigid_sobolev_prior<> prior(options.rigid_penalty, options.smoothness);
+  result.matching = SMM::match_meshes(S, T, prior, matching, np);
+  result.iterations = result.matching.iterations;
+  result.status = result.matching.status;
+  SMF::Discrete_geometry g = SMF::Discrete_geometry::from_mesh(S);
+
+  if (!result.matching.failed() && (options.refinement_iterations > 0 || options.refinement_implicit_iterations > 0)) {
+    const SMF::Discrete_geometry reference(result.flattened_template, FS);
+    const SMF::Discrete_geometry target(result.flattened_subject, FT);
+    const double s = target.bounding_box_diagonal();
+    SMM::Distance_options d;
+    d.neighbourhood = double(VS.rows()) * double(VT.rows()) <= matching.all_pairs_limit ? SMM::Neighbourhood::all_pairs
+                                                                                        : SMM::Neighbourhood::nearest;
+    d.padding = matching.padding;
+    d.curvature_weight = matching.curvature_weight;
+    d.alpha = matching.stages.back().alpha;
+    d.epsilon = matching.stages.back().epsilon;
+    const SMM::Pseudo_hausdorff_energy distance(target, reference, d);
+    std::vector<Curve_constraint> constraints;
+    for (const Curve_pair& c : curves) constraints.push_back({c.template_vertices, to_flattened(c.subject_points), c.weight});
+    const Curve_constraint_energy curve_energy(constraints, options.curve_alpha, options.curve_epsilon * s);
+    std::vector<SMF::Point_constraint_energy::Constraint> points;
+    for (const SMM::Landmark& l : matching.landmarks)
+      points.push_back({l.vertex, l.target, matching.landmark_weight / (double(matching.landmarks.size()) * s)});
+    const SMF::Point_constraint_energy landmark_energy(points);
+    const SMF::Energy_sum<Curve_constraint_energy, SMF::Point_constraint_energy> constraint_energy(curve_energy, landmark_energy);
+    const SMF::Energy_sum<SMM::Pseudo_hausdorff_energy, decltype(constraint_energy)> energy(distance, constraint_energy);
+    SMF::Sobolev_prior<> h1(options.smoothness);
+    SMF::Flow_options flow;
+    flow.relative_energy_tolerance = matching.relative_energy_tolerance;
+    result.refinement = SMF::explicit_euler_flow(g, energy, h1, flow, np.number_of_iterations(options.refinement_iterations));
+    result.iterations += result.refinement.iterations;
+    const bool refinement_failed = result.refinement.status == SMF::Flow_status::diverged ||
+                                   result.refinement.status == SMF::Flow_status::solver_failed;
+    // a refinement that stalls ends at its last accepted state; the match's outcome stands
+    if (refinement_failed) result.status = result.refinement.status;
+    if (result.refinement.iterations > 0 && options.refinement_implicit_iterations > 0 && !refinement_failed) {
+      SMF::Flow_options implicit = flow;
+      implicit.time_step = 10 * result.refinement.time / result.refinement.iterations;
+      result.implicit_refinement =
+          SMF::implicit_euler_flow(g, energy, h1, implicit, np.number_of_iterations(options.refinement_implicit_iterations));
+      result.iterations += result.implicit_refinement.iterations;
+      // as in match_meshes: an implicit refinement that cannot go on ends at its last state
+    }
+  }
+  result.deformed_template = g.positions();
+  result.matching_seconds = seconds_since(start);
+
+  // 3. S' -> T' -> T
+  start = Clock::now();
+  result.on_subject = locate_points(result.deformed_template, result.flattened_subject, FT);
+  result.mapped = evaluate_points(result.on_subject, VT);
+  result.mapping_seconds = seconds_since(start);
+  return result;
+}
+
+}  // namespace Cortical_surface_matching
+}  // namespace CGAL
+
+#endif

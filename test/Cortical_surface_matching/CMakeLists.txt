@@ -1,0 +1,29 @@
+add_package_test(test_cortical_surface_matching test_cortical_matching.cpp)
+
+# match_cortex on bad input: a clear message and exit code 1.
+set(bad ${PROJECT_SOURCE_DIR}/data/bad_meshes)
+set(cm ${PROJECT_SOURCE_DIR}/data/cortical_matching)
+set(tri ${bad}/open_triangle.off)
+set(out ${CMAKE_CURRENT_BINARY_DIR}/match_cortex_out.off)
+add_tool_test(match_cortex_help match_cortex 0 "--curves-from-labels" --help)
+add_tool_test(match_cortex_one_input match_cortex 1 "expected TEMPLATE and SUBJECT" ${tri} -o ${out})
+add_tool_test(match_cortex_label_count match_cortex 1 "2 labels for .* which has 3 vertices"
+              ${tri} ${tri} -o ${out} --template-labels ${bad}/two_labels.txt --subject-labels ${cm}/three_labels.txt)
+add_tool_test(match_cortex_unknown_label_pair match_cortex 1 "label 5 does not occur"
+              ${tri} ${tri} -o ${out} --template-labels ${cm}/three_labels.txt --subject-labels ${cm}/three_labels.txt
+              --curves-from-labels 1:5)
+add_tool_test(match_cortex_bad_label_pair_syntax match_cortex 1 "is not a label pair"
+              ${tri} ${tri} -o ${out} --template-labels ${cm}/three_labels.txt --subject-labels ${cm}/three_labels.txt
+              --curves-from-labels 1-2)
+add_tool_test(match_cortex_pairs_without_labels match_cortex 1 "needs --template-labels and --subject-labels"
+              ${tri} ${tri} -o ${out} --curves-from-labels 1:2)
+add_tool_test(match_cortex_malformed_curves match_cortex 1 "line 1: 'x' is not an integer"
+              ${tri} ${tri} -o ${out} --template-curves ${cm}/one_curve.txt --subject-curves ${cm}/malformed_curve.txt)
+add_tool_test(match_cortex_curve_count match_cortex 1 "has 1 curves but .* has 2"
+              ${tri} ${tri} -o ${out} --template-curves ${cm}/one_curve.txt --subject-curves ${cm}/two_curves.txt)
+add_tool_test(match_cortex_curve_vertex_out_of_range match_cortex 1 "vertex 7 does not exist"
+              ${tri} ${tri} -o ${out} --template-curves ${cm}/one_curve.txt --subject-curves ${cm}/bad_vertex_curve.txt)
+add_tool_test(match_cortex_missing_curves match_cortex 1 "cannot open"
+              ${tri} ${tri} -o ${out} --template-curves ${cm}/missing.txt --subject-curves ${cm}/one_curve.txt)
+add_tool_test(match_cortex_half_curves match_cortex 1 "go together" ${tri} ${tri} -o ${out} --template-curves ${cm}/one_curve.txt)
+add_tool_test(match_cortex_bad_volume_control match_cortex 1 "must be in .0, 1." ${tri} ${tri} -o ${out} --volume-control 2)
