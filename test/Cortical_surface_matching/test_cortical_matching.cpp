@@ -58,7 +58,9 @@ TEST(Partial_flattening, reduces_mean_curvature_and_keeps_connectivity) {
   const CSM::Folded_sphere s = CSM::make_folded_sphere();
   CSM::internal::Mesh mesh = mesh_of(s.positions, s.faces);
   const SMF::Discrete_geometry before(s.positions, s.faces);
-  const SMF::Flow_result r = CSM::partially_flatten(mesh);
+  CSM::Flattening_options o;
+  o.steps = 3;
+  const SMF::Flow_result r = CSM::partially_flatten(mesh, o);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.iterations, 3);
   const SMF::Discrete_geometry after = SMF::Discrete_geometry::from_mesh(mesh);
@@ -73,10 +75,12 @@ TEST(Partial_flattening, volume_control_keeps_the_volume) {
   const CSM::Folded_sphere s = CSM::make_folded_sphere();
   const SMF::Discrete_geometry before(s.positions, s.faces);
   CSM::Flattening_options o;
-  o.volume_control = 1e-6;
+  o.steps = 3;
+  CSM::Flattening_options controlled_options = o;
+  controlled_options.volume_control = 1e-6;
   CSM::internal::Mesh controlled = mesh_of(s.positions, s.faces), plain = controlled;
-  ASSERT_TRUE(CSM::partially_flatten(controlled, o).ok());
-  ASSERT_TRUE(CSM::partially_flatten(plain).ok());
+  ASSERT_TRUE(CSM::partially_flatten(controlled, controlled_options).ok());
+  ASSERT_TRUE(CSM::partially_flatten(plain, o).ok());
   const SMF::Discrete_geometry c = SMF::Discrete_geometry::from_mesh(controlled), p = SMF::Discrete_geometry::from_mesh(plain);
   EXPECT_NEAR(c.volume() / before.volume(), 1.0, 0.01);
   EXPECT_LT(p.volume() / before.volume(), 0.99);
@@ -213,7 +217,7 @@ TEST(Cortical_matching, recovers_a_known_warp) {
   ASSERT_FALSE(m.failed());
   const double before = mean_error(p.folded.positions, p.target), after = mean_error(m.mapped, p.target);
   std::cout << "mean vertex error before " << before << ", after " << after << "\n";
-  EXPECT_LT(after, 0.2 * before);
+  EXPECT_LT(after, 0.05 * before);
   // the subject's labels carried back to the template: the template's own labels
   const CSM::Dice_scores d = CSM::dice_scores(p.folded.labels, CSM::transfer_labels(m.on_subject, p.folded.labels));
   EXPECT_GT(d.mean, 0.95);

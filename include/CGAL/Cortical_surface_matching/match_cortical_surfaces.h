@@ -23,6 +23,17 @@ struct Curve_pair {
   double weight = 1;                                 ///< relative to the surface distance term
 };
 
+namespace internal {
+// 100 explicit steps per stage, not match_meshes' 300: DK Dice fsaverage5 pial -> HCP
+// midthickness 0.892 against 0.889 (unflattened) and 0.885 against 0.879 (one flattening step),
+// in a third of the time; on the folded-sphere demo a mean vertex error of 0.002 against 0.36.
+inline Surface_mesh_matching::Matching_options cortical_matching_defaults() {
+  Surface_mesh_matching::Matching_options o;
+  o.iterations_per_stage = 100;
+  return o;
+}
+}  // namespace internal
+
 /// Settings of `match_cortical_surfaces()`; every field has a working default.
 struct Cortical_matching_options {
   /// Flatten both surfaces before matching (step 1); false matches S and T themselves.
@@ -30,7 +41,8 @@ struct Cortical_matching_options {
   Flattening_options flattening;
   /// The coarse-to-fine pseudo-Hausdorff match of S' onto T' (step 2): continuation stages,
   /// levels, landmarks (targets on T; carried to T' here), etc. See `Matching_options`.
-  Surface_mesh_matching::Matching_options matching;
+  /// Defaults of `Matching_options` except `iterations_per_stage` = 100.
+  Surface_mesh_matching::Matching_options matching = internal::cortical_matching_defaults();
   double rigid_penalty = 1e-3;  ///< lR of the rigid + H1 prior (< 1 favours rigid motion)
   double smoothness = 1e-2;     ///< lambda of the H1 part, relative to the template's area
   /// After the coarse-to-fine match, the flow continues on the full-resolution pair under the

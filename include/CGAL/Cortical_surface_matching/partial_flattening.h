@@ -11,11 +11,14 @@ namespace Cortical_surface_matching {
 
 /// Settings of `partially_flatten()`.
 struct Flattening_options {
-  /// Implicit steps. A few large steps (text 4.3): the sulci fill in, the lobes stay.
-  int steps = 3;
+  /// Implicit steps. A few large steps (text 4.3): the sulci fill in, the lobes stay. 1 by
+  /// measurement: on fsaverage5 white against a warped copy the mean vertex error was 1.93 mm
+  /// with 1 step, 3.17 mm with 3 (and 1.23 mm unflattened); DK Dice fsaverage5 pial -> HCP
+  /// midthickness 0.885 with 1 step, 0.868 with 3.
+  int steps = 1;
   /// dt of each step relative to the surface area A (dt_abs = time_step * A, the
   /// `Fairing_options` convention). Mean-curvature flow removes features of width up to about
-  /// sqrt(4 steps dt_abs): with 3 steps of 1e-4 on a 90000 mm^2 hemisphere, about 10 mm.
+  /// sqrt(4 steps dt_abs): one step of 1e-4 on a 90000 mm^2 hemisphere, about 6 mm.
   double time_step = 1e-4;
   /// lambda of the volume-controlled prior (SPEC 2.6): 1 = plain implicit fairing (the surface
   /// shrinks), small values (1e-6 in the text) keep the enclosed volume; needs a closed surface.
