@@ -342,7 +342,7 @@ int main(int argc, char** argv) {
          {"no-flatten", "", "match the surfaces themselves, without partial flattening"},
          {"flatten-steps", "N", "implicit fairing steps of the flattening (default 1)"},
          {"flatten-time-step", "T", "step of the flattening relative to the area (default 1e-4)"},
-         {"volume-control", "L", "lambda of the volume-controlled flattening, (0, 1] (default 1: off)"},
+         {"volume-control", "L", "lambda of the volume-controlled flattening, (0, 1] (default 1e-6; 1: plain fairing, for open surfaces)"},
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 100)"},
          {"refinement-iterations", "N", "explicit H1 steps on the full surfaces after the match (default 30)"},

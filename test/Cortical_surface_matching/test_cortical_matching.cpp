@@ -60,6 +60,7 @@ TEST(Partial_flattening, reduces_mean_curvature_and_keeps_connectivity) {
   const SMF::Discrete_geometry before(s.positions, s.faces);
   CSM::Flattening_options o;
   o.steps = 3;
+  o.volume_control = 1;
   const SMF::Flow_result r = CSM::partially_flatten(mesh, o);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.iterations, 3);
@@ -76,6 +77,7 @@ TEST(Partial_flattening, volume_control_keeps_the_volume) {
   const SMF::Discrete_geometry before(s.positions, s.faces);
   CSM::Flattening_options o;
   o.steps = 3;
+  o.volume_control = 1;
   CSM::Flattening_options controlled_options = o;
   controlled_options.volume_control = 1e-6;
   CSM::internal::Mesh controlled = mesh_of(s.positions, s.faces), plain = controlled;

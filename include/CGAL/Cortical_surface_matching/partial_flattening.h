@@ -22,7 +22,9 @@ struct Flattening_options {
   double time_step = 1e-4;
   /// lambda of the volume-controlled prior (SPEC 2.6): 1 = plain implicit fairing (the surface
   /// shrinks), small values (1e-6 in the text) keep the enclosed volume; needs a closed surface.
-  double volume_control = 1;
+  /// 1e-6 by measurement: mean vertex error 1.56 mm against 1.93 mm plain (fsaverage5 white
+  /// against a warped copy), DK Dice fsaverage5 pial -> HCP 0.893 against 0.885.
+  double volume_control = 1e-6;
 };
 
 /// Partial flattening of a cortical surface by implicit mean-curvature fairing (SPEC 5 step 1,
