@@ -451,11 +451,20 @@ int batch_main(int argc, char** argv, int rank, int ranks) {
   // file stops every rank before any job runs.
   std::string text, error;
   int ok = 1;
+  std::optional<Summary> summary;  // rank 0's
   if (rank == 0) {
     try {
       text = read_text(jobs_file);
-      check_tools(parse_jobs(text, jobs_file, settings), settings);
-    } catch (const Bad_input& e) {
+      const std::vector<Job> jobs = parse_jobs(text, jobs_file, settings);
+      check_tools(jobs, settings);
+      summary.emplace(jobs, settings, jobs_file, ranks);
+      try {  // an unwritable summary stops the batch before it starts
+        if (settings.summary.has_parent_path()) fs::create_directories(settings.summary.parent_path());
+        summary->write(0, false);
+      } catch (const std::exception& e) {
+        throw Bad_input("match_batch: cannot write the summary " + settings.summary.string() + ": " + e.what());
+      }
+    } catch (const std::exception& e) {
       ok = 0;
       error = e.what();
     }
@@ -472,15 +481,13 @@ int batch_main(int argc, char** argv, int rank, int ranks) {
 
   Stopwatch clock;
   if (ranks == 1) {
-    Summary summary(jobs, settings, jobs_file, 1);
-    summary.write(0, false);
     for (std::size_t i = 0; i < jobs.size(); ++i) {
-      const std::string line = summary.record(i, run_job(jobs[i], settings, 0));
+      const std::string line = summary->record(i, run_job(jobs[i], settings, 0));
       if (!settings.quiet) std::cerr << line << std::endl;
-      summary.write(clock.seconds(), false);
+      summary->write(clock.seconds(), false);
     }
-    summary.write(clock.seconds(), true);
-    return summary.failed() ? int(exit_failure) : int(exit_ok);
+    summary->write(clock.seconds(), true);
+    return summary->failed() ? int(exit_failure) : int(exit_ok);
   }
 #ifdef MATCH_BATCH_WITH_MPI
   if (rank != 0) {  // a worker
@@ -493,32 +500,36 @@ int batch_main(int argc, char** argv, int rank, int ranks) {
       result = run_job(jobs[std::size_t(index)], settings, rank).dump();
     }
   }
-  Summary summary(jobs, settings, jobs_file, ranks);
-  summary.write(0, false);
-  int next = 0, working = ranks - 1;
-  while (working > 0) {
-    // Polling with a nap: a blocking receive would spin a core the workers' jobs need.
-    const auto status = world.iprobe(boost::mpi::any_source, tag_result);
-    if (!status) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      continue;
+  try {
+    int next = 0, working = ranks - 1;
+    while (working > 0) {
+      // Polling with a nap: a blocking receive would spin a core the workers' jobs need.
+      const auto status = world.iprobe(boost::mpi::any_source, tag_result);
+      if (!status) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        continue;
+      }
+      std::string result;
+      world.recv(status->source(), tag_result, result);
+      if (!result.empty()) {
+        const json r = json::parse(result);
+        std::size_t index = 0;
+        while (jobs[index].line != r["line"].get<std::size_t>()) ++index;
+        const std::string line = summary->record(index, r);
+        if (!settings.quiet) std::cerr << line << std::endl;
+        summary->write(clock.seconds(), false);
+      }
+      const int job = next < int(jobs.size()) ? next++ : -1;
+      world.send(status->source(), tag_job, job);
+      if (job < 0) --working;
     }
-    std::string result;
-    world.recv(status->source(), tag_result, result);
-    if (!result.empty()) {
-      const json r = json::parse(result);
-      std::size_t index = 0;
-      while (jobs[index].line != r["line"].get<std::size_t>()) ++index;
-      const std::string line = summary.record(index, r);
-      if (!settings.quiet) std::cerr << line << std::endl;
-      summary.write(clock.seconds(), false);
-    }
-    const int job = next < int(jobs.size()) ? next++ : -1;
-    world.send(status->source(), tag_job, job);
-    if (job < 0) --working;
+    summary->write(clock.seconds(), true);
+  } catch (const std::exception& e) {
+    // The workers wait for rank 0: end them all rather than leave them hanging.
+    std::cerr << "match_batch: failed: " << e.what() << std::endl;
+    world.abort(int(exit_failure));
   }
-  summary.write(clock.seconds(), true);
-  return summary.failed() ? int(exit_failure) : int(exit_ok);
+  return summary->failed() ? int(exit_failure) : int(exit_ok);
 #else
   return int(exit_failure);  // unreachable: ranks is 1 without MPI
 #endif

@@ -27,3 +27,6 @@ add_tool_test(match_batch_unknown_tool match_batch 1 "unknown --tool" ${batch_te
 add_tool_test(match_batch_no_jobs match_batch 1 "holds no jobs" ${PROJECT_SOURCE_DIR}/data/bad_meshes/empty.off)
 add_tool_test(match_batch_missing_tool match_batch 1 "no executable .*match_cortex"
               ${PROJECT_SOURCE_DIR}/test/Batch/cortex_jobs.tsv --tool-dir ${CMAKE_CURRENT_BINARY_DIR})
+add_tool_test(match_batch_unwritable_summary match_batch 1 "cannot write the summary"
+              ${PROJECT_SOURCE_DIR}/test/Batch/unrun_jobs.tsv
+              --summary ${PROJECT_SOURCE_DIR}/README.md/summary.json)

@@ -91,6 +91,14 @@ expect_job("${summary}" 2 status failed)
 string(JSON kept GET "${summary}" jobs 1 distances hausdorff_final)
 require("a skipped job keeps its report's distances" kept GREATER_EQUAL 0)
 
+# --force reruns the finished jobs too (checked alone: it costs a second).
+if(NOT DEFINED LAUNCH)
+  run_batch(2 jobs.tsv --force --quiet)
+  file(READ ${WORK}/jobs.summary.json summary)
+  expect_job("${summary}" 0 status ok)
+  expect_job("${summary}" 1 status ok)
+endif()
+
 # A malformed line: exit 1 naming the line, before any job runs (line 2 would have run first).
 file(WRITE ${WORK}/bad.tsv
   "# a job, then a line with two columns\n"
