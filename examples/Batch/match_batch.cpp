@@ -547,6 +547,9 @@ int main(int argc, char** argv) {
     rank = world.rank();
     ranks = world.size();
   }
+#else
+  // Started by mpirun all the same: let one rank say that this build cannot distribute.
+  if (const char* r = std::getenv("OMPI_COMM_WORLD_RANK")) rank = std::atoi(r);
 #endif
   if (rank != 0) std::cerr.rdbuf(nullptr);  // only rank 0 speaks; the jobs' stderr goes to their logs
   return run_tool("match_batch", [&] { return batch_main(argc, argv, rank, ranks); });
