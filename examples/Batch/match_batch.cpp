@@ -413,7 +413,8 @@ int batch_main(int argc, char** argv, int rank, int ranks) {
       "  [tool<TAB>]template<TAB>target<TAB>output[<TAB>options of the tool]\n"
       "(tool: match_meshes or match_cortex; '#' comments and blank lines allowed). Each job is a\n"
       "child process writing OUTPUT, its --report JSON and a stderr log; jobs whose output and\n"
-      "successful report exist are skipped. A summary JSON gathers status, seconds and distances.",
+      "successful report exist are skipped. A summary JSON gathers status, seconds and distances.\n"
+      "Exit code 2 when some job failed; --quiet drops the progress lines.",
       {{"tool", "NAME", "tool of the lines without a tool column: match_meshes (default) or match_cortex"},
        {"tool-dir", "DIR", "where the tools are (default: the directory of match_batch)"},
        {"reports", "DIR", "write reports and logs to DIR (default: next to each output)"},
