@@ -7,12 +7,18 @@
 #include <CGAL/Cortical_surface_matching/label_boundary.h>
 #include <CGAL/Cortical_surface_matching/match_cortical_surfaces.h>
 #include <CGAL/Cortical_surface_matching/transfer_fields.h>
+#include <CGAL/Cortical_surface_matching/IO/freesurfer_io.h>
+#include <CGAL/Cortical_surface_matching/IO/gifti_io.h>
+#include <CGAL/Cortical_surface_matching/IO/read_cortical_data.h>
+#include <CGAL/Cortical_surface_matching/IO/repair_surface.h>
+#include <CGAL/Cortical_surface_matching/IO/text_io.h>
 
 #include "Command_line.h"
 #include "Mesh_io.h"
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -30,6 +36,7 @@ struct Surface {
   SMF::Vertex_matrix V;
   SMF::Face_matrix F;
   std::vector<int> labels;  // empty without a label file
+  CSM::IO::Label_table label_table;  // names and colours, when the label file has them
 };
 
 std::vector<std::string> lines_of(const std::string& path) {
@@ -64,28 +71,49 @@ std::vector<double> numbers_of(const std::string& path, std::size_t line_number,
   return v;
 }
 
-// The reading of surfaces and per-vertex values, in one place so that other formats
-// (FreeSurfer, GIfTI) can be added here: any mesh format of CGAL, and text files with one value
-// per line in vertex order.
-Surface read_surface(const std::string& path, const std::string& labels_path) {
+// Reads a surface in any format of the cortical readers (FreeSurfer, GIfTI, mz3, MNI obj,
+// OFF/PLY/OBJ; gzipped or not) and its labels (.annot, GIfTI label, .label, mz3, text), and
+// repairs what real surfaces carry (misoriented faces, zero-area faces from coincident
+// vertices) with a warning for each repair or tolerated problem (an open surface among them:
+// the volume-controlled flattening then refuses it).
+// Labels below 0 (no label in an annotation) count as 0, the unknown label left out of Dice.
+Surface read_surface(const std::string& path, const std::string& labels_path, bool quiet) {
   Surface s;
   s.name = path;
-  const Surface_mesh mesh = read_mesh(path);
+  CSM::IO::Surface surface;
+  CSM::IO::Repair_report repairs;
   try {
-    SMF::extract_mesh_matrices(mesh, s.V, s.F);
+    surface = CSM::IO::read_surface(path);
+    repairs = CSM::IO::repair_surface(surface, CSM::IO::Repair_options(), path);
+  } catch (const SMF::Invalid_input& e) {
+    throw Bad_input(e.what());  // the readers' messages name the file
+  }
+  if (!quiet)
+    for (const std::string& message : repairs.messages) std::cerr << "warning: " << path << ": " << message << "\n";
+  s.V = std::move(surface.vertices);
+  s.F = std::move(surface.faces);
+  try {
+    SMF::extract_mesh_matrices(CSM::internal::mesh_from_matrices(s.V, s.F, path), s.V, s.F);
   } catch (const SMF::Invalid_input& e) {
     throw Bad_input(path + ": " + e.what());
   }
   if (!labels_path.empty()) {
-    const std::vector<std::string> lines = lines_of(labels_path);
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      const std::vector<double> v = numbers_of(labels_path, k + 1, lines[k], false);
-      if (v.size() != 1) throw Bad_input(labels_path + ": line " + std::to_string(k + 1) + ": expected one label");
-      s.labels.push_back(int(v[0]));
+    CSM::IO::Per_vertex_options options;
+    options.expected_vertices = repairs.input_vertices;
+    CSM::IO::Labels labels;
+    try {
+      labels = CSM::IO::read_labels(labels_path, options);
+    } catch (const SMF::Invalid_input& e) {
+      throw Bad_input(std::string(e.what()) + " (" + path + ")");
     }
-    if (s.labels.size() != std::size_t(s.V.rows()))
-      throw Bad_input(labels_path + ": " + std::to_string(s.labels.size()) + " labels for " + path + ", which has " +
-                      std::to_string(s.V.rows()) + " vertices (one label per vertex, in vertex order)");
+    s.labels = std::move(labels.values);
+    s.label_table = std::move(labels.table);
+    // a vertex the orientation duplicated (a pinched surface) takes its original's label
+    for (const auto& [added, original] : repairs.duplicated_vertices) {
+      if (s.labels.size() <= std::size_t(added)) s.labels.resize(std::size_t(added) + 1, 0);
+      s.labels[std::size_t(added)] = s.labels[std::size_t(original)];
+    }
+    for (int& l : s.labels) l = std::max(l, 0);
   }
   return s;
 }
@@ -270,8 +298,40 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
   return report;
 }
 
+// OUT by extension: GIfTI (.gii), FreeSurfer binary (.white, .pial, .surf, ... or no
+// extension), else any mesh format of CGAL.
 void write_output(const std::string& path, const SMF::Vertex_matrix& V, const SMF::Face_matrix& F) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  CSM::IO::Surface surface{V, F};
+  try {
+    if (extension == ".gii" || (extension == ".gz" && path.size() > 7 && path.compare(path.size() - 7, 7, ".gii.gz") == 0))
+      return CSM::IO::write_gifti_surface(path, surface);
+    if (extension.empty() || extension == ".white" || extension == ".pial" || extension == ".surf" ||
+        extension == ".sphere" || extension == ".inflated" || extension == ".midthickness")
+      return CSM::IO::write_freesurfer_surface(path, surface);
+  } catch (const SMF::Invalid_input& e) {
+    throw Failure(e.what());
+  }
   write_mesh(path, CSM::internal::mesh_from_matrices(V, F, path));
+}
+
+// Transferred labels by extension: FreeSurfer .annot and GIfTI label files carry the subject's
+// label table (or a generated one), anything else is text with one label per line.
+void write_labels(const std::string& path, const std::vector<int>& values, const Surface& from) {
+  CSM::IO::Labels labels;
+  labels.values = values;
+  labels.table = from.label_table;
+  const std::string extension = std::filesystem::path(path).extension().string();
+  try {
+    if (extension == ".annot" || extension == ".gii") {
+      if (labels.table.entries.empty()) labels.table = CSM::IO::make_label_table(values);
+      if (extension == ".annot") return CSM::IO::write_freesurfer_annot(path, labels);
+      return CSM::IO::write_gifti_labels(path, labels);
+    }
+    CSM::IO::write_text_labels(path, values);
+  } catch (const SMF::Invalid_input& e) {
+    throw Failure(e.what());
+  }
 }
 
 // The options of the flags (those that do not need the surfaces).
@@ -364,8 +424,8 @@ int main(int argc, char** argv) {
       throw Bad_input("match_cortex: give curves either as files or by --curves-from-labels, not both");
     if (args.has("transfer") && !args.has("subject-labels"))
       throw Bad_input("match_cortex: --transfer needs --subject-labels");
-    const Surface S = read_surface(args.positional()[0], args.get("template-labels"));
-    const Surface T = read_surface(args.positional()[1], args.get("subject-labels"));
+    const Surface S = read_surface(args.positional()[0], args.get("template-labels"), args.has("quiet"));
+    const Surface T = read_surface(args.positional()[1], args.get("subject-labels"), args.has("quiet"));
     CSM::Cortical_matching_options& o = settings.options;
 
     const double curve_weight = args.get_double("curve-weight", 1.0);
@@ -377,11 +437,7 @@ int main(int argc, char** argv) {
     CSM::Cortical_match match;
     const Json report = run(S, T, settings, match);
     write_output(args.get("o"), match.mapped, S.F);
-    if (args.has("transfer")) {
-      std::ofstream out(args.get("transfer"));
-      if (!out) throw Failure("cannot write " + args.get("transfer"));
-      for (int l : CSM::transfer_labels(match.on_subject, T.labels)) out << l << "\n";
-    }
+    if (args.has("transfer")) write_labels(args.get("transfer"), CSM::transfer_labels(match.on_subject, T.labels), T);
     const std::string text = report.dump(2) + "\n";
     if (args.has("report")) {
       std::ofstream out(args.get("report"));

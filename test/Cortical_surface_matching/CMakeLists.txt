@@ -30,7 +30,7 @@ set(tri ${bad}/open_triangle.off)
 set(out ${CMAKE_CURRENT_BINARY_DIR}/match_cortex_out.off)
 add_tool_test(match_cortex_help match_cortex 0 "--curves-from-labels" --help)
 add_tool_test(match_cortex_one_input match_cortex 1 "expected TEMPLATE and SUBJECT" ${tri} -o ${out})
-add_tool_test(match_cortex_label_count match_cortex 1 "2 labels for .* which has 3 vertices"
+add_tool_test(match_cortex_label_count match_cortex 1 "holds 2 labels but the surface has 3 vertices"
               ${tri} ${tri} -o ${out} --template-labels ${bad}/two_labels.txt --subject-labels ${cm}/three_labels.txt)
 add_tool_test(match_cortex_unknown_label_pair match_cortex 1 "label 5 does not occur"
               ${tri} ${tri} -o ${out} --template-labels ${cm}/three_labels.txt --subject-labels ${cm}/three_labels.txt
