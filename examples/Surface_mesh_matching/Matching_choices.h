@@ -9,6 +9,7 @@
 #include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
 #include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
 #include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_flows/Volumetric_isometric_prior.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
 
 #include "Command_line.h"
@@ -37,9 +38,10 @@ struct Prior_choice {
   std::string name = "rigid";
   std::vector<int> labels;
   std::optional<SMF::Part_segmentation::Tree> part_tree;
+  SMF::Volumetric_isometric_options volumetric;  ///< TetGen and stiffness settings (volumetric)
 };
 
-inline const char* prior_names() { return "l2, rigid, articulated, isometric, h1, rigid-h1"; }
+inline const char* prior_names() { return "l2, rigid, articulated, isometric, volumetric, h1, rigid-h1"; }
 
 /// Builds the chosen prior for the template at rest and returns `run(prior)`.
 template <class Run>
@@ -57,7 +59,10 @@ auto with_prior(const Prior_choice& choice, const SMF::Discrete_geometry& rest, 
                                                     : SMF::Part_segmentation(rest, choice.labels));
     return run(p);
   }
-  if (name == "volumetric") throw Bad_input("--prior volumetric is not available in this version");
+  if (name == "volumetric") {
+    SMF::Volumetric_isometric_prior p(rest, choice.volumetric);
+    return run(p);
+  }
   throw Bad_input("unknown --prior '" + name + "' (" + prior_names() + ")");
 }
 

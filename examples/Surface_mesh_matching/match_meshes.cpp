@@ -286,6 +286,8 @@ int main(int argc, char** argv) {
         {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default rigid)"},
          {"segmentation", "LABELS", "one integer part label per template vertex (articulated)"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
+         {"tet-quality", "Q", "volumetric: TetGen's radius-edge ratio bound, >= 1 (default 2)"},
+         {"tet-max-volume", "F", "volumetric: TetGen's tetrahedron volume bound, a fraction of the enclosed volume (default 0: none)"},
          {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
@@ -323,6 +325,10 @@ int main(int argc, char** argv) {
     if (args.has("segmentation"))
       job.prior.labels = read_labels(args.get("segmentation"), num_vertices(job.template_mesh));
     if (args.has("part-tree")) job.prior.part_tree = read_part_tree(args.get("part-tree"));
+    job.prior.volumetric.tetrahedron_quality =
+        args.get_double("tet-quality", job.prior.volumetric.tetrahedron_quality);
+    job.prior.volumetric.max_tetrahedron_volume =
+        args.get_double("tet-max-volume", job.prior.volumetric.max_tetrahedron_volume);
     if (args.has("landmarks"))
       job.options.landmarks = read_landmarks(args.get("landmarks"), job.template_mesh, job.target);
     const std::string report = run(job, args.get("o"), args.get("correspondence"));

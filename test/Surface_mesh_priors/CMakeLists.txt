@@ -1,1 +1,1 @@
-add_package_test(test_matching_priors test_matching_priors.cpp)
+add_package_test(test_matching_priors test_matching_priors.cpp test_isometric_priors.cpp)

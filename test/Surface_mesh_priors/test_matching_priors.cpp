@@ -369,9 +369,18 @@ TEST(QuasiArticulatedPrior, HierarchicalPenaltiesGrowWithDepth) {
 
 // ---------------------------------------------------------------- quasi-isometric
 
+// The text's form: per-edge stiffness 50, no rigid amplification.
+SMF::Quasi_isometric_options text_isometric() {
+  SMF::Quasi_isometric_options o;
+  o.scale = SMF::Isometric_scale::per_edge;
+  o.stiffness = 50;
+  o.rigid_penalty = 1;
+  return o;
+}
+
 TEST(QuasiIsometricPrior, LengthPreservingFieldsCostNothingAndStretchingCosts) {
   Discrete_geometry g = limb_geometry(3);
-  SMF::Quasi_isometric_prior<> prior;
+  SMF::Quasi_isometric_prior<> prior(text_isometric());
   prior.update(g);
   auto edge_energy = [&](const Discrete_geometry& geo, const auto& p, const Vertex_matrix& v) {
     return metric_times(geo, p, v).cwiseProduct(v).sum() - fixtures::mass_inner(geo, v, v);  // lambda_iso sum w (dv.d)^2
@@ -410,9 +419,9 @@ TEST(QuasiIsometricPrior, LengthPreservingFieldsCostNothingAndStretchingCosts) {
       sheet.F.row(f++) << i * n + j, (i + 1) * n + j + 1, i * n + j + 1;
     }
   Discrete_geometry flat(sheet.V, sheet.F);
-  SMF::Quasi_isometric_options with_extra;
+  SMF::Quasi_isometric_options with_extra = text_isometric();
   with_extra.extra_edges = {{0, n * n - 1}};
-  SMF::Quasi_isometric_prior<> sheet_prior, sheet_prior_extra(with_extra);
+  SMF::Quasi_isometric_prior<> sheet_prior(text_isometric()), sheet_prior_extra(with_extra);
   sheet_prior.update(flat);
   sheet_prior_extra.update(flat);
   Vertex_matrix bend = Vertex_matrix::Zero(n * n, 3);

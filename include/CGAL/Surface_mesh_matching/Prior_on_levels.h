@@ -3,6 +3,7 @@
 #define CGAL_SURFACE_MESH_MATCHING_PRIOR_ON_LEVELS_H
 
 #include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
+#include <CGAL/Surface_mesh_flows/Volumetric_isometric_prior.h>
 #include <CGAL/Surface_mesh_matching/Mesh_hierarchy.h>
 
 #include <vector>
@@ -42,6 +43,21 @@ struct Prior_on_levels<Surface_mesh_flows::Quasi_articulated_prior> {
     Prior on_level(Surface_mesh_flows::Part_segmentation(
                        rest, hierarchy.restrict_to_level(level, s.vertex_labels()), s.tree(), s.options()),
                    prior.penalties());
+    run(on_level);
+  }
+};
+
+/// A tetrahedralization per level: the level's surface vertices are the boundary of its own
+/// tetrahedral mesh (same options). Embedding the finer surfaces in the coarsest tetrahedral
+/// mesh instead would tie their vertices to coarse tetrahedra (a reduced, not a finer, model).
+template <>
+struct Prior_on_levels<Surface_mesh_flows::Volumetric_isometric_prior> {
+  using Prior = Surface_mesh_flows::Volumetric_isometric_prior;
+  static std::vector<int> labels(const Prior&) { return {}; }
+  template <class Run>
+  static void on_level(const Prior& prior, const Mesh_hierarchy&, std::size_t,
+                       const Surface_mesh_flows::Discrete_geometry& rest, Run&& run) {
+    Prior on_level(rest, prior.options());
     run(on_level);
   }
 };

@@ -3,7 +3,7 @@
 #ifndef CGAL_SURFACE_MESH_FLOWS_INTERNAL_QUASI_ISOMETRIC_SOLVER_H
 #define CGAL_SURFACE_MESH_FLOWS_INTERNAL_QUASI_ISOMETRIC_SOLVER_H
 
-#include <CGAL/Eigen_solver_traits.h>
+#include <CGAL/Surface_mesh_flows/Flow_types.h>
 
 #include <Eigen/IterativeLinearSolvers>
 
@@ -12,15 +12,13 @@ namespace Surface_mesh_flows {
 namespace internal {
 
 /// Conjugate gradients preconditioned by an incomplete Cholesky factorization (the PCG of
-/// SPEC 2.3), relative residual 1e-11: a model of CGAL's `SparseLinearAlgebraWithFactorTraits_d`.
-/// ML = M + l_iso W is SPD but far from diagonally dominant for l_iso = 50 (W has the rigid
-/// motions in its kernel), so a Jacobi preconditioner needs many more iterations.
+/// SPEC 2.3), relative residual 1e-11, as an Eigen sparse solver (analyzePattern, factorize,
+/// solve). ML = M + l_iso W is SPD but far from diagonally dominant (W has the rigid motions
+/// in its kernel), so a Jacobi preconditioner needs many more iterations.
 class Quasi_isometric_solver
-    : public CGAL::Eigen_solver_traits<Eigen::ConjugateGradient<
-          CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::Lower | Eigen::Upper,
-          Eigen::IncompleteCholesky<double>>> {
+    : public Eigen::ConjugateGradient<Sparse_matrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> {
 public:
-  Quasi_isometric_solver() { solver().setTolerance(1e-11); }
+  Quasi_isometric_solver() { setTolerance(1e-11); }
 };
 
 }  // namespace internal
