@@ -15,6 +15,8 @@ add_tool_test(match_meshes_articulated_without_labels match_meshes 1 "needs --se
               ${good} ${good} -o ${out} --prior articulated)
 add_tool_test(match_meshes_label_count match_meshes 1 "labels for a template of 3 vertices"
               ${good} ${good} -o ${out} --prior articulated --segmentation ${bad}/two_labels.txt)
+add_tool_test(match_meshes_volumetric_open_template match_meshes 1 "use a surface prior"
+              ${good} ${good} -o ${out} --prior volumetric)
 add_tool_test(match_meshes_levels_out_of_reach match_meshes 1 "levels" ${good} ${good} -o ${out} --levels 3)
 add_tool_test(match_meshes_negative_levels match_meshes 1 "must be >= 0" ${good} ${good} -o ${out} --levels -1)
 add_tool_test(match_meshes_missing_landmarks match_meshes 1 "cannot open" ${good} ${good} -o ${out}
