@@ -242,9 +242,18 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
         for (const auto& [a, b] : c.landmarks)
           options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
       command_line::Stopwatch clock;
-      const SMM::Matching_result result = matching_choices::with_prior(
-          {prior, c.labels, std::nullopt}, rest,
-          [&](auto& p) { return SMM::match_meshes(deformed, c.target, p, options); });
+      SMM::Matching_result result;
+      try {
+        result = matching_choices::with_prior({prior, c.labels, std::nullopt}, rest,
+                                              [&](auto& p) { return SMM::match_meshes(deformed, c.target, p, options); });
+      } catch (const SMF::Invalid_input& e) {  // a prior refusing the template (volumetric: not closed, self-intersecting)
+        begin("match_meshes", prior, distance);
+        json.field("status", "refused");
+        json.field("reason", e.what());
+        json.end_record();
+        std::cerr << c.name << " " << prior << ": refused: " << e.what() << "\n";
+        continue;
+      }
       const double seconds = clock.seconds();
       begin("match_meshes", prior, distance);
       json.field("levels_requested", levels);
