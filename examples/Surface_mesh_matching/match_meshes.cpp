@@ -302,6 +302,8 @@ int main(int argc, char** argv) {
         {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default rigid)"},
          {"segmentation", "LABELS", "one integer part label per template vertex (articulated; a label on separate regions gives one part each)"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
+         {"tet-quality", "Q", "volumetric: TetGen's radius-edge ratio bound, >= 1 (default 2)"},
+         {"tet-max-volume", "F", "volumetric: TetGen's tetrahedron volume bound, a fraction of the enclosed volume (default 0: none)"},
          {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
@@ -341,6 +343,10 @@ int main(int argc, char** argv) {
     if (args.has("part-tree")) job.prior.part_tree = read_part_tree(args.get("part-tree"));
     else if (!job.prior.labels.empty())  // a given tree names labels: there a split label stays refused
       job.prior.labels = connected_parts(job.prior.labels, job.template_mesh, args.get("segmentation"));
+    job.prior.volumetric.tetrahedron_quality =
+        args.get_double("tet-quality", job.prior.volumetric.tetrahedron_quality);
+    job.prior.volumetric.max_tetrahedron_volume =
+        args.get_double("tet-max-volume", job.prior.volumetric.max_tetrahedron_volume);
     if (args.has("landmarks"))
       job.options.landmarks = read_landmarks(args.get("landmarks"), job.template_mesh, job.target);
     const std::string report = run(job, args.get("o"), args.get("correspondence"));

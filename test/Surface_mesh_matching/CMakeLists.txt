@@ -20,6 +20,8 @@ add_tool_test(match_meshes_label_on_separate_regions match_meshes 0 "hausdorff_f
               ${PROJECT_SOURCE_DIR}/data/matching/capsule.off ${PROJECT_SOURCE_DIR}/data/matching/capsule.off
               -o ${out} --prior articulated --quiet
               --segmentation ${PROJECT_SOURCE_DIR}/data/matching/capsule_both_ends_one_label.txt)
+add_tool_test(match_meshes_volumetric_open_template match_meshes 1 "use a surface prior"
+              ${good} ${good} -o ${out} --prior volumetric)
 add_tool_test(match_meshes_levels_out_of_reach match_meshes 1 "levels" ${good} ${good} -o ${out} --levels 3)
 add_tool_test(match_meshes_negative_levels match_meshes 1 "must be >= 0" ${good} ${good} -o ${out} --levels -1)
 add_tool_test(match_meshes_missing_landmarks match_meshes 1 "cannot open" ${good} ${good} -o ${out}
