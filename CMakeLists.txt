@@ -28,10 +28,17 @@ require_package(Boost "libboost-dev")
 require_package(Eigen3 "libeigen3-dev" CONFIG)
 require_package(TetGen "libtet1.5-dev")
 require_package(CGAL "libcgal-dev" CONFIG)
+# Spectra (header-only, Eigen only): sparse symmetric eigensolvers for the spectral start.
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h)
+if(NOT SPECTRA_INCLUDE_DIR)
+  message(FATAL_ERROR "Missing dependency Spectra: install the Debian package 'libspectra-dev' "
+                      "(scripts/setup does this).")
+endif()
 find_package(TBB CONFIG QUIET)
 
 add_library(deformable_shapes INTERFACE)
 target_include_directories(deformable_shapes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(deformable_shapes SYSTEM INTERFACE ${SPECTRA_INCLUDE_DIR})
 target_link_libraries(deformable_shapes INTERFACE CGAL::CGAL Eigen3::Eigen TetGen::TetGen)
 if(TBB_FOUND)
   target_link_libraries(deformable_shapes INTERFACE TBB::tbb)

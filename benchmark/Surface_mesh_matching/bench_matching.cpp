@@ -198,6 +198,7 @@ struct Settings {
   std::vector<int> levels{0};        // Matching_options::levels: 0 by size, 1 single level
   std::vector<int> budgets{0};       // Matching_options::iterations_per_stage; 0 its default
   std::vector<int> refinements{-1};  // Matching_options::refinement_iterations; -1 its default
+  std::vector<std::string> inits{"plain"};  // Matching_options::initialization
   bool peer = true;
 };
 
@@ -229,7 +230,8 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     for (const std::string& prior : settings.priors)
     for (int levels : settings.levels)
     for (int budget : settings.budgets)
-    for (int refinement : settings.refinements) {
+    for (int refinement : settings.refinements)
+    for (const std::string& init : settings.inits) {
       if (prior == "articulated" && c.labels.empty()) continue;
       if (levels == 1 && refinement != settings.refinements.front()) continue;  // no finer level to refine
       Surface_mesh deformed = c.template_mesh;
@@ -238,6 +240,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       options.levels = levels;
       if (budget > 0) options.iterations_per_stage = budget;
       if (refinement >= 0) options.refinement_iterations = refinement;
+      options.initialization = matching_choices::initialization_named(init);
       if (c.use_landmarks)
         for (const auto& [a, b] : c.landmarks)
           options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
@@ -250,6 +253,11 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("levels_requested", levels);
       json.field("iterations_per_stage", double(options.iterations_per_stage));
       json.field("refinement_iterations", double(options.refinement_iterations));
+      json.field("init", init);
+      json.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
+      json.field("spectral_seconds", result.spectral_seconds);
+      json.field("coarse_distance_from_spectral_start", result.spectral_start_distance);
+      json.field("coarse_distance_from_plain_start", result.plain_start_distance);
       json.field("status", SMF::to_string(result.status));
       json.field("iterations", double(result.iterations));
       json.field("seconds", seconds);
@@ -262,7 +270,8 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("correspondence_seconds", result.correspondence_seconds);
       write_scores(json, score(c, deformed, diagonal));
       json.end_record();
-      std::cerr << c.name << " " << prior << " " << distance << " levels " << result.levels.size() << ": "
+      std::cerr << c.name << " " << prior << " " << distance << " init " << init << " (used "
+                << matching_choices::initialization_name(result.initialization_used) << ") levels " << result.levels.size() << ": "
                 << SMF::to_string(result.status) << ", " << result.iterations << " iterations, " << seconds << " s\n";
     }
   }
@@ -340,6 +349,7 @@ int main(int argc, char** argv) {
          {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
          {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},
          {"refinements", "LIST", "Matching_options::refinement_iterations values to run (default: its default)"},
+         {"inits", "LIST", "Matching_options::initialization values to run: plain,spectral (default plain)"},
          {"no-peer", "", "skip the peer"},
          {"no-scaling", "", "skip the scaling run"}});
     args.parse(argc, argv);
@@ -365,6 +375,13 @@ int main(int argc, char** argv) {
     if (args.has("refinements")) {
       settings.refinements.clear();
       for (const std::string& r : split(args.get("refinements"))) settings.refinements.push_back(std::stoi(r));
+    }
+    if (args.has("inits")) {
+      settings.inits.clear();
+      for (const std::string& i : split(args.get("inits"))) {
+        matching_choices::initialization_named(i);  // refuses unknown names before any work
+        settings.inits.push_back(i);
+      }
     }
     settings.peer = !args.has("no-peer");
     const std::set<std::string> wanted = split(args.get("cases"));

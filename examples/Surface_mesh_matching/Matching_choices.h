@@ -32,6 +32,16 @@ inline SMM::Matching_distance distance_named(const std::string& name) {
   throw command_line::Bad_input("unknown --distance '" + name + "' (hausdorff, l2, l2-one-sided, l2-partial-target)");
 }
 
+inline SMM::Matching_initialization initialization_named(const std::string& name) {
+  if (name == "plain") return SMM::Matching_initialization::plain;
+  if (name == "spectral") return SMM::Matching_initialization::spectral;
+  throw command_line::Bad_input("unknown --init '" + name + "' (plain, spectral)");
+}
+
+inline const char* initialization_name(SMM::Matching_initialization i) {
+  return i == SMM::Matching_initialization::spectral ? "spectral" : "plain";
+}
+
 /// A prior by name, with the part labels (and optionally the part tree) the articulated one needs.
 struct Prior_choice {
   std::string name = "rigid";

@@ -219,6 +219,11 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
            << ", \"target_vertices\": " << l.target_vertices << ", \"iterations\": " << l.iterations
            << ", \"seconds\": " << l.seconds << "}";
   report.field("levels", levels.str() + "]", false);
+  report.field("init", matching_choices::initialization_name(job.options.initialization));
+  report.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
+  report.field("spectral_seconds", result.spectral_seconds);
+  if (result.spectral_start_distance >= 0) report.field("coarse_distance_from_spectral_start", result.spectral_start_distance);
+  if (result.plain_start_distance >= 0) report.field("coarse_distance_from_plain_start", result.plain_start_distance);
   report.field("seconds", seconds);
   report.field("preparation_seconds", result.preparation_seconds);
   report.field("correspondence_seconds", result.correspondence_seconds);
@@ -292,6 +297,9 @@ int main(int argc, char** argv) {
          {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"prealign", "", "align centroids and areas before matching"},
+         {"init", "NAME", "plain (default) or spectral: a functional-map correspondence on the coarsest\n"
+                          "                              level, the template flowed onto it under the prior, then the flows\n"
+                          "                              (also from plain there, keeping the lower distance; the report says which)"},
          {"report", "FILE", "write the JSON report there too"},
          {"correspondence", "FILE", "per template vertex: target face, barycentric coordinates, point"},
          {"frames", "DIR", "write the template after every accepted step as DIR/frame_NNNNN.off"}});
@@ -313,6 +321,7 @@ int main(int argc, char** argv) {
     job.quiet = args.has("quiet");
     job.frames_dir = args.get("frames");
     job.options.prealign = args.has("prealign");
+    job.options.initialization = matching_choices::initialization_named(args.get("init", "plain"));
     const long levels = args.get_int("levels", 0);
     if (levels < 0) throw Bad_input("match_meshes: --levels must be >= 0 (0 chooses by size)");
     job.options.levels = int(levels);

@@ -1,4 +1,4 @@
-add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp)
+add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp test_spectral_start.cpp)
 
 # match_meshes on bad input: a clear message and exit code 1.
 set(bad ${PROJECT_SOURCE_DIR}/data/bad_meshes)
@@ -29,3 +29,8 @@ add_tool_test(match_meshes_far_apart_prealigned match_meshes 0 "hausdorff_final"
 add_tool_test(match_meshes_diverging_flow match_meshes 2 "the flow failed .diverged."
               ${CGAL_SAMPLE_MESH_DIR}/elephant.off ${CGAL_SAMPLE_MESH_DIR}/elephant.off -o ${out} --quiet
               --landmarks ${PROJECT_SOURCE_DIR}/data/matching/one_landmark.txt --landmark-weight 1e306)
+
+# The spectral start's choice on the command line.
+add_tool_test(match_meshes_init_help match_meshes 0 "--init NAME.*plain .default. or spectral" --help)
+add_tool_test(match_meshes_unknown_init match_meshes 1 "unknown --init 'magic' .plain, spectral." ${good} ${good}
+              -o ${out} --init magic)

@@ -11,6 +11,7 @@
 #include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_hausdorff_energy.h>
 #include <CGAL/Surface_mesh_matching/internal/parallel_for.h>
+#include <CGAL/Surface_mesh_matching/spectral_start.h>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -48,6 +49,12 @@ struct Matching_stage {
 struct Landmark {
   int vertex;
   Eigen::RowVector3d target;
+};
+
+/// Where the flow starts on the coarsest level.
+enum class Matching_initialization {
+  plain,    ///< the template as given (or prealigned)
+  spectral  ///< the template flowed onto the images of a spectral start (SPEC 8, `spectral_start()`)
 };
 
 namespace internal {
@@ -104,6 +111,19 @@ struct Matching_options {
   /// set here: the landmarks are kept on every level, and the target's levels have the sizes of
   /// the template's, scaled by the ratio of the vertex counts.
   Hierarchy_options hierarchy = internal::coarse_to_fine_defaults();
+  /// The start of the coarsest level's flow. `spectral`: a functional-map correspondence S
+  /// between the coarsest template and target levels (`spectral_start()` with `spectral`;
+  /// landmarks enter it, on their nearest coarse target vertices), then the flow of
+  /// E = (1 / (A s)) sum_i M_ii |x_i - y_S(i)|^2 (s the target diagonal) under the level's own prior for
+  /// `spectral_flow_iterations` explicit steps (the prior keeps the template's shape coherent
+  /// where S is noisy), then the stages as from a plain start.
+  Matching_initialization initialization = Matching_initialization::plain;
+  Spectral_start_options spectral;
+  int spectral_flow_iterations = 100;
+  /// With `spectral`: also run the coarsest level's stages from the plain start and keep the
+  /// one whose final distance (last stage's parameters) is lower (SPEC 8's check; reported in
+  /// `Matching_result::initialization_used`). Doubles the coarsest level's time.
+  bool compare_starts = true;
 };
 
 /// What happened on one level of the coarse-to-fine matching, coarsest first.
@@ -131,6 +151,13 @@ struct Matching_result {
   double preparation_seconds = 0;        ///< the hierarchies and the initial distance
   double correspondence_seconds = 0;     ///< the final distance and the closest target points
   std::vector<Surface_location> correspondence;  ///< closest target point per template vertex
+  /// The start the kept coarsest-level flow came from (`plain` unless the spectral start ran
+  /// and won, or was not compared).
+  Matching_initialization initialization_used = Matching_initialization::plain;
+  double spectral_seconds = 0;        ///< the spectral start: correspondence and the flow onto it
+  /// The coarsest level's final distances (last stage's parameters) from each start; -1 where
+  /// that start did not run.
+  double plain_start_distance = -1, spectral_start_distance = -1;
   bool ok() const { return status != SMF::Flow_status::stalled && !failed(); }
   /// A flow diverged or a solve failed: the matching stops there.
   bool failed() const {
@@ -205,6 +232,63 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& referen
         result.status = ri.status;
     });
   }
+}
+
+// The coarsest level from the spectral start (Matching_options::initialization): the
+// correspondence, the prior flow onto its images, the stages; and, with `compare_starts`, the
+// stages from the plain start too, keeping the lower final distance.
+template <class Prior, class NamedParameters>
+void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_geometry& reference,
+                             const SMF::Discrete_geometry& target, Prior& prior, const Matching_options& options,
+                             const std::vector<Matching_stage>& stages, const std::vector<Landmark>& landmarks,
+                             const NamedParameters& np, Matching_result& result) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<std::pair<int, int>> pairs;  // landmarks on their nearest target vertices
+  for (const Landmark& l : landmarks) {
+    Eigen::Index nearest;
+    (target.positions().rowwise() - l.target).rowwise().squaredNorm().minCoeff(&nearest);
+    pairs.emplace_back(l.vertex, int(nearest));
+  }
+  const Spectral_start s = spectral_start(reference, target, options.spectral, pairs);
+  SMF::Vertex_matrix images(reference.number_of_vertices(), 3);
+  for (Eigen::Index i = 0; i < images.rows(); ++i) images.row(i) = target.positions().row(s.target_vertex[std::size_t(i)]);
+  const double diagonal = target.bounding_box_diagonal();
+  const SMF::Point_constraint_energy pull = SMF::Point_constraint_energy::all_vertices(
+      images, reference.mass() / (reference.area() * diagonal));
+  SMF::Discrete_geometry from_spectral = level;
+  SMF::Flow_options flow;
+  flow.relative_energy_tolerance = options.relative_energy_tolerance;
+  const SMF::Flow_result r = SMF::explicit_euler_flow(from_spectral, pull, prior, flow,
+                                                      parameters::number_of_iterations(options.spectral_flow_iterations));
+  result.spectral_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (r.status == SMF::Flow_status::diverged || r.status == SMF::Flow_status::solver_failed) {
+    result.status = r.status;
+    return;
+  }
+  auto run = [&](SMF::Discrete_geometry& g, Matching_result& partial) {
+    run_stages(g, reference, target, prior, options, stages, options.iterations_per_stage,
+               options.implicit_iterations, landmarks, np, partial);
+    return with_distance(options, target, reference, stages.back(),
+                         [&](const auto& distance) { return distance.value(g); });
+  };
+  Matching_result spectral_part;
+  result.spectral_start_distance = run(from_spectral, spectral_part);
+  Matching_result* kept = &spectral_part;
+  Matching_result plain_part;
+  if (options.compare_starts) {
+    result.plain_start_distance = run(level, plain_part);
+    if (plain_part.failed() || (!spectral_part.failed() && result.spectral_start_distance <= result.plain_start_distance))
+      kept = &spectral_part;
+    else
+      kept = &plain_part;
+  }
+  if (kept == &spectral_part) {
+    level = from_spectral;
+    result.initialization_used = Matching_initialization::spectral;
+  }
+  result.stages.insert(result.stages.end(), kept->stages.begin(), kept->stages.end());
+  result.iterations += kept->iterations;
+  result.status = kept->status;
 }
 
 // The levels of the template and of the target: the template's by `options.levels`, the
@@ -350,6 +434,11 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     for (Matching_stage& stage : stages)
       stage.epsilon = std::max(stage.epsilon, spacing * options.stages.back().epsilon);
     auto run = [&](auto& level_prior) {
+      if (k == coarsest && options.initialization == Matching_initialization::spectral) {
+        internal::run_from_spectral_start(level, level_reference, level_target, level_prior, options, stages,
+                                          landmarks, np1, result);
+        return;
+      }
       internal::run_stages(level, level_reference, level_target, level_prior, options, stages,
                            k == coarsest ? options.iterations_per_stage : options.refinement_iterations,
                            k == coarsest ? options.implicit_iterations : 0, landmarks, np1, result);
