@@ -222,8 +222,8 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   report.field("init", matching_choices::initialization_name(job.options.initialization));
   report.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
   report.field("spectral_seconds", result.spectral_seconds);
-  if (result.spectral_start_distance >= 0) report.field("coarse_distance_from_spectral_start", result.spectral_start_distance);
-  if (result.plain_start_distance >= 0) report.field("coarse_distance_from_plain_start", result.plain_start_distance);
+  if (std::isfinite(result.spectral_start_distance)) report.field("coarse_distance_from_spectral_start", result.spectral_start_distance);
+  if (std::isfinite(result.plain_start_distance)) report.field("coarse_distance_from_plain_start", result.plain_start_distance);
   report.field("seconds", seconds);
   report.field("preparation_seconds", result.preparation_seconds);
   report.field("correspondence_seconds", result.correspondence_seconds);

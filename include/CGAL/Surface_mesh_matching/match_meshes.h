@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -155,9 +156,10 @@ struct Matching_result {
   /// and won, or was not compared).
   Matching_initialization initialization_used = Matching_initialization::plain;
   double spectral_seconds = 0;        ///< the spectral start: correspondence and the flow onto it
-  /// The coarsest level's final distances (last stage's parameters) from each start; -1 where
-  /// that start did not run.
-  double plain_start_distance = -1, spectral_start_distance = -1;
+  /// The coarsest level's final distances (last stage's parameters) from each start; NaN where
+  /// that start did not run (a soft distance can be negative: it subtracts eps).
+  double plain_start_distance = std::numeric_limits<double>::quiet_NaN();
+  double spectral_start_distance = std::numeric_limits<double>::quiet_NaN();
   bool ok() const { return status != SMF::Flow_status::stalled && !failed(); }
   /// A flow diverged or a solve failed: the matching stops there.
   bool failed() const {
