@@ -256,8 +256,10 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("init", init);
       json.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
       json.field("spectral_seconds", result.spectral_seconds);
-      json.field("coarse_distance_from_spectral_start", result.spectral_start_distance);
-      json.field("coarse_distance_from_plain_start", result.plain_start_distance);
+      if (std::isfinite(result.spectral_start_distance))
+        json.field("coarse_distance_from_spectral_start", result.spectral_start_distance);
+      if (std::isfinite(result.plain_start_distance))
+        json.field("coarse_distance_from_plain_start", result.plain_start_distance);
       json.field("status", SMF::to_string(result.status));
       json.field("iterations", double(result.iterations));
       json.field("seconds", seconds);
