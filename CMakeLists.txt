@@ -28,6 +28,12 @@ require_package(Boost "libboost-dev")
 require_package(Eigen3 "libeigen3-dev" CONFIG)
 require_package(TetGen "libtet1.5-dev")
 require_package(CGAL "libcgal-dev" CONFIG)
+# Spectra (header-only, Eigen only): sparse symmetric eigensolvers for the spectral start.
+find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h)
+if(NOT SPECTRA_INCLUDE_DIR)
+  message(FATAL_ERROR "Missing dependency Spectra: install the Debian package 'libspectra-dev' "
+                      "(scripts/setup does this).")
+endif()
 find_package(TBB CONFIG QUIET)
 
 # The library: one interface target for the header-only packages, and one for the component
@@ -36,6 +42,7 @@ add_library(deformable_shapes INTERFACE)
 target_include_directories(deformable_shapes INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                        $<INSTALL_INTERFACE:include>)
 target_link_libraries(deformable_shapes INTERFACE CGAL::CGAL Eigen3::Eigen)
+target_include_directories(deformable_shapes SYSTEM INTERFACE $<BUILD_INTERFACE:${SPECTRA_INCLUDE_DIR}>)
 if(TBB_FOUND)
   target_link_libraries(deformable_shapes INTERFACE TBB::tbb)
   target_compile_definitions(deformable_shapes INTERFACE CGAL_LINKED_WITH_TBB)
