@@ -390,8 +390,11 @@ int main(int argc, char** argv) {
         "(pseudo-Hausdorff distance, rigid + H1 prior, coarse to fine, then plain H1 with the curve\n"
         "constraints), and each template vertex is carried to the subject through its closest point\n"
         "on the flattened subject. OUT is the template mapped onto the subject (the template's\n"
-        "connectivity). Surfaces: OFF, OBJ, PLY, STL. Label files: one integer per line in vertex\n"
-        "order (0 = unknown/medial wall, left out of Dice).",
+        "connectivity). Surfaces: FreeSurfer (lh.white, ...), GIfTI (.gii), mz3, MNI .obj, OFF, PLY,\n"
+        "OBJ, gzipped or not; misoriented faces and zero-area faces are repaired with a warning. OUT:\n"
+        ".gii, FreeSurfer (no extension, .white, .pial, ...) or OFF/PLY/OBJ/STL. Labels: FreeSurfer\n"
+        ".annot or .label, GIfTI label, mz3, or text with one integer per line in vertex order\n"
+        "(0 and no label = unknown/medial wall, left out of Dice).",
         {{"template-labels", "FILE", "labels of the template's vertices (for Dice, --curves-from-labels)"},
          {"subject-labels", "FILE", "labels of the subject's vertices (for Dice, --transfer, --curves-from-labels)"},
          {"template-curves", "FILE", "one curve a line: template vertex indices (with --subject-curves)"},
@@ -408,7 +411,7 @@ int main(int argc, char** argv) {
          {"refinement-iterations", "N", "explicit H1 steps on the full surfaces after the match (default 30)"},
          {"self-intersection-tests", "", "refuse flow steps that make the flattened template self-intersect"},
          {"report", "FILE", "write the JSON report there too"},
-         {"transfer", "FILE", "write the subject's labels carried to the template (one per line)"}});
+         {"transfer", "FILE", "write the subject's labels carried to the template (.annot, .gii, else text)"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
       args.print_help(std::cout);

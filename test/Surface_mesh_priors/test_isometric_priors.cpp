@@ -7,6 +7,7 @@
 #include <CGAL/Surface_mesh_flows/explicit_euler_flow.h>
 #include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
 
+#include "expect_invalid.h"
 #include "test_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -27,15 +28,7 @@ Discrete_geometry limb(int levels) {
   return Discrete_geometry(m.V, m.F);
 }
 
-template <class F>
-void expect_invalid(F f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one mentioning \"" << text << "\"";
-  } catch (const SMF::Invalid_input& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
-}
+using fixtures::expect_invalid;
 
 // apply(apply_inverse(d)) = d, the inverse symmetric and positive, apply symmetric.
 template <class Prior>

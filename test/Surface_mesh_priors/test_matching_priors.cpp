@@ -10,6 +10,7 @@
 #include <CGAL/Surface_mesh_flows/explicit_euler_flow.h>
 #include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
 
+#include "expect_invalid.h"
 #include "test_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -64,16 +65,7 @@ Vertex_matrix metric_times(const Discrete_geometry& g, const Prior& prior, const
   return out;
 }
 
-// Expects `f()` to throw Invalid_input whose message contains `text`.
-template <class F>
-void expect_invalid(F f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one mentioning \"" << text << "\"";
-  } catch (const SMF::Invalid_input& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
-}
+using fixtures::expect_invalid;
 
 double mean_cotangent_weight(const Discrete_geometry& g) {
   double mean = 0;
