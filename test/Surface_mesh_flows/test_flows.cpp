@@ -316,7 +316,8 @@ TEST(BadInput, FairingRejectsOpenMeshesForVolumeControlAndBadOptions) {
 TEST(Flows, ACollapsingFlowIsReportedNotSilentlyAccepted) {
   // Long implicit fairing of a sphere shrinks it towards a point: the faces would collapse.
   // Steps that make any face smaller than 1e-12 of the initial mean area are refused, so the
-  // flow ends `stalled` (a failure) and implicit_fairing leaves the mesh untouched.
+  // flow ends `stalled`, and implicit_fairing hands back the last accepted state: shrunk, but
+  // with no collapsed face.
   fixtures::Mesh mesh = fixtures::to_mesh(fixtures::icosphere(2));
   const fixtures::Mesh before = mesh;
   SMF::Fairing_options options;
@@ -324,5 +325,10 @@ TEST(Flows, ACollapsingFlowIsReportedNotSilentlyAccepted) {
   const SMF::Flow_result r = SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(200));
   EXPECT_EQ(r.status, SMF::Flow_status::stalled) << SMF::to_string(r.status) << " after " << r.iterations;
   EXPECT_FALSE(r.ok());
-  for (auto v : mesh.vertices()) EXPECT_EQ(mesh.point(v), before.point(v));
+  EXPECT_LT(r.iterations, 200);
+  const Discrete_geometry input = Discrete_geometry::from_mesh(before), output = Discrete_geometry::from_mesh(mesh);
+  EXPECT_LT(output.area(), 1e-6 * input.area());
+  const Eigen::VectorXd areas0 = SMF::internal::double_face_areas(input.positions(), input.faces());
+  const Eigen::VectorXd areas = SMF::internal::double_face_areas(output.positions(), output.faces());
+  EXPECT_GE(areas.minCoeff(), 1e-12 * areas0.mean());
 }
