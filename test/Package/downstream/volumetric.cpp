@@ -1,6 +1,7 @@
 // The Volumetric component brings TetGen: a cube tetrahedralized with its surface kept.
 #include <tetgen.h>
 
+#include <cstdlib>
 #include <iostream>
 
 int main() {
@@ -12,5 +13,6 @@ int main() {
   char switches[] = "Q";  // quiet; the convex hull of the points
   tetrahedralize(switches, &in, &out);
   std::cout << "tetrahedra " << out.numberoftetrahedra << "\n";
-  return out.numberoftetrahedra > 0 ? 0 : 1;
+  if (out.numberoftetrahedra < 1) return EXIT_FAILURE;  // a cube has at least 5
+  return EXIT_SUCCESS;
 }
