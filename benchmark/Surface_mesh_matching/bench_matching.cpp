@@ -16,6 +16,7 @@
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
 #include <CGAL/Surface_mesh_matching/pose_pair.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -149,7 +150,8 @@ Scores score(const Case& c, const Surface_mesh& deformed, double diagonal) {
   Scores s;
   s.hausdorff = PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
                     deformed, c.target, 1e-4 * diagonal) / diagonal;
-  const SMF::Vertex_matrix X = SMF::Discrete_geometry::from_mesh(deformed).positions();
+  SMF::Vertex_matrix X(Eigen::Index(num_vertices(deformed)), 3);  // a vertex map can have collapsed faces
+  for (Surface_mesh::Vertex_index v : vertices(deformed)) X.row(Eigen::Index(v.idx())) = row(deformed.point(v));
   if (c.ground_truth) {
     const Eigen::VectorXd error = (X - *c.ground_truth).rowwise().norm() / diagonal;
     s.correspondence_rms = std::sqrt(error.squaredNorm() / double(error.size()));
@@ -225,6 +227,21 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     json.end_record();
   }
 
+  if (std::count(settings.inits.begin(), settings.inits.end(), "spectral")) {  // the start's vertex map alone
+    SMM::Matching_options options;
+    if (c.use_landmarks)
+      for (const auto& [a, b] : c.landmarks)
+        options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
+    command_line::Stopwatch clock;
+    Surface_mesh start = c.template_mesh;
+    SMF::write_positions(SMM::spectral_start_positions(rest, SMF::Discrete_geometry::from_mesh(c.target), options), start);
+    const double seconds = clock.seconds();
+    begin("spectral start", "", "");
+    json.field("seconds", seconds);
+    write_scores(json, score(c, start, diagonal));
+    json.end_record();
+    std::cerr << c.name << " spectral start alone: " << seconds << " s\n";
+  }
   for (const std::string& distance : c.distances) {
     if (!settings.distances.empty() && !settings.distances.count(distance)) continue;
     for (const std::string& prior : settings.priors)

@@ -199,6 +199,8 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   bar.finish();
   if (result.failed())
     throw Failure("match_meshes: the flow failed (" + std::string(SMF::to_string(result.status)) + ")");
+  if (!result.spectral_start_failure.empty())
+    std::cerr << "warning: no spectral start (" << result.spectral_start_failure << "); the match started plain\n";
   if (!result.ok())
     std::cerr << "warning: the flow stalled (no shorter step decreased the distance); OUT is its last state\n";
 
@@ -238,6 +240,7 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   report.field("init", matching_choices::initialization_name(job.options.initialization));
   report.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
   report.field("spectral_seconds", result.spectral_seconds);
+  if (!result.spectral_start_failure.empty()) report.field("spectral_start_failure", result.spectral_start_failure);
   if (std::isfinite(result.spectral_start_distance)) report.field("coarse_distance_from_spectral_start", result.spectral_start_distance);
   if (std::isfinite(result.plain_start_distance)) report.field("coarse_distance_from_plain_start", result.plain_start_distance);
   report.field("seconds", seconds);

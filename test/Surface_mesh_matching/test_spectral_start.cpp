@@ -216,6 +216,12 @@ TEST(SpectralStart, MatchFromTheSpectralStartEndsCloserOnAStronglyBentPosePair) 
       pose);
   const Vertex_matrix truth = SMF::Discrete_geometry::from_mesh(pair.ground_truth).positions();
   const double diagonal = SMF::Discrete_geometry::from_mesh(pair.target).bounding_box_diagonal();
+  // The start alone: its vertex map is already closer to the truth than the bent template.
+  const SMF::Discrete_geometry rest = SMF::Discrete_geometry::from_mesh(mesh);
+  auto rms_of = [&](const Vertex_matrix& X) { return std::sqrt((X - truth).rowwise().squaredNorm().mean()) / diagonal; };
+  const double rms_start = rms_of(SMM::spectral_start_positions(rest, SMF::Discrete_geometry::from_mesh(pair.target),
+                                                                SMM::Matching_options()));
+  EXPECT_LT(rms_start, 0.5 * rms_of(rest.positions())) << "start " << rms_start;
   auto rms_after = [&](SMM::Matching_initialization init, SMM::Matching_result& r) {
     fixtures::Mesh m = mesh;
     SMM::Matching_options options;
@@ -234,6 +240,32 @@ TEST(SpectralStart, MatchFromTheSpectralStartEndsCloserOnAStronglyBentPosePair) 
   EXPECT_EQ(plain.initialization_used, SMM::Matching_initialization::plain);
   EXPECT_EQ(spectral.initialization_used, SMM::Matching_initialization::spectral);
   EXPECT_GT(spectral.spectral_seconds, 0);
-  // measured: 3.61% of the diagonal from the plain start, 3.23% from the spectral start
-  EXPECT_LT(rms_spectral, 0.95 * rms_plain) << "plain " << rms_plain << ", spectral " << rms_spectral;
+  // measured: MEASURED_PLAIN% of the diagonal from the plain start, MEASURED_SPECTRAL% from the spectral start
+  EXPECT_LT(rms_spectral, 0.6 * rms_plain) << "plain " << rms_plain << ", spectral " << rms_spectral;
+  EXPECT_LT(rms_spectral, rms_start) << "the flows lose what the start found";
+}
+
+TEST(SpectralStart, MeshesItCannotTakeFallBackToThePlainStartAndBadSettingsAreRefused) {
+  fixtures::Matrices a = fixtures::icosphere(2), b = fixtures::icosphere(0, 0.1, {3, 0, 0});
+  fixtures::Matrices two;
+  two.V.resize(a.V.rows() + b.V.rows(), 3);
+  two.V << a.V, b.V;
+  two.F.resize(a.F.rows() + b.F.rows(), 3);
+  two.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  fixtures::Mesh template_mesh = fixtures::to_mesh(two), target = fixtures::to_mesh(two);
+  SMM::Matching_options options;
+  options.levels = 1;
+  options.iterations_per_stage = 20;
+  options.initialization = SMM::Matching_initialization::spectral;
+  SMF::Quasi_rigid_prior prior;
+  const SMM::Matching_result r = SMM::match_meshes(template_mesh, target, prior, options);
+  EXPECT_FALSE(r.failed());
+  EXPECT_EQ(r.initialization_used, SMM::Matching_initialization::plain);
+  EXPECT_NE(r.spectral_start_failure.find("2 connected components"), std::string::npos) << r.spectral_start_failure;
+  SMM::Matching_options bad = options;
+  bad.spectral_vertices = 3;
+  EXPECT_THROW(SMM::match_meshes(template_mesh, target, prior, bad), SMF::Invalid_input);
+  bad = options;
+  bad.spectral.zoomout_step = 0;
+  EXPECT_THROW(SMM::match_meshes(template_mesh, target, prior, bad), SMF::Invalid_input);
 }

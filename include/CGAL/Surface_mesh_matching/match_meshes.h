@@ -113,13 +113,19 @@ struct Matching_options {
   /// the template's, scaled by the ratio of the vertex counts.
   Hierarchy_options hierarchy = internal::coarse_to_fine_defaults();
   /// The start of the coarsest level's flow. `spectral`: a functional-map correspondence S
-  /// between the coarsest template and target levels (`spectral_start()` with `spectral`;
-  /// landmarks enter it, on their nearest coarse target vertices), then the flow of
-  /// E = (1 / (A s)) sum_i M_ii |x_i - y_S(i)|^2 (s the target diagonal) under the level's own prior for
-  /// `spectral_flow_iterations` explicit steps (the prior keeps the template's shape coherent
-  /// where S is noisy), then the stages as from a plain start.
+  /// (`spectral_start()` with `spectral`; landmarks enter it) between simplified copies of
+  /// template and target (`spectral_vertices`), carried to the coarsest level's vertices, then
+  /// the flow of E = (1 / (A s)) sum_i M_ii |x_i - y_S(i)|^2 (s the target diagonal) under the
+  /// level's own prior for `spectral_flow_iterations` explicit steps (the prior keeps the
+  /// template's shape coherent where S is noisy), then the stages as from a plain start.
   Matching_initialization initialization = Matching_initialization::plain;
   Spectral_start_options spectral;
+  /// Vertices of the smaller of the two meshes on which the spectral start runs (the other is
+  /// simplified in proportion; meshes this small are used as they are). Its own pair, not a
+  /// level of the hierarchies: the coarsest levels are too coarse for it (the camel's 980 and
+  /// 810 vertices gave a pointwise map of 5.1% RMS of the diagonal, 2500 and 2000 gave 1.7%),
+  /// and ZoomOut costs O(n_X n_Y k) per round (about 5 s at this size).
+  int spectral_vertices = 2000;
   int spectral_flow_iterations = 100;
   /// With `spectral`: also run the coarsest level's stages from the plain start and keep the
   /// one whose final distance (last stage's parameters) is lower (SPEC 8's check; reported in
@@ -156,6 +162,9 @@ struct Matching_result {
   /// and won, or was not compared).
   Matching_initialization initialization_used = Matching_initialization::plain;
   double spectral_seconds = 0;        ///< the spectral start: correspondence and the flow onto it
+  /// Why the spectral start could not run (a mesh of several components, too few vertices, no
+  /// convergence), the match then starting plain; empty when it ran or was not asked for.
+  std::string spectral_start_failure;
   /// The coarsest level's final distances (last stage's parameters) from each start; NaN where
   /// that start did not run (a soft distance can be negative: it subtracts eps).
   double plain_start_distance = std::numeric_limits<double>::quiet_NaN();
@@ -236,24 +245,16 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& referen
   }
 }
 
-// The coarsest level from the spectral start (Matching_options::initialization): the
-// correspondence, the prior flow onto its images, the stages; and, with `compare_starts`, the
-// stages from the plain start too, keeping the lower final distance.
+// The coarsest level from the spectral start's `images` of its vertices: the prior flow onto
+// them, the stages; and, with `compare_starts`, the stages from the plain start too, keeping the
+// lower final distance.
 template <class Prior, class NamedParameters>
 void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_geometry& reference,
-                             const SMF::Discrete_geometry& target, Prior& prior, const Matching_options& options,
-                             const std::vector<Matching_stage>& stages, const std::vector<Landmark>& landmarks,
-                             const NamedParameters& np, Matching_result& result) {
+                             const SMF::Discrete_geometry& target, const SMF::Vertex_matrix& images, Prior& prior,
+                             const Matching_options& options, const std::vector<Matching_stage>& stages,
+                             const std::vector<Landmark>& landmarks, const NamedParameters& np,
+                             Matching_result& result) {
   const auto start = std::chrono::steady_clock::now();
-  std::vector<std::pair<int, int>> pairs;  // landmarks on their nearest target vertices
-  for (const Landmark& l : landmarks) {
-    Eigen::Index nearest;
-    (target.positions().rowwise() - l.target).rowwise().squaredNorm().minCoeff(&nearest);
-    pairs.emplace_back(l.vertex, int(nearest));
-  }
-  const Spectral_start s = spectral_start(reference, target, options.spectral, pairs);
-  SMF::Vertex_matrix images(reference.number_of_vertices(), 3);
-  for (Eigen::Index i = 0; i < images.rows(); ++i) images.row(i) = target.positions().row(s.target_vertex[std::size_t(i)]);
   const double diagonal = target.bounding_box_diagonal();
   const SMF::Point_constraint_energy pull = SMF::Point_constraint_energy::all_vertices(
       images, reference.mass() / (reference.area() * diagonal));
@@ -262,7 +263,7 @@ void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_
   flow.relative_energy_tolerance = options.relative_energy_tolerance;
   const SMF::Flow_result r = SMF::explicit_euler_flow(from_spectral, pull, prior, flow,
                                                       parameters::number_of_iterations(options.spectral_flow_iterations));
-  result.spectral_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.spectral_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (r.status == SMF::Flow_status::diverged || r.status == SMF::Flow_status::solver_failed) {
     result.status = r.status;
     return;
@@ -353,6 +354,62 @@ std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
 
 }  // namespace internal
 
+namespace internal {
+inline void check_spectral_options(const Matching_options& options) {
+  check_spectral_start_options(options.spectral);
+  if (options.spectral_vertices < 4) throw SMF::Invalid_input("match_meshes: spectral_vertices must be at least 4");
+}
+}  // namespace internal
+
+/// The spectral start of `match_meshes()` (`Matching_options::initialization`), alone: a
+/// target vertex for every template vertex, as positions (n_X x 3). `spectral_start()` runs on
+/// copies of template and target simplified to about `options.spectral_vertices` vertices on
+/// the smaller side (with `options.spectral`; `options.landmarks` enter it, on their nearest
+/// simplified target vertices), and each template vertex takes the image of the nearest vertex
+/// (at rest) of the simplified template.
+/// \throws Invalid_input as `spectral_start()` and `build_mesh_hierarchy()` do.
+inline SMF::Vertex_matrix spectral_start_positions(const SMF::Discrete_geometry& tmpl,
+                                                   const SMF::Discrete_geometry& target,
+                                                   const Matching_options& options) {
+  internal::check_spectral_options(options);
+  const double fraction = std::min(1.0, double(options.spectral_vertices) /
+                                            double(std::min(tmpl.number_of_vertices(), target.number_of_vertices())));
+  auto simplified = [&](const SMF::Discrete_geometry& g, const std::vector<int>& kept, const char* which) {
+    Hierarchy_options h;
+    const int size = int(std::lround(fraction * double(g.number_of_vertices())));
+    if (size < g.number_of_vertices()) h.level_sizes = {size};
+    else h.minimum_coarse_vertices = std::numeric_limits<int>::max();  // the mesh itself
+    h.protected_vertices = kept;
+    try {
+      return build_mesh_hierarchy(g.positions(), g.faces(), h);
+    } catch (const SMF::Invalid_input& e) {
+      throw SMF::Invalid_input(std::string("match_meshes: the spectral start's ") + which + ": " + e.what());
+    }
+  };
+  std::vector<int> landmark_vertices;
+  for (const Landmark& l : options.landmarks) landmark_vertices.push_back(l.vertex);
+  std::optional<Mesh_hierarchy> template_pair, target_pair;
+  internal::parallel_invoke([&] { template_pair.emplace(simplified(tmpl, landmark_vertices, "template")); },
+                  [&] { target_pair.emplace(simplified(target, {}, "target")); });
+  const std::size_t kx = template_pair->coarsest_level(), ky = target_pair->coarsest_level();
+  const SMF::Discrete_geometry X(template_pair->positions(kx), template_pair->faces(kx));
+  const SMF::Discrete_geometry Y(target_pair->positions(ky), target_pair->faces(ky));
+  std::vector<std::pair<int, int>> pairs;  // landmarks on their nearest target vertices
+  for (const Landmark& l : options.landmarks) {
+    Eigen::Index nearest;
+    (Y.positions().rowwise() - l.target).rowwise().squaredNorm().minCoeff(&nearest);
+    pairs.emplace_back(template_pair->index_in_level(kx, l.vertex), int(nearest));
+  }
+  const Spectral_start s = spectral_start(X, Y, options.spectral, pairs);
+  SMF::Vertex_matrix images(tmpl.number_of_vertices(), 3);
+  internal::parallel_for(std::size_t(images.rows()), [&](std::size_t i) {
+    Eigen::Index nearest = template_pair->index_in_level(kx, int(i));
+    if (nearest < 0) (X.positions().rowwise() - tmpl.positions().row(Eigen::Index(i))).rowwise().squaredNorm().minCoeff(&nearest);
+    images.row(Eigen::Index(i)) = Y.positions().row(s.target_vertex[std::size_t(nearest)]);
+  });
+  return images;
+}
+
 /// Deforms `template_mesh` onto `target` by the gradient flow of a soft distance in the inner
 /// product of `prior` (text chapter 3, SPEC 3): for each continuation stage (alpha, eps) an
 /// explicit flow with step control, then implicit steps with the distance linearized; coarse
@@ -414,6 +471,17 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   result.preparation_seconds = seconds_since(preparation);
   const std::size_t coarsest = template_levels.coarsest_level();
   SMF::Vertex_matrix X = template_levels.positions(coarsest);
+  SMF::Vertex_matrix spectral_images;
+  if (options.initialization == Matching_initialization::spectral) {
+    const auto spectral = std::chrono::steady_clock::now();
+    internal::check_spectral_options(options);  // settings are refused; only meshes fall back
+    try {
+      spectral_images = template_levels.restrict_to_level(coarsest, spectral_start_positions(rest, target_geometry, options));
+    } catch (const SMF::Invalid_input& e) {  // a mesh the spectral start cannot take: the plain start
+      result.spectral_start_failure = e.what();
+    }
+    result.spectral_seconds = seconds_since(spectral);
+  }
   for (std::size_t k = coarsest + 1; k-- > 0;) {
     const auto start = std::chrono::steady_clock::now();
     const int iterations_before = result.iterations;
@@ -436,9 +504,9 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     for (Matching_stage& stage : stages)
       stage.epsilon = std::max(stage.epsilon, spacing * options.stages.back().epsilon);
     auto run = [&](auto& level_prior) {
-      if (k == coarsest && options.initialization == Matching_initialization::spectral) {
-        internal::run_from_spectral_start(level, level_reference, level_target, level_prior, options, stages,
-                                          landmarks, np1, result);
+      if (k == coarsest && spectral_images.rows() > 0) {
+        internal::run_from_spectral_start(level, level_reference, level_target, spectral_images, level_prior,
+                                          options, stages, landmarks, np1, result);
         return;
       }
       internal::run_stages(level, level_reference, level_target, level_prior, options, stages,

@@ -155,18 +155,19 @@ inline Eigen::MatrixXd fit_functional_map(const Eigen::MatrixXd& A, const Eigen:
   return Eigen::Map<const Eigen::MatrixXd>(c.data(), k, k);
 }
 
-/// The pointwise map of a functional map: template vertex x goes to the target vertex y whose
-/// row Phi_Y(y, :) is nearest to Phi_X(x, :) C. Brute force by blocked matrix products (with
-/// k up to ~150 dimensions a kd-tree visits nearly every point): O(n_X n_Y k).
-inline std::vector<int> pointwise_map(const Eigen::MatrixXd& Phi_X_C, const Eigen::MatrixXd& Phi_Y) {
-  const Eigen::Index n_X = Phi_X_C.rows(), n_Y = Phi_Y.rows();
-  const Eigen::VectorXd y_norms = Phi_Y.rowwise().squaredNorm();
+/// The pointwise map of a functional map C (target to template coefficients): template vertex
+/// x goes to the target vertex y whose row of Phi_Y C^T is nearest to Phi_X(x, :); `queries`
+/// = Phi_X, `candidates` = Phi_Y C^T. Brute force by blocked matrix products (with k up to
+/// ~150 dimensions a kd-tree visits nearly every point): O(n_X n_Y k).
+inline std::vector<int> pointwise_map(const Eigen::MatrixXd& queries, const Eigen::MatrixXd& candidates) {
+  const Eigen::Index n_X = queries.rows(), n_Y = candidates.rows();
+  const Eigen::VectorXd y_norms = candidates.rowwise().squaredNorm();
   std::vector<int> out(std::size_t(n_X), 0);
   constexpr Eigen::Index block = 256;
   const std::size_t blocks = std::size_t((n_X + block - 1) / block);
   parallel_for(blocks, [&](std::size_t b) {
     const Eigen::Index begin = Eigen::Index(b) * block, rows = std::min(block, n_X - begin);
-    Eigen::MatrixXd D = Phi_Y * Phi_X_C.middleRows(begin, rows).transpose();  // n_Y x rows
+    Eigen::MatrixXd D = candidates * queries.middleRows(begin, rows).transpose();  // n_Y x rows
     D = (-2 * D).colwise() + y_norms;
     for (Eigen::Index r = 0; r < rows; ++r) {
       Eigen::Index best;
