@@ -21,6 +21,12 @@
 // flow map, advanced frame to frame by one RK4 step per voxel and trilinear interpolation of
 // the previous map (semi-Lagrangian on the smooth map, so the level set stays sharp); phi in
 // voxels, inside below 0.
+// "deforming-2", "deforming-4", "deforming-8": four balls on tilted circular orbits around the
+// centre, in both directions, whose centres move 2, 4 or 8 voxels per frame (of a 129^3 grid;
+// the same fraction of the cube at other sizes), the frame count free: the same smooth union
+// with k = 0.06 (8 voxels at 129^3), so the fields add up over long range and the shapes bulge
+// towards each other, merge and split as the balls pass (one translation per block does not
+// describe that; the blobs sequences above barely deform).
 #ifndef ISOCODEC_GENERATED_SEQUENCES_H
 #define ISOCODEC_GENERATED_SEQUENCES_H
 
@@ -45,7 +51,8 @@ struct Generated_sequence {
 };
 
 inline const std::vector<std::string>& generated_sequence_names() {
-  static const std::vector<std::string> names = {"moving", "merging", "splitting", "advected"};
+  static const std::vector<std::string> names = {"moving",      "merging",     "splitting", "advected",
+                                                  "deforming-2", "deforming-4", "deforming-8"};
   return names;
 }
 
@@ -71,8 +78,8 @@ struct Ball {
   double radius;
 };
 
-inline ic::Scalar_grid metaballs(std::size_t n, const std::vector<Ball>& balls) {
-  const double k = 0.02, voxels = double(n - 1);
+inline ic::Scalar_grid metaballs(std::size_t n, const std::vector<Ball>& balls, double k = 0.02) {
+  const double voxels = double(n - 1);
   return sample_unit_cube(n, [&](const Point& x) {
     std::vector<double> d;
     for (const Ball& b : balls)
@@ -99,6 +106,29 @@ inline std::vector<Ball> balls_at(const std::string& name, double t) {
   return {{{0.46 - 0.24 * t, 0.5, 0.5}, 0.12},
           {{0.54 + 0.24 * t, 0.5 + 0.05 * t, 0.5}, 0.11},
           {{0.5, 0.5 + 0.25 * t, 0.5 - 0.1 * t}, 0.06 + 0.02 * t}};
+}
+
+// The balls of "deforming-<speed>" at frame f: centre c + R (cos a u + sin a v) on the orbit
+// plane (u, v), a = a0 + speed / (128 R) f, so that the centre moves `speed` voxels of a 129^3
+// grid per frame.
+inline std::vector<Ball> deforming_balls_at(double speed, std::size_t f) {
+  struct Orbit {
+    double radius, phase, direction, ball;
+    Point u, v;
+  };
+  const double r = 1 / std::sqrt(2.0);
+  static const Orbit orbits[] = {{0.24, 0.0, 1, 0.12, {{1, 0, 0}}, {{0, 1, 0}}},
+                                 {0.20, 2.0, -1, 0.10, {{1, 0, 0}}, {{0, r, r}}},
+                                 {0.26, 4.0, 1, 0.09, {{0, 1, 0}}, {{r, 0, -r}}},
+                                 {0.16, 1.0, -1, 0.08, {{0, 0, 1}}, {{r, r, 0}}}};
+  std::vector<Ball> out;
+  for (const Orbit& o : orbits) {
+    const double a = o.phase + o.direction * speed / (128 * o.radius) * double(f);
+    Point c;
+    for (int i = 0; i < 3; ++i) c[i] = 0.5 + o.radius * (std::cos(a) * o.u[i] + std::sin(a) * o.v[i]);
+    out.push_back({c, o.ball});
+  }
+  return out;
 }
 
 inline Point enright_velocity(const Point& x, double t) {
@@ -161,11 +191,18 @@ inline Generated_sequence generate_sequence(const std::string& name, std::size_t
   if (n < 9 || frames < 1) throw std::invalid_argument("a generated sequence needs n >= 9 and a frame");
   const auto& names = generated_sequence_names();
   if (std::find(names.begin(), names.end(), name) == names.end())
-    throw std::invalid_argument("unknown sequence '" + name + "' (moving, merging, splitting, advected)");
+    throw std::invalid_argument("unknown sequence '" + name +
+                                "' (moving, merging, splitting, advected, deforming-2, deforming-4, deforming-8)");
   Generated_sequence out;
   out.name = name;
   out.isovalue = 0;
   out.inside = ic::Inside::below;
+  if (name.rfind("deforming-", 0) == 0) {
+    const double speed = std::stod(name.substr(10));
+    for (std::size_t f = 0; f < frames; ++f)
+      out.volumes.push_back(internal::metaballs(n, internal::deforming_balls_at(speed, f), 0.06));
+    return out;
+  }
   if (name != "advected") {
     for (std::size_t f = 0; f < frames; ++f) {
       const double t = double(f) / 19;

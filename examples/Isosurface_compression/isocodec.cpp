@@ -31,7 +31,7 @@ const char* synopsis =
     " [--mode ff|mp] [--gop N] [--vertex-prediction full|normal] -o STREAM [--report R.json]\n"
     "       isocodec decode STREAM -o PATTERN [--level L]\n"
     "       isocodec info STREAM\n"
-    "       isocodec demo [--sequence moving|merging|splitting|advected] [--size N] [--frames F]"
+    "       isocodec demo [--sequence moving|merging|splitting|advected|deforming-2|deforming-4|deforming-8] [--size N] [--frames F]"
     " [-o STREAM]";
 
 const char* description =
@@ -436,7 +436,7 @@ int main(int argc, char** argv) {
                  {"motion-step", "D", "mp: motion vector quantization step in voxels (default 1/64)"},
                  {"vertex-prediction", "full|normal",
                   "mp: predict every component of a vertex (default), or the normal one only as in the text"},
-                 {"sequence", "NAME", "demo: moving, merging (default), splitting or advected"},
+                 {"sequence", "NAME", "demo: moving, merging (default), splitting, advected, deforming-2, deforming-4 or deforming-8"},
                  {"size", "N", "demo: grid size (default 97)"},
                  {"frames", "F", "demo: frame count (default 12)"},
                  {"level", "L", "decode: stop after octree level L (0 .. depth)"},

@@ -210,6 +210,42 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
 
 // ---------------------------------------------------------------- P-frames
 
+TEST(TimeVarying, DeformingSequencesMoveTheirStatedSpeedAndMerge) {
+  // Known answer: every ball centre moves 2, 4 or 8 voxels (of 129^3) per frame, on a chord of
+  // its orbit, and the balls' long-range fields make fewer components than balls at some frame.
+  for (double speed : {2.0, 4.0, 8.0}) {
+    SCOPED_TRACE(speed);
+    for (std::size_t f = 0; f < 6; ++f) {
+      const auto a = isocodec::internal::deforming_balls_at(speed, f), b = isocodec::internal::deforming_balls_at(speed, f + 1);
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k) d2 += (a[i].centre[k] - b[i].centre[k]) * (a[i].centre[k] - b[i].centre[k]);
+        EXPECT_NEAR(128 * std::sqrt(d2), speed, 0.01 * speed);
+      }
+    }
+  }
+  const auto seq = isocodec::generate_sequence("deforming-8", 33, 12);
+  std::size_t fewest = 4;
+  for (const auto& v : seq.volumes) {
+    const ic::Triangle_soup s = ic::extract_isosurface(v, seq.isovalue, seq.inside);
+    // Components by union-find over the triangles.
+    std::vector<std::uint32_t> parent(s.points.size());
+    for (std::uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+    auto find = [&](std::uint32_t i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    for (const auto& t : s.triangles) {
+      parent[find(t[1])] = find(t[0]);
+      parent[find(t[2])] = find(t[0]);
+    }
+    std::size_t components = 0;
+    for (std::uint32_t i = 0; i < parent.size(); ++i) components += find(i) == i;
+    fewest = std::min(fewest, components);
+  }
+  EXPECT_LT(fewest, 4u);
+}
+
 TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
   for (const std::string name : {"merging", "advected"}) {
     SCOPED_TRACE(name);
