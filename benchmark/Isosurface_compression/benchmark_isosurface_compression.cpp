@@ -391,9 +391,10 @@ bool selected(const std::string& name, const std::string& filter) {
   return false;
 }
 
-std::vector<Sequence> sequences(const std::string& shared, bool quick, const std::string& filter) {
+std::vector<Sequence> sequences(const std::string& shared, bool quick, const std::string& filter,
+                                std::size_t generated_frames = 20) {
   std::vector<Sequence> out;
-  const std::size_t frames = quick ? 8 : 20;
+  const std::size_t frames = quick ? 8 : generated_frames;
   for (std::size_t n : {std::size_t(129), std::size_t(257)}) {
     if (quick && n > 129) continue;
     for (const std::string& name : isocodec::generated_sequence_names()) {
@@ -506,6 +507,50 @@ int run_sequences(const std::string& shared, bool quick, const std::string& filt
   return 0;
 }
 
+// Motion models at the median step 1/32: FF, fixed 8^3 blocks with the predictive search of
+// +-4 voxels (the earlier default), fixed 8^3 blocks with the hierarchical search, and variable
+// 16^3 -> 4^3 blocks with the hierarchical search (the default), on the deforming metaballs and
+// the real sequences (`filter`); generated sequences of `frames` frames.
+int run_motion_models(const std::string& shared, const std::string& filter, std::size_t frames, std::ostream& os) {
+  struct Model {
+    const char* name;
+    ic::Coding_mode mode;
+    unsigned block, smallest;
+    bool hierarchical;
+    int radius;
+  };
+  const Model models[] = {{"ff", ic::Coding_mode::frame_by_frame, 16, 4, true, 32},
+                          {"mp_fixed8_predictive_r4", ic::Coding_mode::motion_prediction, 8, 8, false, 4},
+                          {"mp_fixed8_hierarchical", ic::Coding_mode::motion_prediction, 8, 8, true, 32},
+                          {"mp_variable16to8_hierarchical", ic::Coding_mode::motion_prediction, 16, 8, true, 32},
+                          {"mp_variable16to4_hierarchical", ic::Coding_mode::motion_prediction, 16, 4, true, 32}};
+  os << std::setprecision(6) << "{\n  \"normal_step\": " << 1.0 / 32 << ",\n  \"sequences\": [";
+  bool first = true;
+  for (const Sequence& s : sequences(shared, false, filter, frames)) {
+    std::cerr << "benchmark: motion models on " << s.name << "\n";
+    const Sequence_references r(s);
+    const auto& d = s.volumes[0].dims;
+    os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
+       << "\", \"dims\": [" << d[0] << ", " << d[1] << ", " << d[2] << "], \"frames\": " << s.volumes.size()
+       << ", \"vertices\": " << r.vertices;
+    for (const Model& m : models) {
+      ic::Encoder_options o;
+      o.mode = m.mode;
+      o.motion.block_size = m.block;
+      o.motion.min_block_size = m.smallest;
+      o.motion.hierarchical_search = m.hierarchical;
+      o.motion.search_radius = m.radius;
+      os << ",\n";
+      write_sequence_points(os, m.name, {sequence_point(s, r, o)});
+      os.flush();
+    }
+    os << "\n    }";
+    first = false;
+  }
+  os << "\n  ]\n}\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -514,6 +559,10 @@ int main(int argc, char** argv) {
                               "Rate/distortion of the isosurface codec vs Draco and an xz baseline.",
                               {{"quick", "", "smaller analytic grids, no large head; sequences: 8 frames, 129^3"},
                                {"sequences", "", "benchmark time-varying coding (FF vs MP) instead"},
+                               {"motion-models", "",
+                                "benchmark the motion models (fixed and variable blocks, predictive and "
+                                "hierarchical search) at step 1/32 on the --sequence selection instead"},
+                               {"frames", "F", "motion models: frames of the generated sequences (default 10)"},
                                {"dataset", "TEXT", "only the static datasets whose name contains TEXT"},
                                {"sequence", "A,B", "only the sequences whose name contains A or B"},
                                {"codec-only", "",
@@ -531,6 +580,9 @@ int main(int argc, char** argv) {
     std::ofstream os(a.get("o"));
     if (a.has("sequences") && a.has("dataset"))
       throw command_line::Bad_input("benchmark: --dataset selects static datasets, not sequences");
+    if (a.has("motion-models"))
+      return run_motion_models(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "deforming,Enright"),
+                               std::size_t(a.get_int("frames", 10)), os);
     if (a.has("sequences"))
       return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("sequence", ""), os);
     const double factor = a.get_double("tangential-factor", ic::Encoder_options().tangential_factor);

@@ -207,7 +207,20 @@ ic::Encoder_options encoder_options(const Arguments& a) {
   const long block = a.get_int("block-size", long(o.motion.block_size));
   if (block < 2 || block > 128) throw Bad_input("isocodec: --block-size must be in 2..128");
   o.motion.block_size = unsigned(block);
+  auto splits_into = [&](long b) { return b >= 2 && block % b == 0 && ((block / b) & (block / b - 1)) == 0; };
+  const long fallback = splits_into(long(o.motion.min_block_size)) ? long(o.motion.min_block_size) : block;
+  const long smallest = a.get_int("min-block-size", fallback);
+  if (!splits_into(smallest))
+    throw Bad_input("isocodec: --min-block-size must be >= 2 and divide --block-size by a power of two");
+  o.motion.min_block_size = unsigned(smallest);
   o.motion_step = a.get_double("motion-step", o.motion_step);
+  const long radius = a.get_int("search-radius", o.motion.search_radius);
+  if (radius < 0 || radius > 64) throw Bad_input("isocodec: --search-radius must be in 0..64");
+  o.motion.search_radius = int(radius);
+  const std::string search = a.get("search", "hierarchical");
+  if (search != "hierarchical" && search != "predictive")
+    throw Bad_input("isocodec: --search expects 'hierarchical' or 'predictive'");
+  o.motion.hierarchical_search = search == "hierarchical";
   const std::string prediction = a.get("vertex-prediction", "full");
   if (prediction != "full" && prediction != "normal")
     throw Bad_input("isocodec: --vertex-prediction expects 'full' or 'normal'");
@@ -264,7 +277,7 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
   if (a.has("report")) {
     std::ofstream r(a.get("report"));
     r << std::setprecision(10) << "{\n  \"mode\": \"" << (o.mode == ic::Coding_mode::frame_by_frame ? "ff" : "mp")
-      << "\",\n  \"gop\": " << o.gop << ",\n  \"block_size\": " << o.motion.block_size
+      << "\",\n  \"gop\": " << o.gop << ",\n  \"block_size\": " << o.motion.block_size << ",\n  \"min_block_size\": " << o.motion.min_block_size
       << ",\n  \"vertex_prediction\": \"" << (o.tangential_prediction ? "full" : "normal") << "\""
       << ",\n  \"frames\": " << s.frames.size() << ",\n  \"p_frames\": " << t.p_frames
       << ",\n  \"vertices\": " << t.vertices << ",\n  \"stream_bytes\": " << s.bytes.size()
@@ -432,8 +445,14 @@ int main(int argc, char** argv) {
                  {"bits", "B", "target bits per vertex (all sections); replaces --step; implies --mode ff"},
                  {"mode", "ff|mp", "frame by frame, or motion prediction (default)"},
                  {"gop", "N", "mp: an I-frame every N frames (default 0: only the first)"},
-                 {"block-size", "B", "mp: macroblock edge in voxels (default 8)"},
+                 {"block-size", "B", "mp: macroblock edge in voxels (default 16)"},
+                 {"min-block-size", "b", "mp: smallest block of a macroblock's octree split, B / 2^k voxels "
+                                         "(default 4; B: fixed-size blocks)"},
                  {"motion-step", "D", "mp: motion vector quantization step in voxels (default 1/64)"},
+                 {"search", "hierarchical|predictive",
+                  "mp: motion search: predictive from neighbouring and previous vectors, then coarse to fine "
+                  "over downsampled distances where that fails (default), or the predictive one alone"},
+                 {"search-radius", "R", "mp: motion search range in voxels per axis (default 32, at most 64)"},
                  {"vertex-prediction", "full|normal",
                   "mp: predict every component of a vertex (default), or the normal one only as in the text"},
                  {"sequence", "NAME", "demo: moving, merging (default), splitting, advected, deforming-2, deforming-4 or deforming-8"},

@@ -136,7 +136,7 @@ TEST(MotionEstimation, RecoversASubVoxelTranslation) {
     std::map<ic::Cell_key, std::size_t> members;
     for (ic::Cell_key b : blocks) ++members[b];
     ic::Motion_options o;
-    o.block_size = block;
+    o.block_size = o.min_block_size = block;
     const auto motion = ic::estimate_block_motion(after.points, blocks, d2, o);
     std::size_t checked = 0;
     for (const auto& [key, m] : motion) {
@@ -156,11 +156,38 @@ TEST(MotionEstimation, FastMotionIsFoundByTheIntegerSearch) {
   ic::Squared_distance_approximant d2(before.soup);
   const std::vector<ic::Cell_key> one_block(after.points.size(), 0);
   ic::Motion_options o;
-  o.block_size = 64;
+  o.block_size = o.min_block_size = 64;
   const auto motion = ic::estimate_block_motion(after.points, one_block, d2, o);
   ASSERT_EQ(motion.size(), 1u);
   EXPECT_TRUE(motion.begin()->second.has_motion);
   EXPECT_LT((motion.begin()->second.translation + Eigen::Vector3d(2.8, -1.7, 1.2)).norm(), 0.05);
+}
+
+TEST(MotionEstimation, MotionOfSeventeenVoxelsIsFoundByTheHierarchicalSearchOnly) {
+  // Known answer: a sphere of radius 7 moved by (17.2, -5.6, 9.1); the predictive search alone
+  // (candidates 0 and no neighbours) stalls where the truncated cost is flat.
+  const std::size_t n = 65;
+  const Exact_surface before = exact_surface(sphere_at(n, {{16.3, 34.1, 20.7}}, 7), 0, ic::Inside::below);
+  const Exact_surface after = exact_surface(sphere_at(n, {{33.5, 28.5, 29.8}}, 7), 0, ic::Inside::below);
+  ic::Squared_distance_approximant d2(before.soup);
+  const std::vector<ic::Cell_key> one_block(after.points.size(), 0);
+  ic::Motion_options o;
+  o.block_size = o.min_block_size = 64;
+  const Eigen::Vector3d moved(17.2, -5.6, 9.1);
+  for (bool hierarchical : {true, false}) {
+    SCOPED_TRACE(hierarchical);
+    o.hierarchical_search = hierarchical;
+    const auto motion = ic::estimate_block_motion(after.points, one_block, d2, o);
+    ASSERT_EQ(motion.size(), 1u);
+    const double error = (motion.begin()->second.translation + moved).norm();
+    if (hierarchical) {
+      EXPECT_TRUE(motion.begin()->second.has_motion);
+      EXPECT_LT(error, 0.05);
+    } else {
+      EXPECT_FALSE(motion.begin()->second.has_motion);
+      EXPECT_GT(error, 1.0);
+    }
+  }
 }
 
 // ---------------------------------------------------------------- quantizer, motion coder
@@ -190,22 +217,79 @@ TEST(LloydQuantizer, LevelsAreTheCentroidsAndStayInTheirIntervals) {
 }
 
 TEST(MotionCoder, RandomFieldsRoundTrip) {
+  // Random unit blocks, random octree partitions of their macroblocks (0, 1 and 2 split
+  // levels), one random vector (or none) per leaf: the decoder recovers every unit's motion.
   std::mt19937 rng(11);
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 30; ++trial) {
+    const unsigned split_levels = unsigned(trial % 3);
     std::vector<ic::Cell_key> blocks;
-    for (std::uint32_t z = 0; z < 6; ++z)
-      for (std::uint32_t y = 0; y < 6; ++y)
-        for (std::uint32_t x = 0; x < 6; ++x)
+    for (std::uint32_t z = 0; z < 12; ++z)
+      for (std::uint32_t y = 0; y < 12; ++y)
+        for (std::uint32_t x = 0; x < 12; ++x)
           if (rng() % 3 == 0) blocks.push_back(ic::cell_key(x, y, z));
-    std::vector<ic::Quantized_motion> motion(blocks.size());
+    // A leaf per unit: the coarsest level at which a random per-node coin says "leaf".
+    std::map<std::array<std::uint32_t, 4>, bool> leaf_here;
+    std::map<std::array<std::uint32_t, 4>, ic::Quantized_motion> leaf_motion;
     std::uniform_int_distribution<std::int32_t> c(-300, 300);
-    for (auto& m : motion)
-      if (rng() % 4 != 0) m = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
-    const auto bytes = ic::encode_motion(blocks, motion, 1000);
-    EXPECT_EQ(ic::decode_motion(bytes, blocks, 1000), motion);
+    std::vector<ic::Quantized_motion> motion(blocks.size());
+    std::vector<std::uint8_t> levels(blocks.size());
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      const auto u = ic::cell_origin(blocks[i]);
+      unsigned level = split_levels;
+      for (; level > 0; --level) {
+        const std::array<std::uint32_t, 4> node{{u[0] >> level, u[1] >> level, u[2] >> level, level}};
+        const auto it = leaf_here.try_emplace(node, rng() % 2 == 0).first;
+        if (it->second) break;
+      }
+      const std::array<std::uint32_t, 4> node{{u[0] >> level, u[1] >> level, u[2] >> level, level}};
+      auto [it, inserted] = leaf_motion.try_emplace(node);
+      if (inserted && rng() % 4 != 0) it->second = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
+      motion[i] = it->second;
+      levels[i] = std::uint8_t(level);
+    }
+    const auto bytes = ic::encode_motion(blocks, split_levels, motion, levels, 1000);
+    EXPECT_EQ(ic::decode_motion(bytes, blocks, split_levels, 1000), motion);
     if (!blocks.empty() && std::any_of(motion.begin(), motion.end(), [](const auto& m) { return m && (*m)[0] > 100; }))
-      EXPECT_THROW(ic::decode_motion(bytes, blocks, 100), ic::Corrupt_stream);
+      EXPECT_THROW(ic::decode_motion(bytes, blocks, split_levels, 100), ic::Corrupt_stream);
   }
+}
+
+TEST(MotionCoder, SplittingPaysForBlocksMovingDifferently) {
+  // One 16^3 macroblock of 4^3 units whose halves (two half-planes) move oppositely by 0.6
+  // voxel: the estimation splits it (the children's vectors cost less than the residuals of one
+  // vector) and recovers both motions.
+  const std::size_t n = 33;
+  auto slab = [&](double shift_low, double shift_high) {
+    return test_volumes::sample(n, n, n, [&](double x, double, double z) {
+      return z - 10.3 - (x < 8 ? shift_low : shift_high);
+    });
+  };
+  const Exact_surface before = exact_surface(slab(0, 0), 0, ic::Inside::below);
+  const Exact_surface after = exact_surface(slab(0.6, -0.6), 0, ic::Inside::below);
+  ic::Squared_distance_approximant d2(before.soup);
+  std::vector<ic::Cell_key> units;
+  std::vector<ic::internal::Vec3> points;
+  ic::internal::for_each_cell_vertex(after.signs, after.cells, 1,
+                                     [&](std::size_t i, const std::array<std::uint32_t, 3>& o, unsigned, unsigned) {
+                                       // The two half-planes only (not the step between them nor
+                                       // where the inside meets the volume's faces).
+                                       const auto& p = after.points[i];
+                                       if (o[0] >= 16 || o[1] >= 16 || std::abs(p[0] - 8) < 1.5 || p[0] < 1.5 ||
+                                           p[1] < 1.5 || std::abs(p[2] - 10.3) > 2)
+                                         return;
+                                       units.push_back(ic::internal::block_of(o, 4));
+                                       points.push_back(after.points[i]);
+                                     });
+  ic::Motion_options o;  // 16^3 macroblocks split down to 4^3
+  const auto motion = ic::estimate_block_motion(points, units, d2, o);
+  for (const auto& [key, m] : motion) {
+    const auto u = ic::cell_origin(key);
+    SCOPED_TRACE(std::to_string(u[0]) + " " + std::to_string(u[1]) + " " + std::to_string(u[2]));
+    EXPECT_TRUE(m.has_motion);
+    EXPECT_LT(m.size, 16u) << "the macroblock is split";
+    EXPECT_NEAR(m.translation[2], u[0] < 2 ? -0.6 : 0.6, 0.05) << m.translation.transpose();
+  }
+  EXPECT_FALSE(motion.empty());
 }
 
 // ---------------------------------------------------------------- P-frames
@@ -247,10 +331,23 @@ TEST(TimeVarying, DeformingSequencesMoveTheirStatedSpeedAndMerge) {
 }
 
 TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
-  for (const std::string name : {"merging", "advected"}) {
-    SCOPED_TRACE(name);
-    const auto seq = isocodec::generate_sequence(name, 65, 5);
-    const ic::Encoded_stream s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction));
+  // Every motion model: variable blocks (the default), fixed 8^3 blocks, the predictive
+  // search alone; on slow blobs, the advected level set and fast deforming metaballs.
+  struct Model {
+    const char* name;
+    unsigned block, smallest;
+    bool hierarchical;
+  };
+  for (const Model model : {Model{"variable", 16, 4, true}, Model{"fixed", 8, 8, true}, Model{"predictive", 16, 4, false}})
+  for (const std::string name : {"merging", "advected", "deforming-8"}) {
+    if (std::string(model.name) != "variable" && name != "deforming-8") continue;
+    SCOPED_TRACE(name + " " + model.name);
+    const auto seq = isocodec::generate_sequence(name, 65, name == "deforming-8" ? 4 : 5);
+    ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction);
+    options.motion.block_size = model.block;
+    options.motion.min_block_size = model.smallest;
+    options.motion.hierarchical_search = model.hierarchical;
+    const ic::Encoded_stream s = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
     const auto decoded = decode_all(s.bytes);
     std::size_t p_frames = 0;
     for (std::size_t i = 0; i < decoded.size(); ++i) {
@@ -398,7 +495,7 @@ TEST(TimeVarying, ProgressiveDecodingOfPFramesNeedsThePreviousFrameOnlyBelowTheB
   const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction));
   const ic::Stream_contents c = ic::read_stream(s.bytes.data(), s.bytes.size());
   ASSERT_EQ(c.frames[1].type, ic::Frame_type::predicted);
-  const int n = c.header.exponent, first = n - 3;  // 8-voxel blocks: octree cells of edge 8
+  const int n = c.header.exponent, first = n - 2;  // 4-voxel unit blocks: octree cells of edge 4
   EXPECT_NO_THROW(ic::decode_frame(c.header, c.frames[1], first));
   EXPECT_THROW(ic::decode_frame(c.header, c.frames[1], first + 1), ic::Corrupt_stream);
   const ic::Sign_grid exact = exact_surface(seq.volumes[1], seq.isovalue, seq.inside).signs;

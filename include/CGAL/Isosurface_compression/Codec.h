@@ -127,7 +127,11 @@ inline void check_options(const Encoder_options& o) {
     throw Invalid_input("motion quantization step must be in [1e-6, 1] voxel");
   if (o.motion.block_size < 2 || o.motion.block_size > 128)
     throw Invalid_input("macroblock size must be in 2..128 voxels");
-  if (o.motion.search_radius < 0 || o.motion.search_radius > 32 || o.motion.search_samples == 0 ||
+  if (o.motion.min_block_size < 2 || o.motion.block_size % o.motion.min_block_size != 0 ||
+      ((o.motion.block_size / o.motion.min_block_size) & (o.motion.block_size / o.motion.min_block_size - 1)) != 0)
+    throw Invalid_input("the smallest block size must be at least 2 voxels and the macroblock size divided by a "
+                        "power of two");
+  if (o.motion.search_radius < 0 || o.motion.search_radius > 64 || o.motion.search_samples == 0 ||
       o.motion.max_iterations < 0 || !(o.motion.max_registration_error > 0))
     throw Invalid_input("bad motion search parameters");
   if (!(o.ellipsoid.normal_radius > 0 && o.ellipsoid.normal_radius <= 4) ||
@@ -217,7 +221,8 @@ inline Encoded_frame encode_intra(const Frame_analysis& a, double isovalue, cons
 struct Prediction_parameters {
   bool predicted_sign_contexts = true;
   bool tangential_prediction = true;
-  unsigned block_size = 8;
+  unsigned block_size = 4;        // the unit (smallest) block
+  unsigned macroblock_size = 16;  // block_size * 2^split_levels()
   double motion_step = 1.0 / 64;
   Likelihood_ellipsoid ellipsoid;
   Lloyd_quantizer lloyd;
@@ -227,6 +232,7 @@ struct Prediction_parameters {
     w.put(std::uint8_t(predicted_sign_contexts));
     w.put(std::uint8_t(tangential_prediction));
     w.put(std::uint8_t(block_size));
+    w.put(std::uint8_t(macroblock_size));
     w.put(motion_step);
     w.put(ellipsoid.normal_radius);
     w.put(ellipsoid.tangential_radius);
@@ -241,19 +247,28 @@ struct Prediction_parameters {
     const auto tangential = r.get<std::uint8_t>("the vertex prediction");
     p.tangential_prediction = tangential == 1;
     p.block_size = r.get<std::uint8_t>("the block size");
+    p.macroblock_size = r.get<std::uint8_t>("the macroblock size");
     p.motion_step = r.get<double>("the motion step");
     p.ellipsoid.normal_radius = r.get<double>("an ellipsoid radius");
     p.ellipsoid.tangential_radius = r.get<double>("an ellipsoid radius");
     std::array<std::int8_t, Lloyd_quantizer::levels> offsets;
     for (auto& o : offsets) o = r.get<std::int8_t>("the Lloyd levels");
     p.lloyd = Lloyd_quantizer(offsets);
+    const unsigned ratio = p.block_size ? p.macroblock_size / p.block_size : 0;
     if (r.remaining() != 0 || contexts > 1 || tangential > 1 || p.block_size < 2 || p.block_size > 128 ||
+        p.macroblock_size > 128 || ratio == 0 || p.macroblock_size % p.block_size != 0 || (ratio & (ratio - 1)) != 0 ||
         !(p.motion_step >= min_quantization_step && p.motion_step <= 1) ||
         !(p.ellipsoid.normal_radius > 0 && p.ellipsoid.normal_radius <= 4) ||
         !(p.ellipsoid.tangential_radius > 0 && p.ellipsoid.tangential_radius <= 4) ||
         std::any_of(offsets.begin(), offsets.end(), [](std::int8_t o) { return o == -128; }))
       throw Corrupt_stream("bad prediction parameters");
     return p;
+  }
+  /// Octree levels between a macroblock and a unit block.
+  unsigned split_levels() const {
+    unsigned l = 0;
+    while ((block_size << l) < macroblock_size) ++l;
+    return l;
   }
   /// Largest motion vector component, in motion steps (twice the grid).
   std::int32_t motion_limit(int exponent) const {
@@ -315,32 +330,40 @@ private:
 };
 
 /// Codes an analysed frame as a P-frame predicted from `reference` (the previous decoded
-/// frame) and `previous` (the squared distance to it).
+/// frame) and `previous` (the squared distance to it); `motion_field` holds the previous
+/// frame's estimated motion (search candidates) and receives this frame's.
 inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, const Encoder_options& options,
-                                      const Reference_surface& reference, Squared_distance_approximant& previous) {
+                                      const Reference_surface& reference, Squared_distance_approximant& previous,
+                                      std::map<Cell_key, Block_motion>& motion_field) {
   const Quantization q = quantization(options, options.normal_step);
   Prediction_parameters p;
   p.predicted_sign_contexts = options.predicted_sign_contexts;
   p.tangential_prediction = options.tangential_prediction;
-  p.block_size = options.motion.block_size;
+  p.block_size = options.motion.min_block_size;
+  p.macroblock_size = options.motion.block_size;
   p.motion_step = options.motion_step;
   p.ellipsoid = options.ellipsoid;
   std::vector<std::uint32_t> block_of_vertex;
   const std::vector<Cell_key> blocks = vertex_blocks(a.signs, a.cells, p.block_size, &block_of_vertex);
   std::vector<Cell_key> vertex_block_keys;
   for (std::uint32_t b : block_of_vertex) vertex_block_keys.push_back(blocks[b]);
-  const auto estimated = estimate_block_motion(a.exact_positions, vertex_block_keys, previous, options.motion);
+  const auto estimated =
+      estimate_block_motion(a.exact_positions, vertex_block_keys, previous, options.motion, &motion_field,
+                            Motion_rate{options.normal_step, options.motion_step});
   const std::int32_t limit = p.motion_limit(a.signs.exponent());
   std::vector<Quantized_motion> motion(blocks.size());
+  std::vector<std::uint8_t> leaf_level(blocks.size());
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const Block_motion& m = estimated.at(blocks[i]);
+    while ((p.block_size << leaf_level[i]) < m.size) ++leaf_level[i];
     if (!m.has_motion) continue;
     std::array<std::int32_t, 3> v;
     for (int k = 0; k < 3; ++k)
       v[k] = std::int32_t(std::clamp<double>(std::round(m.translation[k] / p.motion_step), -limit, limit));
     motion[i] = v;
   }
-  std::vector<std::uint8_t> motion_bytes = encode_motion(blocks, motion, limit);
+  motion_field = estimated;
+  std::vector<std::uint8_t> motion_bytes = encode_motion(blocks, p.split_levels(), motion, leaf_level, limit);
   Connectivity_streams connectivity = a.connectivity;
   if (p.predicted_sign_contexts) {
     const Motion_compensated_signs prediction(reference, p.block_size, p.motion_step, blocks, motion);
@@ -413,6 +436,7 @@ Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Insid
   for (int k = 0; k < 3; ++k) s.header.dims[k] = std::uint32_t(first.dims[k]);
   Encoded_stream out;
   std::optional<Reference_surface> reference;
+  std::map<Cell_key, Block_motion> motion_field;  // the last estimated one, search candidates
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const Scalar_grid& v = *frames[i].volume;
     if (v.dims != first.dims)
@@ -424,7 +448,7 @@ Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Insid
     const bool forced_intra = options.gop > 0 && i % options.gop == 0;
     if (options.mode == Coding_mode::motion_prediction && !forced_intra && reference) {
       Squared_distance_approximant previous(reference->surface());
-      Encoded_frame p = internal::encode_predicted(a, frames[i].isovalue, options, *reference, previous);
+      Encoded_frame p = internal::encode_predicted(a, frames[i].isovalue, options, *reference, previous, motion_field);
       const std::size_t intra_bytes = f.statistics.section_bytes(), predicted_bytes = p.statistics.section_bytes();
       if (predicted_bytes < intra_bytes) f = std::move(p);
       f.statistics.intra_bytes = intra_bytes;
@@ -481,7 +505,7 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
       Connectivity_streams{record.sections[0], record.sections[1]}, n, level, record.vertex_count,
       first_predicted_level, [&](const std::vector<Cell_key>& cells) {
         predicted_blocks = Motion_compensated_signs::blocks_of_cells(cells, p->block_size);
-        motion = decode_motion(record.sections[3], predicted_blocks, p->motion_limit(n));
+        motion = decode_motion(record.sections[3], predicted_blocks, p->split_levels(), p->motion_limit(n));
         sign_prediction.emplace(*previous, p->block_size, p->motion_step, predicted_blocks, motion);
         return &*sign_prediction;
       });
@@ -515,7 +539,7 @@ inline Decoded_frame decode_frame(const Stream_header& header, const Frame_recor
   const std::vector<Cell_key> blocks = vertex_blocks(g, crossed, p->block_size, nullptr);
   if (sign_prediction && blocks != predicted_blocks)
     throw Corrupt_stream("the connectivity's macroblocks are not those of its vertices");
-  if (!sign_prediction) motion = decode_motion(record.sections[3], blocks, p->motion_limit(n));
+  if (!sign_prediction) motion = decode_motion(record.sections[3], blocks, p->split_levels(), p->motion_limit(n));
   std::vector<Vec3> positions(record.vertex_count, {{0, 0, 0}});
   Bit_decoder predicted_coder{Range_decoder(record.sections[4].data(), record.sections[4].size())};
   Bit_decoder unpredicted_coder{Range_decoder(record.sections[5].data(), record.sections[5].size())};

@@ -1,15 +1,20 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// Coding of the macroblock motion vectors (the text's section 2.4.4).
+// Coding of the block motion field (the text's section 2.4.4, with variable block sizes).
 //
-// The blocks holding vertices are known to the decoder from the connectivity; they are coded
-// in raster order (z, y, x). Per block: a motion bit (1 = the block has a vector, 0 = a
-// no-motion block, coded statically), in a context of how many of its already coded
-// neighbours (-x, -y, -z) hold the surface and how many of those have motion (10 contexts);
-// then the vector, each component uniformly quantized with the motion step,
-//   q_a = round(T_a / step),
-// and coded as its difference to the median (three neighbours), the rounded-down mean (two)
-// or the value (one) of the neighbours' components, with code_integer() in a context set per
-// component and number of neighbours with motion.
+// The unit blocks (edge b, the smallest block) holding vertices are known to the decoder from
+// the connectivity; they are grouped into macroblocks of edge B = 2^L b, coded in raster order
+// (z, y, x). Each macroblock is an octree over its unit blocks, visited depth first with the
+// children in x, y, z bit order; a node holding more than one unit block codes a split flag in
+// a context of its depth and of how many of its origin's -x, -y, -z neighbouring units (already
+// coded) lie in smaller leaves (4 L contexts). A leaf codes one motion for all its units: a
+// motion bit (1 = a vector, 0 = a no-motion block, coded statically), in a context of how many
+// of the origin's coded -x, -y, -z neighbours hold the surface and how many of those have
+// motion (10 contexts); then the vector, each component uniformly quantized with the motion
+// step, q_a = round(T_a / step), and coded as its difference to the median (three neighbours),
+// the rounded-down mean (two) or the value (one) of the neighbours' components, with
+// code_integer() in a context set per component and number of neighbours with motion. With
+// L = 0 (B = b) there are no split flags: one vector per fixed-size block. Depth-first order
+// codes the -x, -y, -z neighbours of a leaf's origin before the leaf.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_MOTION_CODER_H
 #define CGAL_ISOSURFACE_COMPRESSION_MOTION_CODER_H
 
@@ -19,6 +24,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -30,63 +36,119 @@ using Quantized_motion = std::optional<std::array<std::int32_t, 3>>;
 
 namespace internal {
 
-/// Codes (encoder) or decodes (decoder) `motion[i]`, the vector of `blocks[i]` (sorted keys).
-/// Decoded components beyond `limit` in magnitude throw Corrupt_stream.
+/// Codes (encoder) or decodes (decoder) `motion[i]` and `leaf_level[i]` (its leaf's edge is
+/// 2^leaf_level[i] unit blocks) of the unit block `units[i]` (sorted keys), in macroblocks of
+/// 2^split_levels units. The encoder's leaf levels must describe an octree partition whose
+/// leaves have one motion each; they are rewritten to the coded (canonical) ones. Decoded
+/// components beyond `limit` in magnitude throw Corrupt_stream.
 template <class Coder>
-void code_motion(Coder& coder, const std::vector<Cell_key>& blocks, std::vector<Quantized_motion>& motion,
-                 std::int32_t limit) {
+void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned split_levels,
+                 std::vector<Quantized_motion>& motion, std::vector<std::uint8_t>& leaf_level, std::int32_t limit) {
   std::array<Adaptive_bit_model, 10> flag;
   std::array<std::array<Integer_models, 4>, 3> component;
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    const auto b = cell_origin(blocks[i]);
-    unsigned present = 0;
-    std::vector<std::array<std::int32_t, 3>> neighbours;
+  std::vector<std::array<Adaptive_bit_model, 4>> split(split_levels);
+  std::vector<bool> coded(units.size(), false);
+  auto find = [&](const std::array<std::uint32_t, 3>& u) -> std::ptrdiff_t {
+    const Cell_key k = cell_key(u[0], u[1], u[2]);
+    const auto it = std::lower_bound(units.begin(), units.end(), k);
+    return it != units.end() && *it == k ? it - units.begin() : -1;
+  };
+  // The coded -x, -y, -z neighbours of unit o.
+  auto neighbours_of = [&](const std::array<std::uint32_t, 3>& o) {
+    std::vector<std::size_t> out;
     for (int a = 0; a < 3; ++a) {
-      if (b[a] == 0) continue;
-      auto n = b;
+      if (o[a] == 0) continue;
+      auto n = o;
       --n[a];
-      const auto it = std::lower_bound(blocks.begin(), blocks.begin() + std::ptrdiff_t(i), cell_key(n[0], n[1], n[2]));
-      if (it == blocks.begin() + std::ptrdiff_t(i) || *it != cell_key(n[0], n[1], n[2])) continue;
-      ++present;
-      const Quantized_motion& m = motion[std::size_t(it - blocks.begin())];
-      if (m) neighbours.push_back(*m);
+      const std::ptrdiff_t i = find(n);
+      if (i >= 0 && coded[std::size_t(i)]) out.push_back(std::size_t(i));
     }
-    const unsigned context = present * (present + 1) / 2 + unsigned(neighbours.size());
-    if (!coder.code(motion[i].has_value(), flag[context])) {
-      motion[i].reset();
-      continue;
+    return out;
+  };
+  auto code_leaf = [&](const std::array<std::uint32_t, 3>& o, unsigned level, const std::vector<std::size_t>& list) {
+    std::vector<std::array<std::int32_t, 3>> moving;
+    const std::vector<std::size_t> present = neighbours_of(o);
+    for (std::size_t i : present)
+      if (motion[i]) moving.push_back(*motion[i]);
+    const unsigned context = unsigned(present.size() * (present.size() + 1) / 2 + moving.size());
+    Quantized_motion value;
+    if (coder.code(motion[list.front()].has_value(), flag[context])) {
+      std::array<std::int32_t, 3> v = motion[list.front()] ? *motion[list.front()] : std::array<std::int32_t, 3>{{0, 0, 0}};
+      for (int a = 0; a < 3; ++a) {
+        std::vector<std::int32_t> c;
+        for (const auto& n : moving) c.push_back(n[a]);
+        std::sort(c.begin(), c.end());
+        const std::int64_t predicted =
+            c.empty() ? 0 : c.size() == 2 ? (std::int64_t(c[0]) + c[1]) >> 1 : c[c.size() / 2];
+        const std::int64_t decoded =
+            predicted + code_integer(coder, std::int32_t(v[a] - predicted), component[a][moving.size()]);
+        if (decoded > limit || decoded < -limit) throw Corrupt_stream("a motion vector exceeds the grid");
+        v[a] = std::int32_t(decoded);
+      }
+      value = v;
     }
-    std::array<std::int32_t, 3> v = motion[i] ? *motion[i] : std::array<std::int32_t, 3>{{0, 0, 0}};
-    for (int a = 0; a < 3; ++a) {
-      std::vector<std::int32_t> c;
-      for (const auto& n : neighbours) c.push_back(n[a]);
-      std::sort(c.begin(), c.end());
-      const std::int64_t predicted =
-          c.empty() ? 0 : c.size() == 2 ? (std::int64_t(c[0]) + c[1]) >> 1 : c[c.size() / 2];
-      const std::int64_t value =
-          predicted + code_integer(coder, std::int32_t(v[a] - predicted), component[a][neighbours.size()]);
-      if (value > limit || value < -limit) throw Corrupt_stream("a motion vector exceeds the grid");
-      v[a] = std::int32_t(value);
+    for (std::size_t i : list) {
+      motion[i] = value;
+      leaf_level[i] = std::uint8_t(level);
+      coded[i] = true;
     }
-    motion[i] = v;
+  };
+  // Node of edge 2^level units at unit origin o holding the units `list` (non-empty).
+  auto code_node = [&](auto& self, const std::array<std::uint32_t, 3>& o, unsigned level,
+                       const std::vector<std::size_t>& list) -> void {
+    bool divided = false;
+    if (level > 0 && list.size() > 1) {
+      unsigned finer = 0;
+      for (std::size_t i : neighbours_of(o)) finer += leaf_level[i] < level;
+      divided = std::any_of(list.begin(), list.end(), [&](std::size_t i) { return leaf_level[i] < level; });
+      divided = coder.code(divided, split[level - 1][finer]);
+    }
+    if (!divided) return code_leaf(o, level, list);
+    std::array<std::vector<std::size_t>, 8> children;
+    for (std::size_t i : list) {
+      const auto u = cell_origin(units[i]);
+      unsigned c = 0;
+      for (int a = 0; a < 3; ++a) c |= ((u[a] - o[a]) >> (level - 1) & 1u) << a;
+      children[c].push_back(i);
+    }
+    for (unsigned c = 0; c < 8; ++c) {
+      if (children[c].empty()) continue;
+      auto child = o;
+      for (int a = 0; a < 3; ++a) child[a] += ((c >> a) & 1u) << (level - 1);
+      self(self, child, level - 1, children[c]);
+    }
+  };
+  std::map<Cell_key, std::vector<std::size_t>> macroblocks;  // raster order
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    const auto u = cell_origin(units[i]);
+    macroblocks[cell_key(u[0] >> split_levels, u[1] >> split_levels, u[2] >> split_levels)].push_back(i);
+  }
+  for (const auto& [key, list] : macroblocks) {
+    auto o = cell_origin(key);
+    for (auto& c : o) c <<= split_levels;
+    code_node(code_node, o, split_levels, list);
   }
 }
 
 }  // namespace internal
 
-/// The motion section of the blocks `blocks` (sorted keys).
-inline std::vector<std::uint8_t> encode_motion(const std::vector<Cell_key>& blocks,
-                                               std::vector<Quantized_motion> motion, std::int32_t limit) {
+/// The motion section of the unit blocks `units` (sorted keys) in macroblocks of
+/// 2^split_levels units, each unit's leaf edge 2^leaf_level units.
+inline std::vector<std::uint8_t> encode_motion(const std::vector<Cell_key>& units, unsigned split_levels,
+                                               std::vector<Quantized_motion> motion,
+                                               std::vector<std::uint8_t> leaf_level, std::int32_t limit) {
   Bit_encoder coder;
-  internal::code_motion(coder, blocks, motion, limit);
+  internal::code_motion(coder, units, split_levels, motion, leaf_level, limit);
   return coder.coder.finish();
 }
 
 inline std::vector<Quantized_motion> decode_motion(const std::vector<std::uint8_t>& bytes,
-                                                   const std::vector<Cell_key>& blocks, std::int32_t limit) {
-  std::vector<Quantized_motion> motion(blocks.size());
+                                                   const std::vector<Cell_key>& units, unsigned split_levels,
+                                                   std::int32_t limit) {
+  std::vector<Quantized_motion> motion(units.size());
+  std::vector<std::uint8_t> leaf_level(units.size(), 0);
   Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
-  internal::code_motion(coder, blocks, motion, limit);
+  internal::code_motion(coder, units, split_levels, motion, leaf_level, limit);
   return motion;
 }
 

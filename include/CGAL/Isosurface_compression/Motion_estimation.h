@@ -8,20 +8,37 @@
 // d2 the squared distance to S (Squared_distance_approximant.h), robustly truncated at
 // 1 voxel^2 so that parts of the block that have no counterpart in S (topology changes) do
 // not drag the fit. Three stages:
-// 1. Coarse integer search (fast motion): candidates 0 and the vectors of the already
-//    estimated neighbouring blocks (-x, -y, -z), rounded to whole voxels, then descent over the
-//    26 integer neighbours while the truncated cost falls, within search_radius (the
-//    predictive search of Chalidabhongse and Kuo 1997, in 3-D); cost evaluated on up to
+// 1. Integer search (fast motion): candidates 0, the vectors of the already estimated
+//    neighbouring blocks (-x, -y, -z) and those of the block and its six neighbours in the
+//    previous frame's field, rounded to whole voxels; descent over the 26 integer neighbours
+//    from the best while the truncated cost falls, within search_radius (the predictive
+//    search of Chalidabhongse and Kuo 1997, in 3-D). Where that leaves the block unregistered
+//    (mean cost above max_registration_error^2), a coarse-to-fine search (hierarchical_search):
+//    at level L = L0 .. 0 (2^L0 <= search_radius / 2) a descent in steps of h = 2^L over the
+//    squared distance sampled on the lattice of spacing h / 2 and truncated at h^2 (so a
+//    shape 16 voxels away still pulls the coarse levels), each level starting where the
+//    coarser one stopped; the better of the two searches is kept. Costs are evaluated on up to
 //    search_samples vertices of the block with the cached distance samples (each vertex
-//    rounded to the half-voxel lattice, the same rounding for every integer offset), which
-//    the fits then reuse.
+//    rounded to the level's lattice, the same rounding for every integer offset), which the
+//    fits then reuse.
 // 2. Gauss-Newton from there: with the local quadratics q_p of d2 at p + T, the step t solves
 //   (sum_p H_p + mu I) t = -sum_p grad q_p,
 //    damped Levenberg-Marquardt style (mu grows until the model cost falls), at most 1 voxel
 //    per step; stops when |t| < 1e-5 voxel or after max_iterations.
-// 3. Quality check: the RMS exact distance of the block's vertices (truncated at 1 voxel) at
-//    the final T; above max_registration_error the block is a no-motion block (coded
-//    statically).
+// 3. Choice per block: the RMS exact distance e of the block's vertices (truncated at 1 voxel)
+//    at the final T; above max_registration_error the block is a no-motion block (coded
+//    statically); below, it is one too if the rate model says static coding is cheaper:
+//      bits(predicted) = motion + sum_p min(7, 1 + 2 log2(1 + e_p / normal_step)),
+//      motion = 1 + sum_a (1 + 2 log2(1 + |T_a - P_a| / motion_step)),
+//      bits(static) = 1 + 7 |P_j|,
+//    P the vector the motion coder predicts from (the parent's, or the median of the coded
+//    -x, -y, -z neighbours'); 7 bits is about what a static vertex costs at the default steps,
+//    and the log terms what an adaptive code of a Laplacian residual of that scale costs.
+// Variable block sizes: each macroblock (block_size^3) is an octree down to min_block_size^3;
+// a node's motion is estimated as above (its parent's vector one more candidate), and a node
+// is split where the children's bits plus one split flag are below its own (bottom-up, i.e.
+// the rate-optimal pruning of the tree under the rate model). Distortion does not enter: it is
+// fixed by the quantization steps, so minimizing the rate is the rate-distortion choice.
 // Sign convention: p + T lies on the previous surface, so a shape that moved by m gives
 // T = -m. Complexity: per block, O(iterations * |P_j|) approximant look-ups, each lazily
 // fitting at most once.
@@ -44,9 +61,14 @@ namespace Isosurface_compression {
 
 struct Motion_options {
   /// Macroblock edge in voxels.
-  unsigned block_size = 8;
-  /// Range of the integer search, in voxels per axis.
-  int search_radius = 4;
+  unsigned block_size = 16;
+  /// Smallest block of a macroblock's octree split, in voxels (block_size / 2^k; block_size:
+  /// fixed-size blocks).
+  unsigned min_block_size = 4;
+  /// Range of the integer search, in voxels per axis (at most 64).
+  int search_radius = 32;
+  /// Coarse-to-fine search over downsampled distances where the predictive search fails.
+  bool hierarchical_search = true;
   /// Vertices of a block used by the integer search.
   std::size_t search_samples = 32;
   /// Gauss-Newton iterations at most.
@@ -55,11 +77,18 @@ struct Motion_options {
   double max_registration_error = 0.25;
 };
 
-/// The estimated motion of one macroblock.
+/// The estimated motion of one block.
 struct Block_motion {
   bool has_motion = false;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   double rms_error = 0;  // truncated RMS distance at `translation`, voxels
+  unsigned size = 0;     // edge of the (octree leaf) block the motion belongs to, voxels
+};
+
+/// The quantization steps the rate model of the block decisions assumes, voxels.
+struct Motion_rate {
+  double normal_step = 1.0 / 32;
+  double motion_step = 1.0 / 64;
 };
 
 namespace internal {
@@ -81,39 +110,33 @@ public:
     for (std::uint32_t i : members) points_.push_back(to_eigen(points[i]));
   }
 
-  /// Truncated mean squared distance of `count` evenly spaced vertices at T, exact or from
-  /// the nearest lattice samples.
-  template <bool exact>
-  double cost(const Eigen::Vector3d& T, std::size_t count) const {
+  /// Truncated mean squared distance of `count` evenly spaced vertices at T: exact (level < 0)
+  /// or from the samples of `level` (Squared_distance_approximant::coarse_sample), truncated
+  /// at 4^level voxel^2.
+  double cost(const Eigen::Vector3d& T, std::size_t count, int level) const {
     count = std::min(count, points_.size());
     const std::size_t stride = points_.size() / count;
+    const double truncation = registration_truncation * std::ldexp(1.0, 2 * std::max(level, 0));
     double sum = 0;
     for (std::size_t i = 0; i < count; ++i) {
       const Eigen::Vector3d y = points_[i * stride] + T;
-      sum += std::min(registration_truncation, exact ? d2_.squared_distance(y) : d2_.nearest_sample(y));
+      sum += std::min(truncation, level < 0 ? d2_.squared_distance(y) : d2_.coarse_sample(y, level));
     }
     return sum / double(count);
   }
 
-  Eigen::Vector3d integer_search(const std::vector<Eigen::Vector3d>& candidates) const {
+  /// Descent in steps of 2^level over the 26 neighbours while the level's cost falls.
+  Eigen::Vector3d descend(Eigen::Vector3d best, int level) const {
     const std::size_t n = options_.search_samples;
-    Eigen::Vector3d best = Eigen::Vector3d::Zero();
-    double best_cost = cost<false>(best, n);
-    const double r = options_.search_radius;
-    auto inside = [&](const Eigen::Vector3d& T) { return T.cwiseAbs().maxCoeff() <= r; };
-    for (const Eigen::Vector3d& candidate : candidates) {
-      const Eigen::Vector3d T = candidate.array().round();
-      if (!inside(T)) continue;
-      const double c = cost<false>(T, n);
-      if (c < best_cost) std::tie(best, best_cost) = std::make_pair(T, c);
-    }
+    const double h = std::ldexp(1.0, level), r = options_.search_radius;
+    double best_cost = cost(best, n, level);
     for (bool moved = true; moved;) {
       moved = false;
       const Eigen::Vector3d centre = best;
       for (int i = 0; i < 27; ++i) {
-        const Eigen::Vector3d T = centre + Eigen::Vector3d(i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1);
-        if (i == 13 || !inside(T)) continue;
-        const double c = cost<false>(T, n);
+        const Eigen::Vector3d T = centre + h * Eigen::Vector3d(i % 3 - 1, (i / 3) % 3 - 1, i / 9 - 1);
+        if (i == 13 || T.cwiseAbs().maxCoeff() > r) continue;
+        const double c = cost(T, n, level);
         if (c < best_cost) {
           std::tie(best, best_cost) = std::make_pair(T, c);
           moved = true;
@@ -121,6 +144,27 @@ public:
       }
     }
     return best;
+  }
+
+  Eigen::Vector3d integer_search(const std::vector<Eigen::Vector3d>& candidates) const {
+    const std::size_t n = options_.search_samples;
+    Eigen::Vector3d best = Eigen::Vector3d::Zero();
+    double best_cost = cost(best, n, 0);
+    for (const Eigen::Vector3d& candidate : candidates) {
+      const Eigen::Vector3d T = candidate.array().round();
+      if (T.cwiseAbs().maxCoeff() > options_.search_radius) continue;
+      const double c = cost(T, n, 0);
+      if (c < best_cost) std::tie(best, best_cost) = std::make_pair(T, c);
+    }
+    const Eigen::Vector3d predictive = descend(best, 0);
+    const double predictive_cost = cost(predictive, n, 0);
+    const double registered = options_.max_registration_error * options_.max_registration_error;
+    if (!options_.hierarchical_search || predictive_cost <= registered) return predictive;
+    int top = 0;
+    while (std::ldexp(2.0, top + 1) <= options_.search_radius) ++top;
+    Eigen::Vector3d T = best;
+    for (int level = top; level >= 0; --level) T = descend(T, level);
+    return cost(T, n, 0) < predictive_cost ? T : predictive;
   }
 
   /// Sums the truncated local models at T; returns the model cost.
@@ -170,7 +214,20 @@ public:
     return T;
   }
 
-  double rms_error(const Eigen::Vector3d& T) const { return std::sqrt(cost<true>(T, points_.size())); }
+  double rms_error(const Eigen::Vector3d& T) const { return std::sqrt(cost(T, points_.size(), -1)); }
+
+  /// The model bits of the block's vertices predicted with motion T (Motion_estimation.h, 3.).
+  double residual_bits(const Eigen::Vector3d& T, double normal_step) const {
+    double bits = 0;
+    for (const Eigen::Vector3d& p : points_) {
+      const double e = std::sqrt(std::min(registration_truncation, d2_.squared_distance(p + T)));
+      bits += std::min(static_vertex_bits, 1 + 2 * std::log2(1 + e / normal_step));
+    }
+    return bits;
+  }
+  std::size_t size() const { return points_.size(); }
+
+  static constexpr double static_vertex_bits = 7;
 
 private:
   Squared_distance_approximant& d2_;
@@ -180,35 +237,112 @@ private:
 
 }  // namespace internal
 
-/// Estimates the motion of every block holding points. `points` are the new frame's
-/// vertices (lattice units), `blocks[i]` the block key of point i; `previous` approximates the
-/// squared distance to the previous decoded surface. Returns the motions by block key.
+/// Estimates the motion of every unit block (edge options.min_block_size) holding points, with
+/// the octree split of the macroblocks. `points` are the new frame's vertices (lattice units),
+/// `units[i]` the unit block key of point i; `previous` approximates the squared distance to
+/// the previous decoded surface; `previous_field`, if given, the motions estimated for the
+/// previous frame (candidates of the search). Returns the motions by unit block key (the units
+/// of one leaf share it; Block_motion::size is the leaf's edge).
 inline std::map<Cell_key, Block_motion> estimate_block_motion(
-    const std::vector<internal::Vec3>& points, const std::vector<Cell_key>& blocks,
-    Squared_distance_approximant& previous, const Motion_options& options) {
+    const std::vector<internal::Vec3>& points, const std::vector<Cell_key>& units,
+    Squared_distance_approximant& previous, const Motion_options& options,
+    const std::map<Cell_key, Block_motion>* previous_field = nullptr, const Motion_rate& rate = {}) {
   std::map<Cell_key, std::vector<std::uint32_t>> members;
-  for (std::uint32_t i = 0; i < points.size(); ++i) members[blocks[i]].push_back(i);
+  for (std::uint32_t i = 0; i < points.size(); ++i) members[units[i]].push_back(i);
   std::map<Cell_key, Block_motion> out;
+  const unsigned b = options.min_block_size;
   if (previous.empty()) {
-    for (const auto& m : members) out[m.first] = Block_motion{};
+    for (const auto& m : members) out[m.first] = Block_motion{false, Eigen::Vector3d::Zero(), 0, b};
     return out;
   }
-  for (const auto& [key, list] : members) {  // raster order: the -x, -y, -z blocks come first
-    internal::Block_registration r(previous, points, list, options);
-    std::vector<Eigen::Vector3d> candidates;
-    const auto b = cell_origin(key);
+  unsigned split_levels = 0;
+  while ((b << split_levels) < options.block_size) ++split_levels;
+  using Unit = std::array<std::uint32_t, 3>;
+  auto motion_at = [](const std::map<Cell_key, Block_motion>& field, const Unit& u) -> const Block_motion* {
+    const auto it = field.find(cell_key(u[0], u[1], u[2]));
+    return it != field.end() && it->second.has_motion ? &it->second : nullptr;
+  };
+  // The estimated units of the earlier macroblocks -x, -y, -z of unit o.
+  auto neighbours = [&](const Unit& o) {
+    std::vector<Eigen::Vector3d> v;
     for (int a = 0; a < 3; ++a) {
-      if (b[a] == 0) continue;
-      auto n = b;
+      if (o[a] == 0) continue;
+      Unit n = o;
       --n[a];
-      const auto it = out.find(cell_key(n[0], n[1], n[2]));
-      if (it != out.end() && it->second.has_motion) candidates.push_back(it->second.translation);
+      if (const Block_motion* m = motion_at(out, n)) v.push_back(m->translation);
+    }
+    return v;
+  };
+  struct Choice {
+    double bits = 0;
+    std::vector<std::pair<Cell_key, Block_motion>> units;
+  };
+  // Node of edge 2^level units at unit origin o holding `list` (unit keys, non-empty).
+  auto solve = [&](auto& self, const Unit& o, unsigned level, const std::vector<Cell_key>& list,
+                   const Eigen::Vector3d* parent) -> Choice {
+    std::vector<std::uint32_t> node_points;
+    for (Cell_key u : list) node_points.insert(node_points.end(), members[u].begin(), members[u].end());
+    internal::Block_registration r(previous, points, node_points, options);
+    std::vector<Eigen::Vector3d> candidates = neighbours(o);
+    Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // what the motion coder predicts from
+    if (parent) {
+      predicted = *parent;
+    } else if (!candidates.empty()) {
+      for (int a = 0; a < 3; ++a) {
+        std::vector<double> c;
+        for (const auto& v : candidates) c.push_back(v[a]);
+        std::sort(c.begin(), c.end());
+        predicted[a] = c.size() == 2 ? 0.5 * (c[0] + c[1]) : c[c.size() / 2];
+      }
+    }
+    if (parent) candidates.push_back(*parent);
+    if (previous_field) {
+      const std::uint32_t half = level > 0 ? 1u << (level - 1) : 0;
+      for (const Unit& u : {o, Unit{{o[0] + half, o[1] + half, o[2] + half}}})
+        if (const Block_motion* m = motion_at(*previous_field, u)) candidates.push_back(m->translation);
     }
     Block_motion m;
+    m.size = b << level;
     m.translation = r.gauss_newton(r.integer_search(candidates));
     m.rms_error = r.rms_error(m.translation);
-    m.has_motion = m.rms_error <= options.max_registration_error;
-    out[key] = m;
+    const double static_bits = 1 + internal::Block_registration::static_vertex_bits * double(r.size());
+    double predicted_bits = 1 + r.residual_bits(m.translation, rate.normal_step);
+    for (int a = 0; a < 3; ++a)
+      predicted_bits += 1 + 2 * std::log2(1 + std::abs(m.translation[a] - predicted[a]) / rate.motion_step);
+    m.has_motion = m.rms_error <= options.max_registration_error && predicted_bits < static_bits;
+    const bool splittable = level > 0 && list.size() > 1;
+    Choice leaf;
+    leaf.bits = (m.has_motion ? predicted_bits : static_bits) + (splittable ? 1 : 0);
+    for (Cell_key u : list) leaf.units.emplace_back(u, m);
+    if (!splittable) return leaf;
+    std::array<std::vector<Cell_key>, 8> children;
+    for (Cell_key k : list) {
+      const auto u = cell_origin(k);
+      unsigned c = 0;
+      for (int a = 0; a < 3; ++a) c |= ((u[a] - o[a]) >> (level - 1) & 1u) << a;
+      children[c].push_back(k);
+    }
+    Choice split;
+    split.bits = 1;
+    for (unsigned c = 0; c < 8 && split.bits < leaf.bits; ++c) {
+      if (children[c].empty()) continue;
+      Unit child = o;
+      for (int a = 0; a < 3; ++a) child[a] += ((c >> a) & 1u) << (level - 1);
+      Choice ch = self(self, child, level - 1, children[c], &m.translation);
+      split.bits += ch.bits;
+      split.units.insert(split.units.end(), ch.units.begin(), ch.units.end());
+    }
+    return split.bits < leaf.bits ? split : leaf;
+  };
+  std::map<Cell_key, std::vector<Cell_key>> macroblocks;  // raster order: the -x, -y, -z ones first
+  for (const auto& m : members) {
+    const auto u = cell_origin(m.first);
+    macroblocks[cell_key(u[0] >> split_levels, u[1] >> split_levels, u[2] >> split_levels)].push_back(m.first);
+  }
+  for (const auto& [key, list] : macroblocks) {
+    Unit o = cell_origin(key);
+    for (auto& c : o) c <<= split_levels;
+    for (auto& [unit, motion] : solve(solve, o, split_levels, list, nullptr).units) out[unit] = motion;
   }
   return out;
 }

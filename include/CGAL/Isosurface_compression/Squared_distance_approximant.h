@@ -76,6 +76,19 @@ public:
     return sample({{std::llround(y[0] / spacing), std::llround(y[1] / spacing), std::llround(y[2] / spacing)}});
   }
 
+  /// The squared distance at the point nearest y of the coarser lattice of spacing
+  /// 2^(level - 1) voxels (level >= 1; level 0 is nearest_sample()), cached per level: the
+  /// downsampled distance of the hierarchical motion search.
+  double coarse_sample(const Eigen::Vector3d& y, int level) {
+    if (level == 0) return nearest_sample(y);
+    const double h = std::ldexp(1.0, level - 1);
+    const std::array<std::int64_t, 3> k{{std::llround(y[0] / h), std::llround(y[1] / h), std::llround(y[2] / h)}};
+    if (coarse_.size() < std::size_t(level)) coarse_.resize(std::size_t(level));
+    auto [it, inserted] = coarse_[std::size_t(level - 1)].try_emplace(key(k), 0.0);
+    if (inserted) it->second = squared_distance(h * Eigen::Vector3d(double(k[0]), double(k[1]), double(k[2])));
+    return it->second;
+  }
+
   /// The approximant q_k valid around y (k = the nearest sample point of spacing h).
   Quadratic_model model(const Eigen::Vector3d& y) {
     std::array<std::int64_t, 3> k;
@@ -143,6 +156,7 @@ private:
   Tree tree_;
   std::unordered_map<std::uint64_t, double> samples_;
   std::unordered_map<std::uint64_t, Coefficients> fits_;
+  std::vector<std::unordered_map<std::uint64_t, double>> coarse_;  // per level >= 1
 };
 
 }  // namespace Isosurface_compression

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The stream container of the isosurface codec (all integers little-endian).
 //
-//   header   "ISOC"  u16 version (4)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//   header   "ISOC"  u16 version (5)  u8 grid exponent n  u8 inside (0 above, 1 below)
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
 //   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
 //            previous frame)  f64 isovalue  f64 normal step  f64 tangential step
@@ -18,7 +18,10 @@
 // the P-frame's connectivity coding (u8, first in its prediction parameters: 1 = in the
 // contexts of the motion-compensated predicted signs, decoded after its motion vectors;
 // 0 = static). Version 4 adds the P-frame's vertex prediction (u8, second in its
-// prediction parameters: 1 = tangential and normal components, 0 = normal only). Every read is bounds-checked; sizes are validated before any allocation that depends
+// prediction parameters: 1 = tangential and normal components, 0 = normal only). Version 5 codes the motion of variable-size blocks: the prediction
+// parameters' block size is the smallest block, followed by the macroblock size (u8), and the
+// motion section holds each macroblock's octree split flags (Motion_coder.h). Streams of other
+// versions are refused with a message naming both versions. Every read is bounds-checked; sizes are validated before any allocation that depends
 // on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
@@ -39,7 +42,7 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-constexpr std::uint16_t stream_version = 4;
+constexpr std::uint16_t stream_version = 5;
 
 enum class Frame_type : std::uint8_t { intra = 0, predicted = 1 };
 
@@ -152,7 +155,8 @@ inline Stream_contents read_stream(const std::uint8_t* data, std::size_t size) {
   internal::Byte_reader r(data + 4, size - 8);
   const auto version = r.get<std::uint16_t>("the version");
   if (version != stream_version)
-    throw Corrupt_stream("unsupported stream version " + std::to_string(version));
+    throw Corrupt_stream("unsupported stream version " + std::to_string(version) + " (this decoder reads version " +
+                         std::to_string(stream_version) + "; re-encode the volumes)");
   if (internal::crc32_of(data, size - 4) != stored)
     throw Corrupt_stream("checksum mismatch: the stream is corrupted or truncated");
   Stream_contents s;
