@@ -28,12 +28,15 @@
 // 3. Choice per block: the RMS exact distance e of the block's vertices (truncated at 1 voxel)
 //    at the final T; above max_registration_error the block is a no-motion block (coded
 //    statically); below, it is one too if the rate model says static coding is cheaper:
-//      bits(predicted) = motion + sum_p min(7, 1 + 2 log2(1 + e_p / normal_step)),
+//      bits(predicted) = motion + sum_p min(7, 1 + 3 log2(1 + e_p / normal_step)),
 //      motion = 1 + sum_a (1 + 2 log2(1 + |T_a - P_a| / motion_step)),
 //      bits(static) = 1 + 7 |P_j|,
 //    P the vector the motion coder predicts from (the parent's, or the median of the coded
 //    -x, -y, -z neighbours'); 7 bits is about what a static vertex costs at the default steps,
-//    and the log terms what an adaptive code of a Laplacian residual of that scale costs.
+//    and the log terms what an adaptive code of a Laplacian residual of that scale costs (the
+//    residual's weight 3 measured best of 1.5, 2, 3, 4, 6 on the deforming metaballs at 8
+//    voxels per frame, and better than 2 on the slow ones and the advected level set; the
+//    motion's weight 1 best of 0.5, 1, 2).
 // Variable block sizes: each macroblock (block_size^3) is an octree down to min_block_size^3;
 // a node's motion is estimated as above (its parent's vector one more candidate), and a node
 // is split where the children's bits plus one split flag are below its own (bottom-up, i.e.
@@ -221,7 +224,7 @@ public:
     double bits = 0;
     for (const Eigen::Vector3d& p : points_) {
       const double e = std::sqrt(std::min(registration_truncation, d2_.squared_distance(p + T)));
-      bits += std::min(static_vertex_bits, 1 + 2 * std::log2(1 + e / normal_step));
+      bits += std::min(static_vertex_bits, 1 + 3 * std::log2(1 + e / normal_step));
     }
     return bits;
   }
