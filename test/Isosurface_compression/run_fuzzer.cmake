@@ -26,8 +26,8 @@ endforeach()
 # Time-varying streams with P-frames, from the generated sequences: variable blocks (split
 # flags; the deforming metaballs split the most), and fixed 8^3 blocks.
 foreach(seed "merging" "splitting" "deforming-8" "merging;--block-size;8;--min-block-size;8")
-  list(GET seed 0 sequence)
-  list(SUBLIST seed 1 -1 flags)
+  set(flags ${seed})
+  list(POP_FRONT flags sequence)
   execute_process(COMMAND ${TOOL} demo --sequence ${sequence} --size 41 --frames 3 ${flags}
                   -o corpus/seed${i}.isoc WORKING_DIRECTORY ${DIR} RESULT_VARIABLE rc OUTPUT_QUIET)
   if(NOT rc EQUAL 0)
