@@ -2,7 +2,8 @@
 # Builds and runs the isosurface-compression benchmark (this codec vs Draco vs xz), writing
 # results/results.json here and the table and plot into doc/Isosurface_compression/; then the
 # time-varying one (frame by frame vs motion prediction), results/sequences.json and
-# doc/Isosurface_compression/time_varying_table.md, time_varying_rate_distortion.svg.
+# doc/Isosurface_compression/time_varying_table.md, time_varying_rate_distortion.svg; then the
+# motion models, results/motion_models.json.
 # Usage: run_benchmark.sh [BUILD_DIR] [--quick]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -19,4 +20,6 @@ python3 "$here/make_report.py" "$here/results/results.json" \
 python3 "$here/make_report.py" "$here/results/sequences.json" \
   "$root/doc/Isosurface_compression/time_varying_table.md" \
   "$root/doc/Isosurface_compression/time_varying_rate_distortion.svg"
-echo "wrote $here/results/{results,sequences}.json and doc/Isosurface_compression/ tables and plots"
+# The motion models on the deforming metaballs and the Enright frames (the manual's table).
+"$build/bin/benchmark_isosurface_compression" --motion-models -o "$here/results/motion_models.json"
+echo "wrote $here/results/{results,sequences,motion_models}.json and doc/Isosurface_compression/ tables and plots"
