@@ -28,7 +28,8 @@ namespace {
 const char* synopsis =
     "extract VOLUME --isovalue A -o MESH\n"
     "       isocodec encode VOLUME... [--isovalue A | --isovalues A1,A2,...] [--step D | --bits B]"
-    " [--mode ff|mp] [--gop N] [--vertex-prediction full|normal] -o STREAM [--report R.json]\n"
+    " [--mode ff|mp] [--gop N] [--block-size B] [--min-block-size b] [--search hierarchical|predictive]"
+    " [--search-radius R] [--vertex-prediction full|normal] -o STREAM [--report R.json]\n"
     "       isocodec decode STREAM -o PATTERN [--level L]\n"
     "       isocodec info STREAM\n"
     "       isocodec demo [--sequence moving|merging|splitting|advected|deforming-2|deforming-4|deforming-8] [--size N] [--frames F]"
