@@ -112,6 +112,39 @@ TEST(SobolevPrior, VelocitiesAreSmootherThanTheL2GradientOnANoisyField) {
   EXPECT_LT(normalized_dirichlet(v_h2), normalized_dirichlet(v_h1));
 }
 
+TEST(SobolevPrior, KeepsItsFactoredMetricWithinTheRefactorizationTolerance) {
+  // A small move changes ML by less than the tolerance: the velocities stay those of the
+  // factored state (and apply() its matrix, so ML ML^-1 = Id holds); a large one refactors.
+  Discrete_geometry g = irregular_geometry(2);
+  const Vertex_matrix d = fixtures::random_field(g.number_of_vertices(), 1.0, 5);
+  SMF::Sobolev_prior<> exact(1e-2), lagged(1e-2);
+  lagged.set_refactorization_tolerance(0.05);
+  EXPECT_THROW(lagged.set_refactorization_tolerance(-1), SMF::Invalid_input);
+  exact.update(g);
+  lagged.update(g);
+  Vertex_matrix at_start, v, w, back;
+  exact.apply_inverse(g, d, at_start);
+  auto moved = [&](double amplitude) {
+    return Discrete_geometry(g.positions() + fixtures::random_field(g.number_of_vertices(), amplitude, 6), g.faces());
+  };
+  const Discrete_geometry near = moved(1e-4), far = moved(0.2);
+  ASSERT_LT((exact.metric_matrix(near) - exact.metric_matrix(g)).norm(), 0.05 * exact.metric_matrix(g).norm());
+  ASSERT_GT((exact.metric_matrix(far) - exact.metric_matrix(g)).norm(), 0.05 * exact.metric_matrix(g).norm());
+  lagged.update(near);
+  lagged.apply_inverse(near, d, v);
+  EXPECT_LT(fixtures::relative_error(v, at_start), 1e-12);
+  lagged.apply(near, v, back);
+  EXPECT_LT(fixtures::relative_error(back, d), 1e-8);
+  exact.update(near);
+  exact.apply_inverse(near, d, w);
+  EXPECT_GT(fixtures::relative_error(w, at_start), 0);  // the exact prior did move
+  lagged.update(far);
+  exact.update(far);
+  lagged.apply_inverse(far, d, v);
+  exact.apply_inverse(far, d, w);
+  EXPECT_LT(fixtures::relative_error(v, w), 1e-12);
+}
+
 TEST(SobolevPrior, IsScaleInvariantWhenRelativeToArea) {
   // Velocities in the relative scale: G(sX, s^2 d) = G(X, d) since ML scales as s^2.
   Discrete_geometry g = irregular_geometry(2);

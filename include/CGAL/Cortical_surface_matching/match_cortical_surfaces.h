@@ -45,6 +45,9 @@ struct Cortical_matching_options {
   Surface_mesh_matching::Matching_options matching = internal::cortical_matching_defaults();
   double rigid_penalty = 1e-3;  ///< lR of the rigid + H1 prior (< 1 favours rigid motion)
   double smoothness = 1e-2;     ///< lambda of the H1 part, relative to the template's area
+  /// The priors keep their factored metric while it changes by at most this fraction
+  /// (`Sobolev_prior::set_refactorization_tolerance()`; 0 factors it at every step).
+  double refactorization_tolerance = 0.05;
   /// After the coarse-to-fine match, the flow continues on the full-resolution pair under the
   /// plain H1 prior (the rigid component has vanished; text 4.3.2) with the curve constraints:
   /// at most this many explicit steps, then `refinement_implicit_iterations` implicit ones.
@@ -159,6 +162,7 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
     l.target = to_flattened(p).row(0);
   }
   SMF::Rigid_sobolev_prior<> prior(options.rigid_penalty, options.smoothness);
+  prior.set_refactorization_tolerance(options.refactorization_tolerance);
   result.matching = SMM::match_meshes(S, T, prior, matching, np);
   result.iterations = result.matching.iterations;
   result.status = result.matching.status;
@@ -186,6 +190,7 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
     const SMF::Energy_sum<Curve_constraint_energy, SMF::Point_constraint_energy> constraint_energy(curve_energy, landmark_energy);
     const SMF::Energy_sum<SMM::Pseudo_hausdorff_energy, decltype(constraint_energy)> energy(distance, constraint_energy);
     SMF::Sobolev_prior<> h1(options.smoothness);
+    h1.set_refactorization_tolerance(options.refactorization_tolerance);
     SMF::Flow_options flow;
     flow.relative_energy_tolerance = matching.relative_energy_tolerance;
     result.refinement = SMF::explicit_euler_flow(g, energy, h1, flow, np.number_of_iterations(options.refinement_iterations));

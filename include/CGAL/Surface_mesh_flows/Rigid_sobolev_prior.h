@@ -41,6 +41,9 @@ public:
     if (!(rigid_penalty > 0)) throw Invalid_input("rigid + H1 prior: the rigid penalty must be positive");
   }
 
+  /// The H1 part's `Sobolev_prior::set_refactorization_tolerance()` (0: factor S at every update).
+  void set_refactorization_tolerance(double tolerance) { sobolev_.set_refactorization_tolerance(tolerance); }
+
   void update(const Discrete_geometry& g) {
     rigid_motion_.update(g);
     sobolev_.update(g);

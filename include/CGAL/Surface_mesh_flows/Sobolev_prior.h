@@ -21,8 +21,9 @@ enum class Sobolev_scale {
 ///   ML = M - lambda L_d + mu L_d M^-1 L_d          (higher order, mu > 0)
 /// sparse symmetric positive-definite (L_d is negative semi-definite). Velocities are
 /// (ML)^-1 dE/dX: smooth fields are cheap, so the flow of any energy moves smoothly.
-/// A model of `FlowPrior` with a metric matrix; `update()` assembles and factors ML once per
-/// step (cost of one sparse Cholesky), each application is two triangular solves per coordinate.
+/// A model of `FlowPrior` with a metric matrix; `update()` assembles ML once per step and factors
+/// it (cost of one sparse Cholesky) unless `set_refactorization_tolerance()` lets it keep the
+/// last factored ML; each application is two triangular solves per coordinate.
 /// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default SimplicialLDLT)
 template <class SolverTraits = internal::Default_symmetric_solver>
 class Sobolev_prior {
@@ -34,8 +35,22 @@ public:
     if (!(lambda >= 0) || !(mu >= 0)) throw Invalid_input("Sobolev prior: weights must be >= 0");
   }
 
+  /// Keep the factored ML while ||ML(X) - ML_factored||_F <= tolerance ||ML_factored||_F (0, the
+  /// default: factor at every update). A lagged ML is still symmetric positive-definite, so the
+  /// flow still descends; it is the metric of a nearby state (the factorization is most of an
+  /// explicit step's cost on large meshes). `apply()` uses the same, factored, ML.
+  void set_refactorization_tolerance(double tolerance) {
+    if (!(tolerance >= 0)) throw Invalid_input("Sobolev prior: the refactorization tolerance must be >= 0");
+    tolerance_ = tolerance;
+  }
+
   void update(const Discrete_geometry& g) {
-    metric_ = metric_matrix(g);
+    Sparse_matrix metric = metric_matrix(g);
+    if (tolerance_ > 0 && factored_.factored() && metric.rows() == metric_.rows() &&
+        metric.nonZeros() == metric_.nonZeros() &&
+        (metric - metric_).norm() <= tolerance_ * metric_.norm())
+      return;
+    metric_ = std::move(metric);
     if (!factored_.factor(metric_))
       throw std::runtime_error("Sobolev prior: factorization of M - lambda L_d failed");
   }
@@ -66,6 +81,7 @@ public:
 private:
   double lambda_, mu_;
   Sobolev_scale scale_;
+  double tolerance_ = 0;
   Sparse_matrix metric_;
   mutable internal::Factored_matrix<SolverTraits> factored_;
 };
