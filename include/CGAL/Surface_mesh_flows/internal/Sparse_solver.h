@@ -10,6 +10,7 @@
 
 #include <Eigen/IterativeLinearSolvers>
 
+#include <algorithm>
 #include <memory>
 
 namespace CGAL {
@@ -22,15 +23,20 @@ using Default_symmetric_solver =
 /// The default solver for the non-symmetric systems (volume-controlled prior): identity plus a
 /// step-scaled Laplacian-like term, diagonally dominant for the steps fairing uses, so
 /// Jacobi-preconditioned BiCGSTAB is far cheaper than a sparse LU or an ILUT factorization.
-/// A model of CGAL's `SparseLinearAlgebraWithFactorTraits_d`, written here because CGAL's
-/// `Eigen_solver_traits<BiCGSTAB>` has no `factor()`.
+/// The iteration starts from the right-hand side, the solution of the identity part (for a
+/// fairing step the new positions are close to the old ones, which are the right-hand side up
+/// to a step-scaled term). A model of CGAL's `SparseLinearAlgebraWithFactorTraits_d`, written
+/// here because CGAL's `Eigen_solver_traits<BiCGSTAB>` has no `factor()`.
 class Default_general_solver {
 public:
   using Matrix = CGAL::Eigen_sparse_matrix<double>;
   using Vector = CGAL::Eigen_vector<double>;
   using NT = double;
 
-  Default_general_solver() : solver_(std::make_shared<Solver>()) { solver_->setTolerance(1e-13); }
+  /// \param tolerance the relative residual |b - A x| / |b| the iteration stops at
+  explicit Default_general_solver(double tolerance = 1e-13) : solver_(std::make_shared<Solver>()) {
+    solver_->setTolerance(tolerance);
+  }
 
   bool factor(const Matrix& A, NT& D) {
     D = 1;
@@ -38,8 +44,8 @@ public:
     return solver_->info() == Eigen::Success;
   }
   bool linear_solver(const Vector& B, Vector& X) {
-    X = solver_->solve(B);
-    return solver_->info() == Eigen::Success || solver_->error() < 1e-9;
+    X = solver_->solveWithGuess(B, B);
+    return solver_->info() == Eigen::Success || solver_->error() < std::max(1e-9, solver_->tolerance());
   }
   bool linear_solver(const Matrix& A, const Vector& B, Vector& X, NT& D) {
     return factor(A, D) && linear_solver(B, X);
