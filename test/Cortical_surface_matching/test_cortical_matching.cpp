@@ -89,6 +89,12 @@ TEST(Partial_flattening, volume_control_keeps_the_volume) {
   EXPECT_LT(std::abs(c.volume() / before.volume() - 1), 0.2 * std::abs(p.volume() / before.volume() - 1));
   // it flattens too
   EXPECT_LT(CSM::total_absolute_mean_curvature(c), 0.9 * CSM::total_absolute_mean_curvature(before));
+  // the default solver tolerance (1e-8) gives the surface of a 1e-13 solve, to 1e-6 of its size
+  controlled_options.solver_tolerance = 1e-13;
+  CSM::internal::Mesh tight = mesh_of(s.positions, s.faces);
+  ASSERT_TRUE(CSM::partially_flatten(tight, controlled_options).ok());
+  const SMF::Discrete_geometry t = SMF::Discrete_geometry::from_mesh(tight);
+  EXPECT_LT((t.positions() - c.positions()).cwiseAbs().maxCoeff(), 1e-6 * before.bounding_box_diagonal());
 }
 
 TEST(Partial_flattening, rejects_bad_options) {
@@ -96,6 +102,9 @@ TEST(Partial_flattening, rejects_bad_options) {
   CSM::internal::Mesh mesh = mesh_of(s.positions, s.faces);
   CSM::Flattening_options o;
   o.steps = 0;
+  EXPECT_THROW(CSM::partially_flatten(mesh, o), SMF::Invalid_input);
+  o = CSM::Flattening_options();
+  o.solver_tolerance = 0;
   EXPECT_THROW(CSM::partially_flatten(mesh, o), SMF::Invalid_input);
 }
 
@@ -188,6 +197,37 @@ TEST(Field_transfer, majority_and_nearest_corner_on_a_face) {
   EXPECT_EQ(CSM::transfer_labels({p}, {7, 4, 4})[0], 7);
   EXPECT_NEAR(CSM::transfer_scalars({p}, SMF::Vector::LinSpaced(3, 0, 2))(0), 0.3 + 0.4, 1e-12);
   EXPECT_THROW(CSM::transfer_labels({p}, {1, 2}), SMF::Invalid_input);
+}
+
+TEST(Field_transfer, locating_with_normals_keeps_to_the_facing_wall_of_a_fold) {
+  // The two walls of a fold: the floor z = 0 faces up, the roof z = 1 faces down. The point at
+  // z = 0.6 with an upward normal is closer to the roof, which turns its back on it: with
+  // normals it lands on the floor below it; the points near the floor stay there. Reversing
+  // every normal (surfaces oriented against each other) changes nothing.
+  Vertex_matrix V(8, 3);
+  V << 0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 0, 0, 1, 2, 0, 1, 2, 2, 1, 0, 2, 1;
+  Face_matrix F(4, 3);
+  F << 0, 1, 2, 0, 2, 3, 4, 6, 5, 4, 7, 6;
+  Vertex_matrix points(3, 3), normals(3, 3);
+  points << 1.2, 0.8, 0.6, 0.5, 0.5, 0.1, 1.5, 1.5, 0.2;
+  normals << 0, 0, 1, 0, 0, 1, 0, 0, 1;
+  auto height = [&](const std::vector<CSM::Surface_point>& located, int i) {
+    return CSM::evaluate_points(located, V)(i, 2);
+  };
+  const std::vector<CSM::Surface_point> closest = CSM::locate_points(points, V, F);
+  EXPECT_DOUBLE_EQ(height(closest, 0), 1);
+  for (const Vertex_matrix& n : {normals, Vertex_matrix(-normals)}) {
+    const std::vector<CSM::Surface_point> facing = CSM::locate_points(points, V, F, n);
+    const Vertex_matrix p = CSM::evaluate_points(facing, V);
+    EXPECT_LT((p.row(0) - Eigen::RowVector3d(1.2, 0.8, 0)).norm(), 1e-12);
+    EXPECT_LT((p.row(1) - Eigen::RowVector3d(0.5, 0.5, 0)).norm(), 1e-12);
+    EXPECT_LT((p.row(2) - Eigen::RowVector3d(1.5, 1.5, 0)).norm(), 1e-12);
+    for (const CSM::Surface_point& s : facing) {
+      EXPECT_NEAR(s.weights[0] + s.weights[1] + s.weights[2], 1, 1e-12);
+      for (double w : s.weights) EXPECT_GE(w, 0);
+    }
+  }
+  EXPECT_THROW(CSM::locate_points(points, V, F, Vertex_matrix(normals.topRows(2))), SMF::Invalid_input);
 }
 
 TEST(Metrics, dice_and_curve_distance_known_answers) {

@@ -3,6 +3,7 @@
 #define CGAL_CORTICAL_SURFACE_MATCHING_CORTICAL_METRICS_H
 
 #include <CGAL/Cortical_surface_matching/internal/Located_mesh.h>
+#include <CGAL/Surface_mesh_matching/internal/parallel_for.h>
 
 #include <algorithm>
 #include <map>
@@ -64,22 +65,23 @@ struct Surface_distances {
 };
 
 /// Vertex-to-surface distances between (V1, F1) and (V2, F2), through AABB trees.
-/// Cost O((P1 + P2) log) after two O(F log F) tree builds.
+/// Cost O((P1 + P2) log) after two O(F log F) tree builds; the queries run in parallel with TBB.
 inline Surface_distances surface_distances(const Surface_mesh_flows::Vertex_matrix& V1, const Surface_mesh_flows::Face_matrix& F1,
                                            const Surface_mesh_flows::Vertex_matrix& V2, const Surface_mesh_flows::Face_matrix& F2) {
   const internal::Located_mesh first(V1, F1, "surface_distances: the first surface");
   const internal::Located_mesh second(V2, F2, "surface_distances: the second surface");
+  auto distances = [](const Surface_mesh_flows::Vertex_matrix& V, const internal::Located_mesh& to) {
+    Eigen::VectorXd e(V.rows());
+    Surface_mesh_matching::internal::parallel_for(std::size_t(V.rows()), [&](std::size_t i) {
+      e(Eigen::Index(i)) = to.distance(V.row(Eigen::Index(i)));
+    });
+    return e;
+  };
+  const Eigen::VectorXd to_second = distances(V1, second), to_first = distances(V2, first);
   Surface_distances d;
-  for (Eigen::Index i = 0; i < V1.rows(); ++i) {
-    const double e = second.distance(V1.row(i));
-    d.mean_first_to_second += e / double(V1.rows());
-    d.hausdorff = std::max(d.hausdorff, e);
-  }
-  for (Eigen::Index i = 0; i < V2.rows(); ++i) {
-    const double e = first.distance(V2.row(i));
-    d.mean_second_to_first += e / double(V2.rows());
-    d.hausdorff = std::max(d.hausdorff, e);
-  }
+  d.mean_first_to_second = to_second.mean();
+  d.mean_second_to_first = to_first.mean();
+  d.hausdorff = std::max(to_second.maxCoeff(), to_first.maxCoeff());
   d.mean = (d.mean_first_to_second + d.mean_second_to_first) / 2;
   return d;
 }

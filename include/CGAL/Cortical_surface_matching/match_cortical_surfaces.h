@@ -7,6 +7,7 @@
 #include <CGAL/Cortical_surface_matching/partial_flattening.h>
 #include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
 #include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
+#include <CGAL/Surface_mesh_flows/vertex_normals.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
 
 #include <chrono>
@@ -83,8 +84,9 @@ struct Cortical_match {
 ///    (SPEC 2.5), coarse to fine (`Surface_mesh_matching::match_meshes()`), landmarks as point
 ///    constraints; then on the full-resolution pair under plain H1, with the curve constraints
 ///    E = d_H(S', T') + sum_k w_k D_k(chain_k, curve_k) + landmarks, explicit then implicit steps;
-/// 3. each deformed S' vertex is located on T' (closest point: face, barycentric weights) and
-///    evaluated at the same face and weights on T: `mapped`.
+/// 3. each deformed S' vertex is located on T' (closest point on a face facing the vertex's normal,
+///    `locate_points()`: face, barycentric weights) and evaluated at the same face and weights on
+///    T: `mapped`.
 /// Subject curves and landmark targets are given on T and carried to T' the same way.
 /// \tparam TriangleMesh a model of `FaceListGraph` (closed triangle surfaces for volume control)
 /// \param np1 for S: `vertex_point_map`, `vertex_index_map`, `visitor` (each accepted flow step of
@@ -127,18 +129,22 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
   auto start = Clock::now();
   internal::Mesh S = internal::mesh_from_matrices(VS, FS, "the template"), T = internal::mesh_from_matrices(VT, FT, "the subject");
   if (options.flatten) {
-    for (auto [mesh, name] : {std::pair<internal::Mesh*, const char*>{&S, "the template"}, {&T, "the subject"}}) {
-      SMF::Flow_result r;
+    SMF::Flow_result flattened[2];
+    auto flatten = [&](internal::Mesh& mesh, const char* name, SMF::Flow_result& r) {
       try {
-        r = partially_flatten(*mesh, options.flattening);
+        r = partially_flatten(mesh, options.flattening);
       } catch (const SMF::Invalid_input& e) {
         throw SMF::Invalid_input(std::string("flattening ") + name + ": " + e.what());
       }
+    };
+    // concurrently: each flattening's solve is sequential
+    Surface_mesh_matching::internal::parallel_invoke([&] { flatten(S, "the template", flattened[0]); },
+                                                     [&] { flatten(T, "the subject", flattened[1]); });
+    for (const SMF::Flow_result& r : flattened)
       if (!r.ok()) {
         result.status = r.status;
         return result;
       }
-    }
   }
   result.flattened_template = SMF::Discrete_geometry::from_mesh(S).positions();
   result.flattened_subject = SMF::Discrete_geometry::from_mesh(T).positions();
@@ -213,7 +219,10 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
 
   // 3. S' -> T' -> T
   start = Clock::now();
-  result.on_subject = locate_points(result.deformed_template, result.flattened_subject, FT);
+  // on the face facing each vertex's normal: a vertex closest to the far wall of a fold of T'
+  // would flip the triangles around it
+  result.on_subject = locate_points(result.deformed_template, result.flattened_subject, FT,
+                                    SMF::vertex_normals(result.deformed_template, FS));
   result.mapped = evaluate_points(result.on_subject, VT);
   result.mapping_seconds = seconds_since(start);
   return result;

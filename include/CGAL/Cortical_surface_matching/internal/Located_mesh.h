@@ -13,8 +13,12 @@
 #include <CGAL/Polygon_mesh_processing/locate.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <iterator>
 #include <string>
+#include <vector>
 
 namespace CGAL {
 namespace Cortical_surface_matching {
@@ -52,6 +56,56 @@ public:
       : mesh_(mesh_from_matrices(V, F, name)) {
     Polygon_mesh_processing::build_AABB_tree(mesh_, tree_);
     tree_.accelerate_distance_queries();
+    for (Eigen::Index k = 0; k < F.rows(); ++k)
+      for (int c = 0; c < 3; ++c) mean_edge_ += (V.row(F(k, c)) - V.row(F(k, (c + 1) % 3))).norm();
+    mean_edge_ /= double(std::max<Eigen::Index>(1, 3 * F.rows()));
+  }
+
+  /// Whether the normal of `face` points the way of n (positive dot product).
+  bool faces(int face, const Eigen::RowVector3d& n) const {
+    const Mesh::Halfedge_index h = mesh_.halfedge(Mesh::Face_index(std::uint32_t(face)));
+    const Kernel::Vector_3 normal = CGAL::cross_product(mesh_.point(mesh_.target(h)) - mesh_.point(mesh_.source(h)),
+                                                        mesh_.point(mesh_.target(mesh_.next(h))) - mesh_.point(mesh_.target(h)));
+    return normal.x() * n(0) + normal.y() * n(1) + normal.z() * n(2) > 0;
+  }
+
+  /// As `locate()`, but when the closest face turns its back on the normal n (the closest point
+  /// lies on the far wall of a fold), the closest face facing n within 2 d + 2 h (d the closest
+  /// distance, h the mean edge length) instead; the closest face when there is none.
+  void locate_facing(const Eigen::RowVector3d& p, const Eigen::RowVector3d& n, int& face, std::array<int, 3>& corners,
+                     std::array<double, 3>& weights) const {
+    locate(p, face, corners, weights);
+    if (faces(face, n)) return;
+    const Kernel::Point_3 q(p(0), p(1), p(2));
+    const double r = 2 * std::sqrt(tree_.squared_distance(q)) + 2 * mean_edge_;
+    std::vector<typename Tree::Primitive_id> candidates;
+    tree_.all_intersected_primitives(Bbox_3(p(0) - r, p(1) - r, p(2) - r, p(0) + r, p(1) + r, p(2) + r),
+                                     std::back_inserter(candidates));
+    double best = r * r;
+    Mesh::Face_index chosen;
+    Kernel::Point_3 chosen_point;
+    for (Mesh::Face_index f : candidates) {
+      if (!faces(int(f), n)) continue;
+      const Mesh::Halfedge_index h = mesh_.halfedge(f);
+      const Kernel::Triangle_3 t(mesh_.point(mesh_.source(h)), mesh_.point(mesh_.target(h)),
+                                 mesh_.point(mesh_.target(mesh_.next(h))));
+      const Kernel::Point_3 c = Kernel::Construct_projected_point_3()(t, q);
+      const double d = CGAL::squared_distance(c, q);
+      if (d < best) {
+        best = d;
+        chosen = f;
+        chosen_point = c;
+      }
+    }
+    if (chosen == Mesh::null_face()) return;
+    const auto location = Polygon_mesh_processing::locate_in_face(chosen_point, chosen, mesh_);
+    face = int(chosen);
+    const Mesh::Halfedge_index h = mesh_.halfedge(chosen);
+    corners = {int(mesh_.source(h)), int(mesh_.target(h)), int(mesh_.target(mesh_.next(h)))};
+    // the projection lies in the face: clamp the rounding of its coordinates
+    double total = 0;
+    for (int c = 0; c < 3; ++c) total += weights[std::size_t(c)] = std::max(0.0, location.second[std::size_t(c)]);
+    for (double& w : weights) w /= total;
   }
 
   /// Face, its three vertex indices and the barycentric weights of the closest point to p.
@@ -71,6 +125,7 @@ public:
 private:
   Mesh mesh_;
   Tree tree_;
+  double mean_edge_ = 0;
 };
 
 }  // namespace internal
