@@ -256,13 +256,17 @@ def write_tables(runs, path):
         L.append('')
     ok = [r for r in runs if 'report' in r]
     if ok:
-        L += ['## Seconds per stage', '', '| run | template V | subject V | flattening | matching | mapping | total | load |',
-              '|---|---|---|---|---|---|---|---|']
+        L += ['## Seconds per stage', '',
+              'Wall-clock seconds per stage; "CPU" is the process CPU time of the whole run (all threads), '
+              'the measure that depends least on what else runs on the machine.', '',
+              '| run | template V | subject V | flattening | matching | mapping | total | CPU | load |',
+              '|---|---|---|---|---|---|---|---|---|']
         for r in ok:
             rep = r['report']
-            L.append('| %s | %d | %d | %s | %s | %s | %s | %.1f |' % (
+            L.append('| %s | %d | %d | %s | %s | %s | %s | %s | %.1f |' % (
                 r['name'], rep['template_vertices'], rep['subject_vertices'], fmt(sec(rep, 'flattening'), 1),
                 fmt(sec(rep, 'matching'), 1), fmt(sec(rep, 'mapping'), 1), fmt(sec(rep, 'total'), 1),
+                fmt(rep['seconds'].get('cpu', float('nan')), 1),
                 r['load_average_1min']))
         L.append('')
     bad = [r for r in runs if 'report' not in r]

@@ -5,8 +5,8 @@
 # Generated surfaces and the tool's outputs go to $CORTEX_WORK (default a fresh temporary folder),
 # not into the repository. Writes results/cortex.json, doc/Cortical_surface_matching/benchmark_tables.md
 # and, with matplotlib, the pictures in doc/Cortical_surface_matching/.
-# Runs one matching at a time. RUNS="E1 E2 geometry speed" selects groups; APPEND=1 adds them to
-# an earlier run's CORTEX_WORK (the report then covers both).
+# Runs one matching at a time. RUNS="E1 E2 geometry speed" selects groups, E1_AMPLITUDES="2 5 8"
+# the warps of E1; APPEND=1 adds them to an earlier run's CORTEX_WORK (the report then covers both).
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -60,7 +60,7 @@ held=30:15,29:8,28:27,5:21
 for group in $runs; do
   case $group in
   E1)
-    for a in 2 5 8; do
+    for a in ${E1_AMPLITUDES:-2 5 8}; do
       $py warp "$off/fsaverage_lh_white_fs4era.off" "$work/fsaverage_white_warp$a.off" $a $a
       run E1_warp$a E1 "$off/fsaverage5_lh_white.off" "$work/fsaverage_white_warp$a.off" "" "" "" "warp=$a" -- \
         "$fsa5_white" "$work/fsaverage_white_warp$a.off"
@@ -82,7 +82,9 @@ for group in $runs; do
     done ;;
   geometry)
     run geometry_icbm152 geometry "" "" "" "" "" "" -- "$fsa5_pial" "$data/icbm152_brainnet/BrainMesh_ICBM152.lh.mz3"
-    run geometry_civet_lh geometry "" "" "" "" "" "" -- "$fsa5_pial" "$off/civet_brainbrowser_lh.off" ;;
+    # the left hemisphere (vertices 0..40961) of the whole-brain MNI .obj
+    run geometry_civet_lh geometry "" "" "" "" "" "" -- "$fsa5_pial" "$data/civet_brainbrowser/brain-surface.obj.gz" \
+      --first-vertices 40962 ;;
   speed)
     [ -f "$work/fsaverage_white_warp5.off" ] || $py warp "$off/fsaverage_lh_white_fs4era.off" "$work/fsaverage_white_warp5.off" 5 5
     run speed_fsaverage_164k speed "$off/fsaverage_lh_white_fs4era.off" "$work/fsaverage_white_warp5.off" "" "" "" "warp=5" -- \

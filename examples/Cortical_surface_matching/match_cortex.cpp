@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <ctime>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -77,16 +78,21 @@ std::vector<double> numbers_of(const std::string& path, std::size_t line_number,
 // vertices) with a warning for each repair or tolerated problem (an open surface among them:
 // the volume-controlled flattening then refuses it).
 // Labels below 0 (no label in an annotation) count as 0, the unknown label left out of Dice.
-Surface read_surface(const std::string& path, const std::string& labels_path, bool quiet) {
+// first > 0 keeps vertices [0, first) and their faces (one hemisphere of a CIVET surface); the
+// label file then needs at least that many values (the whole file's, or the kept vertices'),
+// of which the first are kept.
+Surface read_surface(const std::string& path, const std::string& labels_path, bool quiet, std::size_t first) {
   Surface s;
   s.name = path;
   CSM::IO::Surface surface;
   CSM::IO::Repair_report repairs;
   try {
     surface = CSM::IO::read_surface(path);
+    if (first > 0) surface = CSM::IO::first_vertices(surface, first);
     repairs = CSM::IO::repair_surface(surface, CSM::IO::Repair_options(), path);
-  } catch (const SMF::Invalid_input& e) {
-    throw Bad_input(e.what());  // the readers' messages name the file
+  } catch (const SMF::Invalid_input& e) {  // the readers' messages name the file, first_vertices' not
+    throw Bad_input(first > 0 && std::string(e.what()).rfind("first_vertices", 0) == 0 ? path + ": " + e.what()
+                                                                                        : std::string(e.what()));
   }
   if (!quiet)
     for (const std::string& message : repairs.messages) std::cerr << "warning: " << path << ": " << message << "\n";
@@ -102,6 +108,7 @@ Surface read_surface(const std::string& path, const std::string& labels_path, bo
     options.expected_vertices = repairs.input_vertices;
     CSM::IO::Labels labels;
     try {
+      options.first_values = first;  // 0: all
       labels = CSM::IO::read_labels(labels_path, options);
     } catch (const SMF::Invalid_input& e) {
       throw Bad_input(std::string(e.what()) + " (" + path + ")");
@@ -265,7 +272,8 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
   report["seconds"] = {{"flattening", match.flattening_seconds},
                        {"matching", match.matching_seconds},
                        {"mapping", match.mapping_seconds},
-                       {"total", seconds}};
+                       {"total", seconds},
+                       {"cpu", double(std::clock()) / CLOCKS_PER_SEC}};  // all threads, reading included
   const CSM::Surface_distances before = CSM::surface_distances(S.V, S.F, T.V, T.F);
   const CSM::Surface_distances after = CSM::surface_distances(match.mapped, S.F, T.V, T.F);
   const CSM::Surface_distances flattened =
@@ -357,6 +365,8 @@ Settings settings_of(const Arguments& args) {
   const long refinement = args.get_int("refinement-iterations", o.refinement_iterations);
   if (refinement < 0) throw Bad_input("match_cortex: --refinement-iterations must be >= 0");
   o.refinement_iterations = int(refinement);
+  o.refactorization_tolerance = args.get_double("refactorization-tolerance", o.refactorization_tolerance);
+  if (!(o.refactorization_tolerance >= 0)) throw Bad_input("match_cortex: --refactorization-tolerance must be >= 0");
   settings.self_intersection_tests = args.has("self-intersection-tests");
   settings.curve_pairs = args.get("curves-from-labels");
   return settings;
@@ -402,6 +412,8 @@ int main(int argc, char** argv) {
          {"curves-from-labels", "A:B,...", "curves = the vertices labelled A next to label B, on both surfaces"},
          {"curve-weight", "W", "weight of each curve term relative to the surface distance (default 1)"},
          {"landmarks", "FILE", "'template_vertex subject_vertex' lines"},
+         {"first-vertices", "N", "keep the subject's vertices 0..N-1 and their faces (e.g. 40962: the left hemisphere of a CIVET brain-surface.obj)"},
+         {"template-first-vertices", "N", "the same for the template"},
          {"no-flatten", "", "match the surfaces themselves, without partial flattening"},
          {"flatten-steps", "N", "implicit fairing steps of the flattening (default 1)"},
          {"flatten-time-step", "T", "step of the flattening relative to the area (default 1e-4)"},
@@ -409,6 +421,7 @@ int main(int argc, char** argv) {
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 100)"},
          {"refinement-iterations", "N", "explicit H1 steps on the full surfaces after the match (default 30)"},
+         {"refactorization-tolerance", "R", "keep the priors' factored metric while it changes by at most R (default 0.05; 0: every step)"},
          {"self-intersection-tests", "", "refuse flow steps that make the flattened template self-intersect"},
          {"report", "FILE", "write the JSON report there too"},
          {"transfer", "FILE", "write the subject's labels carried to the template (.annot, .gii, else text)"}});
@@ -427,8 +440,15 @@ int main(int argc, char** argv) {
       throw Bad_input("match_cortex: give curves either as files or by --curves-from-labels, not both");
     if (args.has("transfer") && !args.has("subject-labels"))
       throw Bad_input("match_cortex: --transfer needs --subject-labels");
-    const Surface S = read_surface(args.positional()[0], args.get("template-labels"), args.has("quiet"));
-    const Surface T = read_surface(args.positional()[1], args.get("subject-labels"), args.has("quiet"));
+    auto first_vertices = [&](const std::string& flag) {
+      const long n = args.get_int(flag, 0);
+      if (n < 0) throw Bad_input("match_cortex: --" + flag + " must be >= 0");
+      return std::size_t(n);
+    };
+    const Surface S = read_surface(args.positional()[0], args.get("template-labels"), args.has("quiet"),
+                                   first_vertices("template-first-vertices"));
+    const Surface T = read_surface(args.positional()[1], args.get("subject-labels"), args.has("quiet"),
+                                   first_vertices("first-vertices"));
     CSM::Cortical_matching_options& o = settings.options;
 
     const double curve_weight = args.get_double("curve-weight", 1.0);

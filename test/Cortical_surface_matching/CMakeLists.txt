@@ -49,4 +49,12 @@ add_tool_test(match_cortex_curve_vertex_out_of_range match_cortex 1 "vertex 7 do
 add_tool_test(match_cortex_missing_curves match_cortex 1 "cannot open"
               ${tri} ${tri} -o ${out} --template-curves ${cm}/missing.txt --subject-curves ${cm}/one_curve.txt)
 add_tool_test(match_cortex_half_curves match_cortex 1 "go together" ${tri} ${tri} -o ${out} --template-curves ${cm}/one_curve.txt)
+# --first-vertices keeps one "hemisphere" (the octahedron, vertices 0-5) of a two-part file
+set(hemispheres ${cm}/two_hemispheres.off)
+add_tool_test(match_cortex_first_vertices match_cortex 0 "subject_vertices.: 6,"
+              ${hemispheres} ${hemispheres} -o ${out} --first-vertices 6 --template-first-vertices 6 --quiet)
+add_tool_test(match_cortex_first_vertices_straddling match_cortex 1 "face 8 joins vertices below and above 7"
+              ${hemispheres} ${hemispheres} -o ${out} --first-vertices 7)
+add_tool_test(match_cortex_first_vertices_too_many match_cortex 1 "11 vertices asked of a surface of 10"
+              ${hemispheres} ${hemispheres} -o ${out} --template-first-vertices 11)
 add_tool_test(match_cortex_bad_volume_control match_cortex 1 "must be in .0, 1." ${tri} ${tri} -o ${out} --volume-control 2)
