@@ -12,6 +12,7 @@
 #include <CGAL/Cortical_surface_matching/IO/read_cortical_data.h>
 #include <CGAL/Cortical_surface_matching/IO/repair_surface.h>
 #include <CGAL/Cortical_surface_matching/IO/text_io.h>
+#include <CGAL/Surface_mesh_matching/IO/vertex_files.h>
 
 #include "Command_line.h"
 #include "Mesh_io.h"
@@ -26,6 +27,7 @@
 
 namespace CSM = CGAL::Cortical_surface_matching;
 namespace SMF = CGAL::Surface_mesh_flows;
+namespace SMM_IO = CGAL::Surface_mesh_matching::IO;
 using namespace command_line;
 using Json = nlohmann::ordered_json;
 
@@ -38,38 +40,6 @@ struct Surface {
   std::vector<int> labels;  // empty without a label file
   CSM::IO::Label_table label_table;  // names and colours, when the label file has them
 };
-
-std::vector<std::string> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Bad_input(path + ": cannot open");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    const std::size_t first = line.find_first_not_of(" \t\r");
-    if (first != std::string::npos && line[first] != '#') lines.push_back(line);
-  }
-  return lines;
-}
-
-// Numbers of one line, all integers (or all numbers with `real`); throws naming the line.
-std::vector<double> numbers_of(const std::string& path, std::size_t line_number, const std::string& line, bool real) {
-  std::istringstream is(line);
-  std::vector<double> v;
-  std::string word;
-  while (is >> word) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = real ? std::stod(word, &used) : double(std::stol(word, &used));
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != word.size() || !std::isfinite(x))
-      throw Bad_input(path + ": line " + std::to_string(line_number) + ": '" + word + "' is not " +
-                      (real ? "a number" : "an integer"));
-    v.push_back(x);
-  }
-  return v;
-}
 
 // Reads a surface in any format of the cortical readers (FreeSurfer, GIfTI, mz3, MNI obj,
 // OFF/PLY/OBJ; gzipped or not) and its labels (.annot, GIfTI label, .label, mz3, text), and
@@ -124,24 +94,12 @@ SMF::Vertex_matrix rows_of(const SMF::Vertex_matrix& X, const std::vector<int>& 
   return out;
 }
 
-std::vector<int> vertex_list(const std::string& path, std::size_t line_number, const std::vector<double>& v,
-                             Eigen::Index vertices) {
-  std::vector<int> out;
-  for (double x : v) {
-    if (x < 0 || x >= double(vertices))
-      throw Bad_input(path + ": line " + std::to_string(line_number) + ": vertex " + std::to_string(long(x)) +
-                      " does not exist (the surface has " + std::to_string(vertices) + " vertices)");
-    out.push_back(int(x));
-  }
-  return out;
-}
-
 // Template curves: one curve a line, template vertex indices. Subject curves: the same number of
 // lines, each either subject vertex indices or "xyz x1 y1 z1 x2 y2 z2 ..." (points on the subject).
 std::vector<CSM::Curve_pair> read_curves(const std::string& template_path, const std::string& subject_path,
                                          const Surface& S, const Surface& T, double weight) {
-  const std::vector<std::string> a = lines_of(template_path), b = lines_of(subject_path);
-  if (a.empty()) throw Bad_input(template_path + ": no curve");
+  const std::vector<SMM_IO::Curve_line> a = SMM_IO::read_curves(template_path, std::size_t(S.V.rows()));
+  const std::vector<SMM_IO::Curve_line> b = SMM_IO::read_curves(subject_path, std::size_t(T.V.rows()), true);
   if (a.size() != b.size())
     throw Bad_input(template_path + " has " + std::to_string(a.size()) + " curves but " + subject_path + " has " +
                     std::to_string(b.size()) + " (one curve a line, in the same order)");
@@ -149,23 +107,8 @@ std::vector<CSM::Curve_pair> read_curves(const std::string& template_path, const
   for (std::size_t k = 0; k < a.size(); ++k) {
     CSM::Curve_pair c;
     c.weight = weight;
-    c.template_vertices = vertex_list(template_path, k + 1, numbers_of(template_path, k + 1, a[k], false), S.V.rows());
-    if (c.template_vertices.empty()) throw Bad_input(template_path + ": line " + std::to_string(k + 1) + ": an empty curve");
-    std::istringstream is(b[k]);
-    std::string first;
-    is >> first;
-    if (first == "xyz") {
-      const std::vector<double> v = numbers_of(subject_path, k + 1, b[k].substr(b[k].find("xyz") + 3), true);
-      if (v.empty() || v.size() % 3 != 0)
-        throw Bad_input(subject_path + ": line " + std::to_string(k + 1) + ": 'xyz' needs a positive multiple of 3 numbers");
-      c.subject_points.resize(Eigen::Index(v.size() / 3), 3);
-      for (std::size_t i = 0; i < v.size(); ++i) c.subject_points(Eigen::Index(i / 3), Eigen::Index(i % 3)) = v[i];
-    } else {
-      const std::vector<int> vertices =
-          vertex_list(subject_path, k + 1, numbers_of(subject_path, k + 1, b[k], false), T.V.rows());
-      if (vertices.empty()) throw Bad_input(subject_path + ": line " + std::to_string(k + 1) + ": an empty curve");
-      c.subject_points = rows_of(T.V, vertices);
-    }
+    c.template_vertices = a[k].vertices;
+    c.subject_points = b[k].vertices.empty() ? b[k].points : rows_of(T.V, b[k].vertices);
     curves.push_back(std::move(c));
   }
   return curves;
@@ -204,13 +147,8 @@ std::vector<CSM::Curve_pair> curves_from_labels(const std::string& pairs, const 
 // "template_vertex subject_vertex" lines.
 std::vector<CGAL::Surface_mesh_matching::Landmark> read_landmarks(const std::string& path, const Surface& S, const Surface& T) {
   std::vector<CGAL::Surface_mesh_matching::Landmark> out;
-  const std::vector<std::string> lines = lines_of(path);
-  for (std::size_t k = 0; k < lines.size(); ++k) {
-    const std::vector<double> v = numbers_of(path, k + 1, lines[k], false);
-    if (v.size() != 2) throw Bad_input(path + ": line " + std::to_string(k + 1) + ": expected 'template_vertex subject_vertex'");
-    const int s = vertex_list(path, k + 1, {v[0]}, S.V.rows())[0], t = vertex_list(path, k + 1, {v[1]}, T.V.rows())[0];
+  for (const auto& [s, t] : SMM_IO::read_vertex_pairs(path, std::size_t(S.V.rows()), std::size_t(T.V.rows()), "subject"))
     out.push_back({s, T.V.row(t)});
-  }
   return out;
 }
 

@@ -1,5 +1,6 @@
 // match_meshes: deforms a template mesh onto a target by the flow of a soft distance under a
 // chosen prior; with no arguments, a built-in demo on a pose pair made from CGAL's hand.
+#include <CGAL/Surface_mesh_matching/IO/vertex_files.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
 #include <CGAL/Surface_mesh_matching/pose_pair.h>
 
@@ -34,57 +35,15 @@ struct Job {
   bool quiet = false;
 };
 
-std::vector<std::string> lines_of(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Bad_input(path + ": cannot open");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);)
-    if (line.find_first_not_of(" \t\r") != std::string::npos && line[line.find_first_not_of(" \t")] != '#')
-      lines.push_back(line);
-  return lines;
-}
-
-std::vector<long> integers_of(const std::string& path, const std::string& line, std::size_t count) {
-  std::istringstream is(line);
-  std::vector<long> v;
-  long x;
-  while (is >> x) v.push_back(x);
-  std::string rest;
-  if (v.size() != count || (is.clear(), is >> rest))
-    throw Bad_input(path + ": expected " + std::to_string(count) + " integer(s) per line, got '" + line + "'");
-  return v;
-}
-
-std::vector<int> read_labels(const std::string& path, std::size_t vertices) {
-  std::vector<int> labels;
-  for (const std::string& line : lines_of(path)) labels.push_back(int(integers_of(path, line, 1)[0]));
-  if (labels.size() != vertices)
-    throw Bad_input(path + ": " + std::to_string(labels.size()) + " labels for a template of " +
-                    std::to_string(vertices) + " vertices (one label per vertex, in vertex order)");
-  return labels;
-}
-
 // "template_vertex target_vertex" lines: the target vertex's position becomes the landmark.
 std::vector<SMM::Landmark> read_landmarks(const std::string& path, const Surface_mesh& tmpl,
                                           const Surface_mesh& target) {
   std::vector<SMM::Landmark> landmarks;
-  for (const std::string& line : lines_of(path)) {
-    const std::vector<long> v = integers_of(path, line, 2);
-    if (v[0] < 0 || v[0] >= long(num_vertices(tmpl)) || v[1] < 0 || v[1] >= long(num_vertices(target)))
-      throw Bad_input(path + ": landmark '" + line + "' refers to a vertex that does not exist");
-    const auto& p = target.point(Surface_mesh::Vertex_index(std::uint32_t(v[1])));
-    landmarks.push_back({int(v[0]), Eigen::RowVector3d(p.x(), p.y(), p.z())});
+  for (const auto& [t, v] : SMM::IO::read_vertex_pairs(path, num_vertices(tmpl), num_vertices(target))) {
+    const auto& p = target.point(Surface_mesh::Vertex_index(std::uint32_t(v)));
+    landmarks.push_back({t, Eigen::RowVector3d(p.x(), p.y(), p.z())});
   }
   return landmarks;
-}
-
-SMF::Part_segmentation::Tree read_part_tree(const std::string& path) {
-  SMF::Part_segmentation::Tree tree;
-  for (const std::string& line : lines_of(path)) {
-    const std::vector<long> v = integers_of(path, line, 2);
-    tree.emplace_back(int(v[0]), int(v[1]));
-  }
-  return tree;
 }
 
 std::size_t self_intersecting_pairs(const Surface_mesh& mesh) {
@@ -347,15 +306,16 @@ int main(int argc, char** argv) {
     const long iterations = args.get_int("iterations", job.options.iterations_per_stage);
     if (iterations < 1) throw Bad_input("match_meshes: --iterations must be positive");
     job.options.iterations_per_stage = int(iterations);
-    if (args.has("segmentation"))
-      job.prior.labels = read_labels(args.get("segmentation"), num_vertices(job.template_mesh));
-    if (args.has("part-tree")) job.prior.part_tree = read_part_tree(args.get("part-tree"));
-    else if (!job.prior.labels.empty())  // a given tree names labels: there a split label stays refused
-      job.prior.labels = connected_parts(job.prior.labels, job.template_mesh, args.get("segmentation"));
     job.prior.volumetric.tetrahedron_quality =
         args.get_double("tet-quality", job.prior.volumetric.tetrahedron_quality);
     job.prior.volumetric.max_tetrahedron_volume =
         args.get_double("tet-max-volume", job.prior.volumetric.max_tetrahedron_volume);
+    // the readers' File_error (an invalid_argument) names the file and line: exit code 1
+    if (args.has("segmentation"))
+      job.prior.labels = SMM::IO::read_vertex_labels(args.get("segmentation"), num_vertices(job.template_mesh));
+    if (args.has("part-tree")) job.prior.part_tree = SMM::IO::read_part_tree(args.get("part-tree"));
+    else if (!job.prior.labels.empty())  // a given tree names labels: there a split label stays refused
+      job.prior.labels = connected_parts(job.prior.labels, job.template_mesh, args.get("segmentation"));
     if (args.has("landmarks"))
       job.options.landmarks = read_landmarks(args.get("landmarks"), job.template_mesh, job.target);
     const std::string report = run(job, args.get("o"), args.get("correspondence"));
