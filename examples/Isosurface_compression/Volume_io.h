@@ -22,11 +22,14 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <charconv>
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -205,80 +208,128 @@ inline std::vector<unsigned char> inflate_exactly(const std::vector<unsigned cha
   return out;
 }
 
-/// Reads a MetaImage volume, 3-D or 4-D: a header (.mhd) naming its data file, or a header
-/// followed by its data (.mha, or any header with ElementDataFile = LOCAL); the data raw or,
-/// with CompressedData = True, zlib-compressed (its CompressedDataSize checked when given).
-inline std::vector<Scalar_grid> read_metaimage(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Bad_input(file + ": cannot open");
+/// What a MetaImage header says: the layout of the samples (`layout.offset` is where the data
+/// starts when they follow the header), the frame count, where the data is and how it is packed.
+struct Metaimage_header {
+  Raw_layout layout;
+  std::size_t frames = 1;
+  std::string data_file;  // "LOCAL" or the path as written
+  bool compressed = false;
+  bool has_compressed_size = false;
+  std::size_t compressed_size = 0;
+};
+
+/// A whole non-negative decimal count, or nullopt.
+inline std::optional<std::size_t> parse_count(const std::string& text) {
+  std::size_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+/// Parses the "Key = Value" lines of a MetaImage header from `in` up to ElementDataFile (the
+/// last key; LOCAL data starts on the next byte). Throws Bad_input naming `file` and the line
+/// on a repeated key, a missing or malformed NDims, DimSize, ElementType, ElementSpacing or
+/// CompressedDataSize, and on dimensions outside the codec's grid.
+inline Metaimage_header parse_metaimage_header(std::istream& in, const std::string& file) {
+  auto trim = [](const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
   std::map<std::string, std::string> keys;
   std::string line;
-  while (std::getline(in, line)) {
+  bool ended = false;
+  for (std::size_t number = 1; !ended && std::getline(in, line); ++number) {
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
-    auto trim = [](std::string s) {
-      const auto b = s.find_first_not_of(" \t\r"), e = s.find_last_not_of(" \t\r");
-      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-    };
-    keys[trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
-    if (trim(line.substr(0, eq)) == "ElementDataFile") break;
+    const std::string key = trim(line.substr(0, eq));
+    if (!keys.emplace(key, trim(line.substr(eq + 1))).second)
+      throw Bad_input(file + ": line " + std::to_string(number) + ": MetaImage key " + key + " given twice");
+    ended = key == "ElementDataFile";
   }
+  if (!ended) throw Bad_input(file + ": MetaImage header lacks ElementDataFile (not a MetaImage header?)");
   auto need = [&](const std::string& k) {
     auto it = keys.find(k);
     if (it == keys.end()) throw Bad_input(file + ": MetaImage header lacks " + k);
     return it->second;
   };
-  const int ndims = std::atoi(need("NDims").c_str());
-  if (ndims != 3 && ndims != 4) throw Bad_input(file + ": NDims must be 3 or 4");
+  Metaimage_header h;
+  const std::string ndims = need("NDims");
+  if (ndims != "3" && ndims != "4") throw Bad_input(file + ": NDims must be 3 or 4, got '" + ndims + "'");
   std::istringstream ds(need("DimSize"));
   std::array<std::size_t, 4> d{{0, 0, 0, 1}};
-  for (int i = 0; i < ndims; ++i)
-    if (!(ds >> d[i])) throw Bad_input(file + ": bad DimSize");
+  for (int i = 0; i < ndims[0] - '0'; ++i) {
+    std::string word;
+    const std::optional<std::size_t> n = (ds >> word) ? parse_count(word) : std::nullopt;
+    if (!n) throw Bad_input(file + ": DimSize needs " + ndims + " whole numbers, got '" + keys["DimSize"] + "'");
+    d[std::size_t(i)] = *n;
+  }
+  if (!(ds >> std::ws).eof()) throw Bad_input(file + ": DimSize has more than NDims = " + ndims + " values");
   static const std::map<std::string, std::string> types = {
       {"MET_UCHAR", "uint8"}, {"MET_CHAR", "int8"}, {"MET_USHORT", "uint16"},
       {"MET_SHORT", "int16"}, {"MET_UINT", "uint32"}, {"MET_INT", "int32"},
       {"MET_FLOAT", "float32"}, {"MET_DOUBLE", "float64"}};
   auto t = types.find(need("ElementType"));
   if (t == types.end()) throw Bad_input(file + ": unsupported ElementType " + need("ElementType"));
-  Raw_layout layout;
-  layout.dims = {{d[0], d[1], d[2]}};
-  layout.type = t->second;
+  h.layout.dims = {{d[0], d[1], d[2]}};
+  h.layout.type = t->second;
+  h.frames = d[3];
+  check_dims(h.layout.dims, h.frames, file);
   if (keys.count("ElementSpacing")) {
     std::istringstream ss(keys["ElementSpacing"]);
-    for (auto& s : layout.spacing)
-      if (!(ss >> s) || !(s > 0)) throw Bad_input(file + ": bad ElementSpacing");
+    for (auto& s : h.layout.spacing)
+      if (!(ss >> s) || !(s > 0) || !std::isfinite(s)) throw Bad_input(file + ": bad ElementSpacing");
   }
   for (const char* k : {"ElementByteOrderMSB", "BinaryDataByteOrderMSB"})
-    if (keys.count(k) && keys[k] == "True") layout.big_endian = true;
-  std::string data = need("ElementDataFile");
-  if (data.empty()) throw Bad_input(file + ": empty ElementDataFile");
-  const std::size_t frames = d[3];
+    if (keys.count(k) && keys[k] == "True") h.layout.big_endian = true;
+  h.data_file = need("ElementDataFile");
+  if (h.data_file.empty()) throw Bad_input(file + ": empty ElementDataFile");
+  h.compressed = keys.count("CompressedData") && keys["CompressedData"] == "True";
+  if (h.compressed && keys.count("CompressedDataSize")) {
+    const std::optional<std::size_t> n = parse_count(keys["CompressedDataSize"]);
+    if (!n) throw Bad_input(file + ": bad CompressedDataSize '" + keys["CompressedDataSize"] + "'");
+    h.has_compressed_size = true;
+    h.compressed_size = *n;
+  }
+  if (h.data_file == "LOCAL") {
+    const std::streamoff offset = in.tellg();
+    h.layout.offset = offset < 0 ? 0 : std::size_t(offset);
+  }
+  return h;
+}
+
+/// The volumes of `header` from its compressed data `packed` (named `data` in messages).
+inline std::vector<Scalar_grid> decode_compressed_metaimage(const Metaimage_header& header,
+                                                            const std::vector<unsigned char>& packed,
+                                                            const std::string& data) {
+  if (header.has_compressed_size && header.compressed_size != packed.size())
+    throw Bad_input(data + ": CompressedDataSize is " + std::to_string(header.compressed_size) + " but " + data +
+                    " holds " + std::to_string(packed.size()) +
+                    " bytes of compressed data (truncated or a wrong header)");
+  const Raw_layout& l = header.layout;
+  const std::size_t expected = header.frames * l.dims[0] * l.dims[1] * l.dims[2] * type_size(l.type);
+  return decode_samples(inflate_exactly(packed, expected, data), l, header.frames);
+}
+
+/// Reads a MetaImage volume, 3-D or 4-D: a header (.mhd) naming its data file, or a header
+/// followed by its data (.mha, or any header with ElementDataFile = LOCAL); the data raw or,
+/// with CompressedData = True, zlib-compressed (its CompressedDataSize checked when given).
+inline std::vector<Scalar_grid> read_metaimage(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Bad_input(file + ": cannot open");
+  Metaimage_header header = parse_metaimage_header(in, file);
+  std::string data = header.data_file;
   if (data == "LOCAL") {  // the data follows the header line
-    layout.offset = std::size_t(in.tellg());
     data = file;
   } else {
+    header.layout.offset = 0;
     const auto slash = file.find_last_of('/');
     if (slash != std::string::npos && data.front() != '/') data = file.substr(0, slash + 1) + data;
     if (!std::ifstream(data, std::ios::binary))
       throw Bad_input(file + ": cannot open its data file " + data);
   }
-  if (!(keys.count("CompressedData") && keys["CompressedData"] == "True"))
-    return read_raw(data, layout, frames);
-  check_dims(layout.dims, frames, file);
-  const std::vector<unsigned char> packed = read_tail(data, layout.offset);
-  if (keys.count("CompressedDataSize")) {
-    std::istringstream cs(keys["CompressedDataSize"]);
-    std::size_t declared = 0;
-    if (!(cs >> declared) || !(cs >> std::ws).eof())
-      throw Bad_input(file + ": bad CompressedDataSize");
-    if (declared != packed.size())
-      throw Bad_input(file + ": CompressedDataSize is " + std::to_string(declared) + " but " +
-                      data + " holds " + std::to_string(packed.size()) +
-                      " bytes of compressed data (truncated or a wrong header)");
-  }
-  const std::size_t expected =
-      frames * layout.dims[0] * layout.dims[1] * layout.dims[2] * type_size(layout.type);
-  return decode_samples(inflate_exactly(packed, expected, data), layout, frames);
+  if (!header.compressed) return read_raw(data, header.layout, header.frames);
+  return decode_compressed_metaimage(header, read_tail(data, header.layout.offset), data);
 }
 
 #ifdef ISOCODEC_WITH_NIFTI
