@@ -25,3 +25,40 @@ function(add_tool_test name tool expected_exit message)
                    -DEXPECTED_EXIT=${expected_exit} "-DEXPECTED_MESSAGE=${message}"
                    -P ${PROJECT_SOURCE_DIR}/cmake/Expect_tool_result.cmake)
 endfunction()
+
+# add_package_fuzzer(NAME SOURCE SEEDS DIR [SECONDS N] [INCLUDES dirs...] [LIBRARIES flags...]):
+# a libFuzzer target of the project's parsers, compiled with clang (whatever the project's
+# compiler) under AddressSanitizer and UndefinedBehaviorSanitizer, and a test NAME that runs
+# it for N seconds (default 10) on a corpus seeded with the files of DIR. Without clang it is
+# skipped with a message. For long runs: build/test/<Package>/NAME -runs=1000000 CORPUS.
+function(add_package_fuzzer name source)
+  cmake_parse_arguments(F "" "SEEDS;SECONDS;TEST_NAME" "INCLUDES;LIBRARIES" ${ARGN})
+  find_program(CLANGXX_PROGRAM NAMES clang++ clang++-16 clang++-15 clang++-14)
+  if(NOT CLANGXX_PROGRAM)
+    message(STATUS "clang++ not found: the fuzzer ${name} is not built")
+    return()
+  endif()
+  if(NOT F_SECONDS)
+    set(F_SECONDS 10)
+  endif()
+  if(NOT F_TEST_NAME)
+    set(F_TEST_NAME ${name})
+  endif()
+  set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  get_target_property(eigen_includes Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(include_flags -I${PROJECT_SOURCE_DIR}/include -I${eigen_includes})
+  foreach(dir ${F_INCLUDES})
+    list(APPEND include_flags -I${dir})
+  endforeach()
+  file(GLOB_RECURSE headers ${PROJECT_SOURCE_DIR}/include/*.h ${PROJECT_SOURCE_DIR}/examples/*.h)
+  add_custom_command(OUTPUT ${fuzzer}
+    COMMAND ${CLANGXX_PROGRAM} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
+            -fno-sanitize-recover=undefined ${include_flags}
+            ${CMAKE_CURRENT_SOURCE_DIR}/${source} -o ${fuzzer} ${F_LIBRARIES}
+    DEPENDS ${source} ${headers}
+    COMMENT "Building the fuzzer ${name} with clang")
+  add_custom_target(${name} ALL DEPENDS ${fuzzer})
+  add_test(NAME ${F_TEST_NAME} COMMAND ${CMAKE_COMMAND} -DFUZZER=${fuzzer} -DSEEDS=${F_SEEDS}
+           -DDIR=${CMAKE_CURRENT_BINARY_DIR}/${name}_run -DSECONDS=${F_SECONDS}
+           -P ${PROJECT_SOURCE_DIR}/cmake/Run_fuzzer.cmake)
+endfunction()

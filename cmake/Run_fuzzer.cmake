@@ -1,5 +1,5 @@
-# Runs the parser fuzzer for a bounded time on a corpus seeded with the tiny files of
-# data/cortex/fuzz_seeds. Usage: cmake -DFUZZER=fuzz_parsers -DSEEDS=dir -DDIR=dir -DSECONDS=n -P ...
+# Runs a parser fuzzer (see add_package_fuzzer) for a bounded time on a corpus seeded with the
+# tiny files of SEEDS. Usage: cmake -DFUZZER=fuzzer -DSEEDS=dir -DDIR=dir -DSECONDS=n -P ...
 file(REMOVE_RECURSE ${DIR})
 file(MAKE_DIRECTORY ${DIR}/corpus)
 file(GLOB seeds ${SEEDS}/*)

@@ -34,3 +34,9 @@ if(CLANGXX_PROGRAM)
 else()
   message(STATUS "clang++ not found: the decoder fuzzer is not built")
 endif()
+
+# libFuzzer target of isocodec's MetaImage header and compressed-data reader.
+add_package_fuzzer(fuzz_metaimage fuzz_metaimage.cpp TEST_NAME isocodec.fuzz_metaimage
+                   SEEDS ${PROJECT_SOURCE_DIR}/data/fuzz_seeds/metaimage
+                   INCLUDES ${PROJECT_SOURCE_DIR}/examples/common ${PROJECT_SOURCE_DIR}/examples/Isosurface_compression
+                   LIBRARIES -lz -lgmp)

@@ -1,5 +1,9 @@
 add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp test_spectral_start.cpp)
 
+# libFuzzer target of the label, landmark, part-tree and curve readers, run briefly as a test.
+add_package_fuzzer(fuzz_vertex_files fuzz_vertex_files.cpp TEST_NAME matching_io.fuzz_vertex_files
+                   SEEDS ${PROJECT_SOURCE_DIR}/data/fuzz_seeds/vertex_files)
+
 # match_meshes on bad input: a clear message and exit code 1.
 set(bad ${PROJECT_SOURCE_DIR}/data/bad_meshes)
 set(good ${PROJECT_SOURCE_DIR}/data/bad_meshes/open_triangle.off)
