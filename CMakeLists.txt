@@ -15,6 +15,16 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(CTest)  # before the dependencies: defines BUILD_TESTING (ON by default)
 
+# -DDSA_SANITIZE=ON: every tool, test and benchmark built with AddressSanitizer (memory errors,
+# leaks) and UndefinedBehaviorSanitizer (overflow, bad shifts, misaligned or null access), which
+# abort on the first report (scripts/test-sanitizers builds and runs a fast subset so).
+option(DSA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(DSA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
