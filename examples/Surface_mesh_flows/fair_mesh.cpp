@@ -5,6 +5,9 @@
 #include "Mesh_io.h"
 #include "Mesh_noise.h"
 
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -24,26 +27,28 @@ struct Fairing_report {
   double volume_before = 0, volume_after = 0, area_before = 0, area_after = 0, seconds = 0;
   bool closed = true;
 
+  // The JSON report; an open mesh encloses no volume, so its volume fields are null.
   std::string json() const {
-    std::ostringstream os;
-    os << std::setprecision(10) << "{\n"
-       << "  \"input\": \"" << input << "\",\n"
-       << "  \"vertices\": " << vertices << ",\n"
-       << "  \"time_step\": " << options.time_step << ",\n"
-       << "  \"volume_control\": " << options.volume_control << ",\n"
-       << "  \"higher_order\": " << options.higher_order << ",\n"
-       << "  \"iterations_requested\": " << iterations_requested << ",\n"
-       << "  \"iterations\": " << result.iterations << ",\n"
-       << "  \"rejected_steps\": " << result.rejected_steps << ",\n"
-       << "  \"status\": \"" << SMF::to_string(result.status) << "\",\n"
-       << "  \"closed\": " << (closed ? "true" : "false") << ",\n"
-       << "  \"volume_before\": " << volume_before << ",\n"
-       << "  \"volume_after\": " << volume_after << ",\n"
-       << "  \"volume_change_percent\": " << 100 * (volume_after - volume_before) / volume_before << ",\n"
-       << "  \"area_before\": " << area_before << ",\n"
-       << "  \"area_after\": " << area_after << ",\n"
-       << "  \"seconds\": " << seconds << "\n}\n";
-    return os.str();
+    auto volume = [&](double v) { return closed && std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    const nlohmann::ordered_json report = {
+        {"input", input},
+        {"vertices", vertices},
+        {"time_step", options.time_step},
+        {"volume_control", options.volume_control},
+        {"higher_order", options.higher_order},
+        {"iterations_requested", iterations_requested},
+        {"iterations", result.iterations},
+        {"rejected_steps", result.rejected_steps},
+        {"status", SMF::to_string(result.status)},
+        {"closed", closed},
+        {"boundary", closed ? "none" : options.keep_boundary ? "kept" : "free"},
+        {"volume_before", volume(volume_before)},
+        {"volume_after", volume(volume_after)},
+        {"volume_change_percent", volume(100 * (volume_after - volume_before) / volume_before)},
+        {"area_before", area_before},
+        {"area_after", area_after},
+        {"seconds", seconds}};
+    return report.dump(2) + "\n";
   }
 };
 
@@ -107,6 +112,7 @@ int main(int argc, char** argv) {
          {"iterations", "N", "number of implicit steps (default 10)"},
          {"volume-control", "LAMBDA", "in (0,1]; 1 = plain fairing (default), 1e-6 keeps volume"},
          {"higher-order", "MU", "weight of the higher-order term relative to area^2 (default 0)"},
+         {"free-boundary", "", "open meshes: let the boundary move (default: kept in place)"},
          {"report", "FILE", "write a JSON report (volumes, areas, seconds, status)"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
@@ -122,6 +128,7 @@ int main(int argc, char** argv) {
     options.time_step = args.get_double("time-step", options.time_step);
     options.volume_control = args.get_double("volume-control", options.volume_control);
     options.higher_order = args.get_double("higher-order", options.higher_order);
+    options.keep_boundary = !args.has("free-boundary");
     const long iterations = args.get_int("iterations", 10);
     if (iterations < 1 || iterations > 1000000) throw Bad_input("fair_mesh: --iterations must be in [1, 1e6]");
 

@@ -2,6 +2,8 @@
 #ifndef CGAL_SURFACE_MESH_FLOWS_FLOW_OPTIONS_H
 #define CGAL_SURFACE_MESH_FLOWS_FLOW_OPTIONS_H
 
+#include <vector>
+
 namespace CGAL {
 namespace Surface_mesh_flows {
 
@@ -28,6 +30,10 @@ struct Flow_options {
   /// Matrix-free implicit steps (priors without a sparse matrix): CG tolerance and budget.
   double cg_tolerance = 1e-12;
   int cg_max_iterations = 500;
+  /// Implicit steps of priors with a sparse metric (`metric_matrix`): flags of the vertices held
+  /// where they are (Dirichlet conditions: an open mesh's boundary, vertices on no face).
+  /// Empty (default): none. Other priors and the explicit flow refuse a non-empty set.
+  std::vector<bool> fixed_vertices;
 };
 
 }  // namespace Surface_mesh_flows

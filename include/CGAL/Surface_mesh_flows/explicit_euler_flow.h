@@ -29,6 +29,8 @@ template <class Energy, class Prior, class NamedParameters = parameters::Default
 Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energy, Prior& prior,
                                 const Flow_options& options = Flow_options(),
                                 const NamedParameters& np = parameters::default_values()) {
+  if (!options.fixed_vertices.empty())
+    throw Invalid_input("explicit Euler flow: fixed_vertices is for implicit flows only");
   internal::Flow_driver<NamedParameters> driver(geometry, options, np);
   Flow_result& result = driver.result();
   Vertex_matrix X = geometry.positions(), dE, velocity, trial;

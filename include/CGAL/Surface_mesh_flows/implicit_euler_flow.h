@@ -49,6 +49,26 @@ bool matrix_free_implicit_step(const Discrete_geometry& g, const Prior& prior,
   return r.squaredNorm() <= 1e4 * stop;
 }
 
+// Dirichlet conditions X'_i = X_i on the fixed vertices of S X' = rhs, keeping S symmetric:
+// the fixed rows and columns become those of the identity, the columns' products with X_i move
+// to the right-hand side of the free rows (S_ff X'_f = rhs_f - S_fc X_c).
+inline void fix_vertices(Sparse_matrix& S, Vertex_matrix& rhs, const std::vector<bool>& fixed,
+                         const Vertex_matrix& X) {
+  for (int k = 0; k < S.outerSize(); ++k)
+    for (Sparse_matrix::InnerIterator it(S, k); it; ++it) {
+      const auto i = it.row(), j = it.col();
+      if (!fixed[std::size_t(i)] && !fixed[std::size_t(j)]) continue;
+      if (!fixed[std::size_t(i)]) rhs.row(i) -= it.value() * X.row(j);
+      it.valueRef() = i == j ? 1.0 : 0.0;
+    }
+  S.prune(0.0);
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    if (fixed[std::size_t(i)]) {
+      if (S.coeff(i, i) != 1.0) S.coeffRef(i, i) = 1.0;  // a vertex on no face has no diagonal entry
+      rhs.row(i) = X.row(i);
+    }
+}
+
 }  // namespace internal
 
 /// Implicit (linearized) Euler flow (SPEC 1, eq. 3.12). With the energy linearized at the
@@ -60,6 +80,7 @@ bool matrix_free_implicit_step(const Discrete_geometry& g, const Prior& prior,
 ///   CG on (ML + dt A) X' = ML X - dt B      other priors (matrix-free, needs `apply`)
 /// Implicit steps are stable for large dt; with `require_energy_decrease` (default) a step that
 /// increases the energy is shortened and retried, and the nominal dt is restored afterwards.
+/// `options.fixed_vertices` holds vertices in place (metric form only).
 ///
 /// \tparam Energy a model of `FlowEnergy` with `linearization()`
 /// \tparam Prior a model of `FlowPrior` with `metric_matrix()`, `inverse_matrix()` or `apply()`
@@ -75,6 +96,10 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   static_assert(internal::has_metric_matrix<Prior>::value ||
                     internal::has_inverse_matrix<Prior>::value || internal::has_apply<Prior>::value,
                 "implicit_euler_flow needs a prior with metric_matrix(), inverse_matrix() or apply()");
+  const bool fixing = !options.fixed_vertices.empty();
+  if (fixing && (!internal::has_metric_matrix<Prior>::value ||
+                 options.fixed_vertices.size() != std::size_t(geometry.number_of_vertices())))
+    throw Invalid_input("implicit Euler flow: fixed_vertices needs a prior with a sparse metric and one flag per vertex");
   internal::Flow_driver<NamedParameters> driver(geometry, options, np);
   Flow_result& result = driver.result();
   double E = energy.value(geometry);
@@ -127,7 +152,9 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
             internal::Solver_from_parameters<NamedParameters,
                                              internal::Default_symmetric_solver>::get(np));
         Vertex_matrix rhs = metric * X - dt * B;
-        solved = system.factor(Sparse_matrix(metric + dt * A)) && system.solve(rhs, trial);
+        Sparse_matrix S = metric + dt * A;
+        if (fixing) internal::fix_vertices(S, rhs, options.fixed_vertices, X);
+        solved = system.factor(S) && system.solve(rhs, trial);
       } else if constexpr (internal::has_inverse_matrix<Prior>::value) {
         using Solver = typename internal::Solver_from_parameters<
             NamedParameters, internal::Default_general_solver>::type;

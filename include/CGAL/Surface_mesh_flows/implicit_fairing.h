@@ -8,6 +8,10 @@
 #include <CGAL/Surface_mesh_flows/Volume_controlled_prior.h>
 #include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 namespace CGAL {
 namespace Surface_mesh_flows {
 
@@ -23,6 +27,11 @@ struct Fairing_options {
   /// control.
   double higher_order = 0;
   Mass_kind mass = Mass_kind::barycentric;
+  /// Open meshes: the boundary vertices stay where they are (true, default: the fairing of a
+  /// patch with its rim kept, as CGAL's `fair()`), or move with the flow (false: the natural
+  /// boundary condition, under which the boundary curve shortens too). Vertices on no face
+  /// never move.
+  bool keep_boundary = true;
 };
 
 /// Implicit fairing: the implicit flow of the surface area (SPEC 2.4 and 2.6), one of
@@ -30,7 +39,8 @@ struct Fairing_options {
 ///   higher order (mu > 0):          (M - dt L_d + mu L_d M^-1 L_d) X' = (M + mu L_d M^-1 L_d) X
 ///   volume-controlled (lambda < 1): (Id - dt L_VP^-1 M^-1 L_d) X' = X
 /// for `number_of_iterations` steps (default 1). The cotangent weights, masses and normals are
-/// those of the current step. A step that would collapse a face or increase the area is
+/// those of the current step. On an open mesh the boundary is kept (`keep_boundary`): the
+/// boundary rows become X'_i = X_i, so each step minimizes the area with the rim fixed. A step that would collapse a face or increase the area is
 /// shortened; when no shortened step helps (status `stalled`: on CGAL's bull, camel and man a
 /// thin feature collapses to needle triangles after a few steps of 1e-4) the mesh gets the last
 /// accepted state, the smoothest one reached, and `iterations` says how many steps it took. On
@@ -64,6 +74,17 @@ Flow_result implicit_fairing(TriangleMesh& mesh, const Fairing_options& options 
 
   Flow_options flow;
   flow.time_step = options.time_step * area;
+  std::vector<bool> fixed(std::size_t(geometry.number_of_vertices()), true);
+  for (Eigen::Index f = 0; f < geometry.faces().rows(); ++f)
+    for (int c = 0; c < 3; ++c) fixed[std::size_t(geometry.faces()(f, c))] = false;
+  if (volume_controlled)
+    for (std::size_t v = 0; v < fixed.size(); ++v)
+      if (fixed[v])
+        throw Invalid_input("implicit fairing: vertex " + std::to_string(v) +
+                            " is on no face; volume control needs every vertex on the surface");
+  if (options.keep_boundary)
+    for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = fixed[v] || geometry.is_boundary_vertex()[v];
+  if (std::find(fixed.begin(), fixed.end(), true) != fixed.end()) flow.fixed_vertices = std::move(fixed);
   flow.relative_energy_tolerance = 0;  // a fixed number of steps, as fairing is used
   const int steps = parameters::choose_parameter(
       parameters::get_parameter(np, internal_np::number_of_iterations), 1);
