@@ -1,4 +1,5 @@
-add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp test_spectral_start.cpp)
+add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp test_spectral_start.cpp
+                 test_vertex_files.cpp)
 
 # libFuzzer target of the label, landmark, part-tree and curve readers, run briefly as a test.
 add_package_fuzzer(fuzz_vertex_files fuzz_vertex_files.cpp TEST_NAME matching_io.fuzz_vertex_files
