@@ -6,6 +6,7 @@
 
 #include <CGAL/Cortical_surface_matching/IO/Cortical_data.h>
 #include <CGAL/Cortical_surface_matching/IO/internal/File_bytes.h>
+#include <CGAL/Deformable_shape_analysis/IO/off_counts_problem.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/OBJ.h>
@@ -33,7 +34,13 @@ inline Surface parse_polygon_soup(const std::string& bytes, const std::string& e
   std::istringstream in(bytes, std::ios::in | std::ios::binary);
   bool ok = false;
   try {
-    if (extension == ".off") ok = CGAL::IO::read_OFF(in, points, polygons);
+    if (extension == ".off") {
+      const std::string problem = Deformable_shape_analysis::IO::off_counts_problem(in, bytes.size());
+      if (!problem.empty()) throw Io_error(path, problem);
+      in.clear();
+      in.seekg(0);
+      ok = CGAL::IO::read_OFF(in, points, polygons);
+    }
     else if (extension == ".ply") ok = CGAL::IO::read_PLY(in, points, polygons);
     else if (extension == ".obj") ok = CGAL::IO::read_OBJ(in, points, polygons);
     else throw Io_error(path, "unknown surface format \"" + extension + "\" (OFF, PLY, OBJ, FreeSurfer, GIfTI, mz3, MNI obj are read)");
