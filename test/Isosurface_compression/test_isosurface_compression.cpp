@@ -831,6 +831,15 @@ TEST(MetaImage, BadInputIsRejectedWithAClearMessage) {
                   "cannot open its data file");
   expect_rejected(d / "missing_raw.mhd", v.header("ElementDataFile = absent.raw\n"),
                   "cannot open its data file");
+  // Header lines that are not what they claim.
+  auto header = [&](const std::string& lines) { return lines + "ElementType = MET_SHORT\nElementDataFile = LOCAL\n" + raw; };
+  expect_rejected(d / "repeated_key.mha", header("NDims = 3\nDimSize = 7 5 6\nDimSize = 7 5 3\n"),
+                  "line 3: MetaImage key DimSize given twice");
+  expect_rejected(d / "negative_dim.mha", header("NDims = 3\nDimSize = 7 -5 6\n"), "DimSize needs 3 whole numbers");
+  expect_rejected(d / "extra_dim.mha", header("NDims = 3\nDimSize = 7 5 3 2\n"), "DimSize has more than NDims = 3 values");
+  expect_rejected(d / "ndims_word.mha", header("NDims = 3abc\nDimSize = 7 5 6\n"), "NDims must be 3 or 4, got '3abc'");
+  expect_rejected(d / "huge_dim.mha", header("NDims = 3\nDimSize = 7 5 99999999999999999999\n"), "DimSize needs 3 whole numbers");
+  expect_rejected(d / "no_data_key.mha", "NDims = 3\nDimSize = 7 5 6\n", "lacks ElementDataFile");
   fs::remove_all(d);
 }
 

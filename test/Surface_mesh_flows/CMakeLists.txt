@@ -26,3 +26,16 @@ add_tool_test(fair_mesh_open_mesh_plain fair_mesh 0 "volume_after" ${bad}/open_t
 # accepted state with a warning and exits 0.
 add_tool_test(fair_mesh_stalled_fairing_writes_last_state fair_mesh 0 "\"status\": \"stalled\".*stalled after [1-9] of 10 steps"
               ${CGAL_SAMPLE_MESH_DIR}/bull.off -o ${out} --quiet)
+# Counts no file of that size can hold: refused before CGAL's reader allocates for them.
+add_tool_test(fair_mesh_huge_counts fair_mesh 1 "declares 2000000000 vertices and 1 faces, more than its" ${bad}/huge_counts.off -o ${out})
+add_tool_test(fair_mesh_huge_face_degree fair_mesh 1 "line 6: face 0 declares 2000000000 vertices" ${bad}/huge_face_degree.off -o ${out})
+# Open meshes are faired with their boundary kept (CGAL's open cube has a vertex on no face;
+# the tetrahedron pierced by a triangle has an open component).
+set(robustness ${SHARED_DATA_DIR}/meshes/robustness)
+if(EXISTS ${robustness})
+  foreach(mesh cube-ouvert elephant-with-holes tetra_intersected_by_triangle)
+    add_tool_test(fair_mesh_open_${mesh} fair_mesh 0 "\"boundary\": \"kept\"" ${robustness}/${mesh}.off -o ${out} --quiet)
+  endforeach()
+else()
+  message(STATUS "${robustness} absent: the fair_mesh tests on CGAL's open meshes are skipped")
+endif()
