@@ -11,9 +11,11 @@
 #include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
 #include <CGAL/Surface_mesh_flows/implicit_fairing.h>
 
+#include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include "Mesh_noise.h"
+#include "expect_invalid.h"
 #include "test_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -210,6 +212,76 @@ TEST(Fairing, AStalledFairingReturnsItsLastAcceptedState) {
   ASSERT_TRUE(SMF::implicit_fairing(again, options, CGAL::parameters::number_of_iterations(r.iterations)).ok());
   const auto X = Discrete_geometry::from_mesh(mesh).positions(), Y = Discrete_geometry::from_mesh(again).positions();
   EXPECT_LE((X - Y).cwiseAbs().maxCoeff(), 1e-12 * Discrete_geometry::from_mesh(input).bounding_box_diagonal());
+}
+
+// The upper half of an icosphere (faces with their centroid above z = 0.1): an open cap whose
+// rim is a closed curve, plus one vertex on no face.
+fixtures::Mesh spherical_cap() {
+  const fixtures::Matrices sphere = fixtures::icosphere(3);
+  fixtures::Matrices cap;
+  cap.V = sphere.V;
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index f = 0; f < sphere.F.rows(); ++f)
+    if ((sphere.V.row(sphere.F(f, 0)) + sphere.V.row(sphere.F(f, 1)) + sphere.V.row(sphere.F(f, 2)))(2) > 0.3)
+      kept.push_back(f);
+  cap.F.resize(Eigen::Index(kept.size()), 3);
+  for (std::size_t k = 0; k < kept.size(); ++k) cap.F.row(Eigen::Index(k)) = sphere.F.row(kept[k]);
+  fixtures::Mesh mesh = fixtures::to_mesh(cap);
+  CGAL::Polygon_mesh_processing::remove_isolated_vertices(mesh);
+  mesh.collect_garbage();
+  mesh.add_vertex(fixtures::Point(5, 5, 5));
+  return mesh;
+}
+
+TEST(Fairing, AnOpenMeshIsFairedWithItsBoundaryKept) {
+  // Keeping the rim, the area flow takes the cap towards the flat disk the rim bounds: the
+  // area decreases at every step and stays above the disk's, the rim and the vertex on no
+  // face do not move, the interior does. With a free boundary the rim shrinks too.
+  fixtures::Mesh mesh = spherical_cap();
+  const fixtures::Mesh input = mesh;
+  const Discrete_geometry before = Discrete_geometry::from_mesh(input);
+  double rim_radius = 0, disk_area = 0;
+  std::size_t rim = 0;
+  for (Eigen::Index i = 0; i < before.number_of_vertices(); ++i)
+    if (before.is_boundary_vertex()[std::size_t(i)]) {
+      rim_radius += before.positions().row(i).head<2>().norm();
+      ++rim;
+    }
+  ASSERT_GT(rim, 10u);
+  rim_radius /= double(rim);
+  disk_area = M_PI * rim_radius * rim_radius;
+  SMF::Fairing_options options;
+  options.time_step = 1e-2;
+  double area = before.area();
+  for (int step = 0; step < 5; ++step) {
+    ASSERT_TRUE(SMF::implicit_fairing(mesh, options).ok());
+    const double next = Discrete_geometry::from_mesh(mesh).area();
+    EXPECT_LT(next, area);
+    EXPECT_GT(next, 0.97 * disk_area);  // the rim's polygon bounds slightly less than the circle
+    area = next;
+  }
+  const Vertex_matrix X0 = before.positions(), X = Discrete_geometry::from_mesh(mesh).positions();
+  const Eigen::Index isolated = X0.rows() - 1;
+  for (Eigen::Index i = 0; i < X0.rows(); ++i) {
+    if (i == isolated || before.is_boundary_vertex()[std::size_t(i)]) {
+      EXPECT_EQ(X.row(i), X0.row(i)) << "vertex " << i;
+    }
+  }
+  EXPECT_GT((X - X0).rowwise().norm().maxCoeff(), 0.05);  // the interior flattened
+  fixtures::Mesh free = input;
+  options.keep_boundary = false;
+  ASSERT_TRUE(SMF::implicit_fairing(free, options).ok());
+  const Vertex_matrix Y = Discrete_geometry::from_mesh(free).positions();
+  double rim_motion = 0;
+  for (Eigen::Index i = 0; i < X0.rows(); ++i)
+    if (before.is_boundary_vertex()[std::size_t(i)]) rim_motion = std::max(rim_motion, (Y.row(i) - X0.row(i)).norm());
+  EXPECT_GT(rim_motion, 1e-3);
+  EXPECT_EQ(Y.row(isolated), X0.row(isolated));
+  // volume control needs a closed surface with every vertex on it
+  fixtures::Mesh closed = fixtures::to_mesh(fixtures::icosphere(2));
+  closed.add_vertex(fixtures::Point(5, 5, 5));
+  options.volume_control = 1e-6;
+  fixtures::expect_invalid([&] { SMF::implicit_fairing(closed, options); }, "is on no face");
 }
 
 TEST(Fairing, VolumeControlKeepsVolumeWherePlainFairingShrinks) {
