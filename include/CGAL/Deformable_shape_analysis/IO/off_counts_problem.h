@@ -58,7 +58,7 @@ inline std::string off_counts_problem(std::istream& in, std::uintmax_t file_size
   if (header.size() < 2 || !count(header[0], vertices) || !count(header[1], faces)) return {};  // CGAL refuses it
   if (vertices > file_size / 6 || faces > file_size / 8)
     return "the OFF header declares " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
-           " faces, more than its " + std::to_string(file_size) + " bytes can hold";
+           " faces, more than its " + std::to_string(file_size) + " bytes can hold (truncated, or a wrong header)";
   for (unsigned long long v = 0; v < vertices; ++v)
     if (!next_line()) return {};
   for (unsigned long long f = 0; f < faces && next_line(); ++f) {
