@@ -266,7 +266,7 @@ int main(int argc, char** argv) {
         "match_meshes", "TEMPLATE TARGET -o OUT [options]   (no arguments: run the built-in demo)",
         "Deforms TEMPLATE onto TARGET (any sampling) by the gradient flow of a soft distance\n"
         "under a prior; OUT has TEMPLATE's connectivity.",
-        {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default rigid)"},
+        {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default isometric; articulated with --segmentation)"},
          {"segmentation", "LABELS", "one integer part label per template vertex (articulated; a label on separate regions gives one part each)"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
          {"tet-quality", "Q", "volumetric: TetGen's radius-edge ratio bound, >= 1 (default 2)"},
@@ -277,9 +277,11 @@ int main(int argc, char** argv) {
          {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"prealign", "", "align centroids and areas before matching"},
-         {"init", "NAME", "plain (default) or spectral: a functional-map correspondence on the coarsest\n"
-                          "                              level, the template flowed onto it under the prior, then the flows\n"
-                          "                              (also from plain there, keeping the lower distance; the report says which)"},
+         {"init", "NAME", "spectral (default) or plain: spectral puts the template on a functional-map\n"
+                          "                              correspondence (simplified copies of both meshes), flows it there under the\n"
+                          "                              prior on the coarsest level, then matches (also from plain there, keeping\n"
+                          "                              the lower distance; the report says which; meshes too small or of several\n"
+                          "                              components start plain with a warning)"},
          {"report", "FILE", "write the JSON report there too"},
          {"correspondence", "FILE", "per template vertex: target face, barycentric coordinates, point"},
          {"frames", "DIR", "write the template after every accepted step as DIR/frame_NNNNN.off"}});
@@ -296,12 +298,14 @@ int main(int argc, char** argv) {
     job.target_name = args.positional()[1];
     job.template_mesh = read_mesh(job.template_name);
     job.target = read_mesh(job.target_name);
-    job.prior.name = args.get("prior", job.prior.name);
+    // The label-free default measured best (spectral start + quasi-isometric prior); labels
+    // given without a prior mean the articulated one.
+    job.prior.name = args.get("prior", args.has("segmentation") ? "articulated" : "isometric");
     job.distance = args.get("distance", job.distance);
     job.quiet = args.has("quiet");
     job.frames_dir = args.get("frames");
     job.options.prealign = args.has("prealign");
-    job.options.initialization = matching_choices::initialization_named(args.get("init", "plain"));
+    job.options.initialization = matching_choices::initialization_named(args.get("init", "spectral"));
     const long levels = args.get_int("levels", 0);
     if (levels < 0) throw Bad_input("match_meshes: --levels must be >= 0 (0 chooses by size)");
     job.options.levels = int(levels);

@@ -43,6 +43,6 @@ add_tool_test(match_meshes_diverging_flow match_meshes 2 "the flow failed .diver
               --landmarks ${PROJECT_SOURCE_DIR}/data/matching/one_landmark.txt --landmark-weight 1e306)
 
 # The spectral start's choice on the command line.
-add_tool_test(match_meshes_init_help match_meshes 0 "--init NAME.*plain .default. or spectral" --help)
+add_tool_test(match_meshes_init_help match_meshes 0 "--init NAME.*spectral .default. or plain" --help)
 add_tool_test(match_meshes_unknown_init match_meshes 1 "unknown --init 'magic' .plain, spectral." ${good} ${good}
               -o ${out} --init magic)

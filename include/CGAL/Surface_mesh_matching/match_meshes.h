@@ -126,7 +126,11 @@ struct Matching_options {
   /// 810 vertices gave a pointwise map of 5.1% RMS of the diagonal, 2500 and 2000 gave 1.7%),
   /// and ZoomOut costs O(n_X n_Y k) per round (about 5 s at this size).
   int spectral_vertices = 2000;
-  int spectral_flow_iterations = 100;
+  /// At most this many steps of the flow onto the start's images (it stops earlier when the
+  /// energy settles). 1000: on a 2K armadillo bent 80-90 degrees the match after 100 of them
+  /// ended at 3.0% RMS (quasi-rigid) and 3.2% (quasi-isometric), far from the start's own 1.1%
+  /// (the flow onto the images had not arrived); after 400, 1.8%; after 1000, 1.1% and 0.91%.
+  int spectral_flow_iterations = 1000;
   /// With `spectral`: also run the coarsest level's stages from the plain start and keep the
   /// one whose final distance (last stage's parameters) is lower (SPEC 8's check; reported in
   /// `Matching_result::initialization_used`). Doubles the coarsest level's time.
