@@ -36,7 +36,9 @@ function(require condition_text)
 endfunction()
 
 set(capsule ${DATA}/matching/capsule.off)
-set(flags "--levels 1 --iterations 20")
+# The quasi-rigid prior, whose self-match of the capsule stays within 0.002 (the default
+# quasi-isometric prior drifts to 0.04 there); the jobs test the batch tool, not the default.
+set(flags "--levels 1 --iterations 20 --prior rigid")
 file(WRITE ${WORK}/jobs.tsv
   "# template\ttarget\toutput\toptions\n"
   "${capsule}\t${capsule}\tout/same.off\t${flags} --quiet\n"

@@ -44,5 +44,9 @@ add_tool_test(match_meshes_diverging_flow match_meshes 2 "the flow failed .diver
 
 # The spectral start's choice on the command line.
 add_tool_test(match_meshes_init_help match_meshes 0 "--init NAME.*spectral .default. or plain" --help)
+# With no options: the label-free default (the spectral start and the quasi-isometric prior).
+add_tool_test(match_meshes_label_free_default match_meshes 0 "prior.: .isometric.*init.: .spectral"
+              ${PROJECT_SOURCE_DIR}/data/matching/capsule.off ${PROJECT_SOURCE_DIR}/data/matching/capsule.off
+              -o ${out} --quiet)
 add_tool_test(match_meshes_unknown_init match_meshes 1 "unknown --init 'magic' .plain, spectral." ${good} ${good}
               -o ${out} --init magic)
