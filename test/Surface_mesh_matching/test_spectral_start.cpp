@@ -80,6 +80,17 @@ double mean_map_error(const SMF::Discrete_geometry& g, const std::vector<int>& S
   return sum / double(S.size()) / g.bounding_box_diagonal();
 }
 
+// Two separate spheres: a 162-vertex one and a 12-vertex one beside it.
+fixtures::Matrices two_spheres() {
+  const fixtures::Matrices a = fixtures::icosphere(2), b = fixtures::icosphere(0, 0.1, {3, 0, 0});
+  fixtures::Matrices two;
+  two.V.resize(a.V.rows() + b.V.rows(), 3);
+  two.V << a.V, b.V;
+  two.F.resize(a.F.rows() + b.F.rows(), 3);
+  two.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  return two;
+}
+
 }  // namespace
 
 TEST(LaplaceBeltramiEigenpairs, SolveTheGeneralizedProblemWithAnMOrthonormalBasis) {
@@ -111,12 +122,7 @@ TEST(LaplaceBeltramiEigenpairs, SphereHasEigenvalueTwoOverRSquaredThreeTimes) {
 }
 
 TEST(LaplaceBeltramiEigenpairs, RefusesSeveralComponentsAndBadCounts) {
-  fixtures::Matrices a = fixtures::icosphere(2), b = fixtures::icosphere(0, 0.1, {3, 0, 0});
-  fixtures::Matrices two;
-  two.V.resize(a.V.rows() + b.V.rows(), 3);
-  two.V << a.V, b.V;
-  two.F.resize(a.F.rows() + b.F.rows(), 3);
-  two.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  const fixtures::Matrices two = two_spheres(), a = fixtures::icosphere(2);
   const SMF::Discrete_geometry g(two.V, two.F);
   try {
     SMF::laplace_beltrami_eigenpairs(g, 5);
@@ -246,12 +252,7 @@ TEST(SpectralStart, MatchFromTheSpectralStartEndsCloserOnAStronglyBentPosePair) 
 }
 
 TEST(SpectralStart, MeshesItCannotTakeFallBackToThePlainStartAndBadSettingsAreRefused) {
-  fixtures::Matrices a = fixtures::icosphere(2), b = fixtures::icosphere(0, 0.1, {3, 0, 0});
-  fixtures::Matrices two;
-  two.V.resize(a.V.rows() + b.V.rows(), 3);
-  two.V << a.V, b.V;
-  two.F.resize(a.F.rows() + b.F.rows(), 3);
-  two.F << a.F, (b.F.array() + int(a.V.rows())).matrix();
+  const fixtures::Matrices two = two_spheres();
   fixtures::Mesh template_mesh = fixtures::to_mesh(two), target = fixtures::to_mesh(two);
   SMM::Matching_options options;
   options.levels = 1;
