@@ -356,9 +356,6 @@ std::pair<Mesh_hierarchy, Mesh_hierarchy> matching_hierarchies(
   return {std::move(*template_levels), std::move(*target_levels)};
 }
 
-}  // namespace internal
-
-namespace internal {
 inline void check_spectral_options(const Matching_options& options) {
   check_spectral_start_options(options.spectral);
   if (options.spectral_vertices < 4) throw SMF::Invalid_input("match_meshes: spectral_vertices must be at least 4");
@@ -394,7 +391,7 @@ inline SMF::Vertex_matrix spectral_start_positions(const SMF::Discrete_geometry&
   for (const Landmark& l : options.landmarks) landmark_vertices.push_back(l.vertex);
   std::optional<Mesh_hierarchy> template_pair, target_pair;
   internal::parallel_invoke([&] { template_pair.emplace(simplified(tmpl, landmark_vertices, "template")); },
-                  [&] { target_pair.emplace(simplified(target, {}, "target")); });
+                            [&] { target_pair.emplace(simplified(target, {}, "target")); });
   const std::size_t kx = template_pair->coarsest_level(), ky = target_pair->coarsest_level();
   const SMF::Discrete_geometry X(template_pair->positions(kx), template_pair->faces(kx));
   const SMF::Discrete_geometry Y(target_pair->positions(ky), target_pair->faces(ky));
