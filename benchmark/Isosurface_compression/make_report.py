@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Turns the benchmark JSON into a Markdown table and an SVG rate/distortion plot.
+"""Turns the benchmark JSON into a Markdown table and a rate/distortion plot (PNG, matplotlib).
 
-Usage: make_report.py RESULTS.json TABLE.md PLOT.svg
+Usage: make_report.py RESULTS.json TABLE.md PLOT.png
        make_report.py --merge-peers CODEC.json PEERS.json OUT.json
        make_report.py --factor-table PEERS.json RUN.json...
 --merge-peers completes a --codec-only run (CODEC.json) with the Draco and xz points of the
@@ -18,10 +18,13 @@ the median step (1/32) and the MP gain at equal distortion (FF bytes interpolate
 point's RMS), P-frame connectivity coded statically against the predicted-sign contexts
 (MP with static connectivity: a run at 1/32), MP with the normal component of the vertex
 predictions only, as in the text (a run at 1/32), and rate/distortion curves of FF, MP and Draco
-per frame."""
+per frame. Without matplotlib (Debian: python3-matplotlib) the tables are written, the plots not."""
 import json
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # matplotlib_helpers
 
 
 def interpolate(curve, value, metric):
@@ -113,41 +116,42 @@ def sequence_table(data):
     return "\n".join(lines) + "\n"
 
 
-def svg(data, key="datasets", colours=None, labels=None, x="bits_per_vertex", xlabel="bits/vertex"):
-    """Small multiples: rate (x, log) against RMS/diagonal (y, log)."""
+def plot(data, path, key="datasets", series=None, x="bits_per_vertex", xlabel="bits per vertex"):
+    """Small multiples, one panel per surface: rate (x) against RMS / diagonal (y), log where
+    the data of all panels span a decade, one series per coder; without matplotlib, none."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib_helpers import save_png, set_scales
+    except ImportError:
+        print("make_report.py: matplotlib is not installed: no plot")
+        return
+    series = series or {"codec": "this codec", "draco": "Draco", "xz_baseline": "xz baseline"}
     ds = data[key]
-    cols, w, h, m = 3, 300, 220, 45
+    cols = 4
     rows = (len(ds) + cols - 1) // cols
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{cols * w}" height="{rows * h + 30}" '
-           'font-family="sans-serif" font-size="10">',
-           '<rect width="100%" height="100%" fill="white"/>']
-    colours = colours or {"codec": "#d62728", "draco": "#1f77b4", "xz_baseline": "#2ca02c"}
-    labels = labels or {"codec": "this codec"}
-    for i, name in enumerate(colours):
-        out.append(f'<text x="{10 + 130 * i}" y="{rows * h + 20}" fill="{colours[name]}">'
-                   f'{labels.get(name, name)}</text>')
-    for k, d in enumerate(ds):
-        ox, oy = (k % cols) * w, (k // cols) * h
-        pts = [(p[x], p["rms"]) for s in colours for p in d[s] if p["rms"] > 0]
-        xs = [math.log10(x) for x, _ in pts]
-        ys = [math.log10(y) for _, y in pts]
-        x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
-        sx = lambda x: ox + m + (math.log10(x) - x0) / (x1 - x0 or 1) * (w - m - 10)
-        sy = lambda y: oy + h - 30 - (math.log10(y) - y0) / (y1 - y0 or 1) * (h - 50)
-        out.append(f'<text x="{ox + m}" y="{oy + 12}" font-weight="bold">{d["name"]}</text>')
-        out.append(f'<line x1="{ox + m}" y1="{oy + h - 30}" x2="{ox + w - 10}" y2="{oy + h - 30}" stroke="black"/>')
-        out.append(f'<line x1="{ox + m}" y1="{oy + 20}" x2="{ox + m}" y2="{oy + h - 30}" stroke="black"/>')
-        out.append(f'<text x="{ox + m}" y="{oy + h - 18}">{10 ** x0:.2g}</text>')
-        out.append(f'<text x="{ox + w - 80}" y="{oy + h - 18}">{10 ** x1:.2g} {xlabel}</text>')
-        out.append(f'<text x="{ox + 2}" y="{oy + h - 32}">{10 ** y0:.1e}</text>')
-        out.append(f'<text x="{ox + 2}" y="{oy + 28}">{10 ** y1:.1e}</text>')
-        for s, c in colours.items():
-            line = " ".join(f'{sx(p[x]):.1f},{sy(p["rms"]):.1f}'
-                            for p in sorted(d[s], key=lambda p: p[x]) if p["rms"] > 0)
-            out.append(f'<polyline points="{line}" fill="none" stroke="{c}" stroke-width="1.5"/>')
-    out.append('<text x="10" y="{}">y: symmetric RMS distance / bbox diagonal (log)</text>'.format(rows * h + 5))
-    out.append("</svg>")
-    return "\n".join(out) + "\n"
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.6 * rows + 0.5), dpi=100, squeeze=False)
+    points = [{name: sorted((p[x], p["rms"]) for p in d[name] if p["rms"] > 0) for name in series} for d in ds]
+    every = [p for panel in points for ps in panel.values() for p in ps]  # one scale for all panels
+    for ax, d, panel in zip(axes.flat, ds, points):
+        for name, label in series.items():
+            if panel[name]:
+                ax.plot(*zip(*panel[name]), "o-", markersize=3, label=label)
+        set_scales(ax, [px for px, _ in every], [py for _, py in every])
+        ax.set_title(d["name"], fontsize=9)
+        ax.set_xlabel(xlabel, fontsize=8)
+        ax.set_ylabel("RMS / diagonal", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.grid(True, which="both", alpha=0.3)
+    for ax in axes.flat[len(ds):]:
+        ax.set_axis_off()
+    handles, labels = axes.flat[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(series))
+    fig.tight_layout(rect=(0, 0.5 / (2.6 * rows + 0.5), 1, 1))
+    save_png(fig, path)
+    plt.close(fig)
+    print("make_report.py: wrote", path)
 
 
 def merge_peers(codec_file, peers_file, out_file):
@@ -197,12 +201,11 @@ def main():
     data = json.load(open(sys.argv[1]))
     if "sequences" in data:
         open(sys.argv[2], "w").write(sequence_table(data))
-        open(sys.argv[3], "w").write(svg(data, "sequences", {"ff": "#1f77b4", "mp": "#d62728", "draco": "#7f7f7f"},
-                                         {"ff": "frame by frame", "mp": "motion prediction", "draco": "Draco per frame"},
-                                         "bytes", "bytes"))
+        plot(data, sys.argv[3], "sequences",
+             {"ff": "frame by frame", "mp": "motion prediction", "draco": "Draco per frame"}, "bytes", "bytes")
         return
     open(sys.argv[2], "w").write(table(data))
-    open(sys.argv[3], "w").write(svg(data))
+    plot(data, sys.argv[3])
 
 
 if __name__ == "__main__":

@@ -2,7 +2,7 @@
 # Builds and runs the isosurface-compression benchmark (this codec vs Draco vs xz), writing
 # results/results.json here and the table and plot into doc/Isosurface_compression/; then the
 # time-varying one (frame by frame vs motion prediction), results/sequences.json and
-# doc/Isosurface_compression/time_varying_table.md, time_varying_rate_distortion.svg; then the
+# doc/Isosurface_compression/time_varying_table.md, time_varying_rate_distortion.png; then the
 # motion models, results/motion_models.json.
 # Usage: run_benchmark.sh [BUILD_DIR] [--quick]
 set -euo pipefail
@@ -15,11 +15,11 @@ mkdir -p "$here/results" "$root/doc/Isosurface_compression"
 "$build/bin/benchmark_isosurface_compression" -o "$here/results/results.json" "$@"
 python3 "$here/make_report.py" "$here/results/results.json" \
   "$root/doc/Isosurface_compression/benchmark_table.md" \
-  "$root/doc/Isosurface_compression/rate_distortion.svg"
+  "$root/doc/Isosurface_compression/rate_distortion.png"
 "$build/bin/benchmark_isosurface_compression" --sequences -o "$here/results/sequences.json" "$@"
 python3 "$here/make_report.py" "$here/results/sequences.json" \
   "$root/doc/Isosurface_compression/time_varying_table.md" \
-  "$root/doc/Isosurface_compression/time_varying_rate_distortion.svg"
+  "$root/doc/Isosurface_compression/time_varying_rate_distortion.png"
 # The motion models on the deforming metaballs and the Enright frames (the manual's table).
 "$build/bin/benchmark_isosurface_compression" --motion-models -o "$here/results/motion_models.json"
 echo "wrote $here/results/{results,sequences,motion_models}.json and doc/Isosurface_compression/ tables and plots"

@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
-"""Turns the matching benchmark's JSON into Markdown tables and an SVG plot.
+"""Turns the matching benchmark's JSON into Markdown tables and a plot (PNG, with matplotlib).
 
-Usage: make_report.py PRIORS.json LEVELS.json TABLES.md PLOT.svg
+Usage: make_report.py PRIORS.json LEVELS.json TABLES.md PLOT.png
 PRIORS.json: every case x prior x distance (levels by size), the peer and the scaling run.
 LEVELS.json: single level against coarse to fine (articulated prior).
 The plot: seconds of a whole match against template vertices (single level, coarse to fine),
-and seconds per flow iteration against P + Q (the scaling run), both log-log."""
+and seconds per flow iteration against P + Q (the scaling run), log where the data span a
+decade; without matplotlib (Debian: python3-matplotlib) the tables are written, the plot not."""
 import json
-import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # matplotlib_helpers
 
 
 def num(v, digits=2):
@@ -89,48 +92,40 @@ def scaling_table(scaling):
     return "\n".join(out) + "\n"
 
 
-def panel(ox, w, h, title, xlabel, ylabel, series):
-    """A log-log panel; series = [(name, colour, [(x, y), ...])]."""
-    m = 55
-    pts = [p for _, _, ps in series for p in ps if p[0] > 0 and p[1] > 0]
-    xs = [math.log10(x) for x, _ in pts]
-    ys = [math.log10(y) for _, y in pts]
-    x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
-    sx = lambda x: ox + m + (math.log10(x) - x0) / (x1 - x0 or 1) * (w - m - 15)
-    sy = lambda y: h - 40 - (math.log10(y) - y0) / (y1 - y0 or 1) * (h - 80)
-    out = [f'<text x="{ox + m}" y="18" font-weight="bold">{title}</text>',
-           f'<line x1="{ox + m}" y1="{h - 40}" x2="{ox + w - 15}" y2="{h - 40}" stroke="black"/>',
-           f'<line x1="{ox + m}" y1="30" x2="{ox + m}" y2="{h - 40}" stroke="black"/>',
-           f'<text x="{ox + m}" y="{h - 25}">{10 ** x0:.3g}</text>',
-           f'<text x="{ox + w - 120}" y="{h - 25}">{10 ** x1:.3g} {xlabel}</text>',
-           f'<text x="{ox + 2}" y="{h - 42}">{10 ** y0:.2g}</text>',
-           f'<text x="{ox + 2}" y="38">{10 ** y1:.2g}</text>',
-           f'<text x="{ox + m + 5}" y="45">{ylabel}</text>']
-    for k, (name, colour, ps) in enumerate(series):
-        ps = sorted(p for p in ps if p[0] > 0 and p[1] > 0)
-        line = " ".join(f"{sx(x):.1f},{sy(y):.1f}" for x, y in ps)
-        out.append(f'<polyline points="{line}" fill="none" stroke="{colour}" stroke-width="1.5"/>')
-        out += [f'<circle cx="{sx(x):.1f}" cy="{sy(y):.1f}" r="2.5" fill="{colour}"/>' for x, y in ps]
-        out.append(f'<text x="{ox + m + 10}" y="{62 + 14 * k}" fill="{colour}">{name}</text>')
-    return out
-
-
-def svg(levels_runs, scaling):
-    w, h = 420, 300
+def plot(levels_runs, scaling, path):
+    """Seconds against sizes, log where they span a decade; without matplotlib, none."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib_helpers import save_png, set_scales
+    except ImportError:
+        print("make_report.py: matplotlib is not installed: no plot")
+        return
     # one pair per template size: the cases bent twice as far share their sizes with the others
     pairs = [(s, m) for c, s, m in level_pairs(levels_runs) if s and m and not c.endswith("-strong")]
-    single = [(s["template_vertices"], s["seconds"]) for s, _ in pairs]
-    multi = [(m["template_vertices"], m["seconds"]) for _, m in pairs]
-    per_iteration = [(s["template_vertices"] + s["target_vertices"], s["seconds_per_iteration"]) for s in scaling]
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{2 * w}" height="{h}" font-family="sans-serif" font-size="10">',
-           '<rect width="100%" height="100%" fill="white"/>']
-    out += panel(0, w, h, "whole match (articulated prior)", "template vertices", "seconds",
-                 [("single level", "#1f77b4", single), ("coarse to fine", "#d62728", multi)])
-    if per_iteration:
-        out += panel(w, w, h, "one explicit flow iteration (nearest form)", "P + Q", "seconds",
-                     [("quasi-rigid prior, pseudo-Hausdorff", "#2ca02c", per_iteration)])
-    out.append("</svg>")
-    return "\n".join(out) + "\n"
+    panels = [("whole match (articulated prior, pseudo-Hausdorff)", "template vertices", "seconds per match",
+               [("single level", "o-", [(s["template_vertices"], s["seconds"]) for s, _ in pairs]),
+                ("coarse to fine", "s-", [(m["template_vertices"], m["seconds"]) for _, m in pairs])])]
+    if scaling:
+        panels.append(("one explicit flow iteration (nearest form)", "template + target vertices (P + Q)",
+                       "seconds per iteration",
+                       [("quasi-rigid prior, pseudo-Hausdorff", "o-",
+                         [(s["template_vertices"] + s["target_vertices"], s["seconds_per_iteration"]) for s in scaling])]))
+    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.8), dpi=100, squeeze=False)
+    for ax, (title, xlabel, ylabel, series) in zip(axes[0], panels):
+        for name, style, points in series:
+            ax.plot(*zip(*sorted(points)), style, label=name)
+        set_scales(ax, [x for *_, ps in series for x, _ in ps], [y for *_, ps in series for _, y in ps])
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+    fig.tight_layout()
+    save_png(fig, path)
+    plt.close(fig)
+    print("make_report.py: wrote", path)
 
 
 def main():
@@ -143,7 +138,7 @@ def main():
             "\n## Time against accuracy (iteration budgets of both modes)\n\n" + budget_table(levels["runs"]) +
             "\n## Scaling: one explicit iteration against P + Q\n\n" + scaling_table(scaling))
     open(sys.argv[3], "w").write(text)
-    open(sys.argv[4], "w").write(svg(levels["runs"], scaling))
+    plot(levels["runs"], scaling, sys.argv[4])
 
 
 if __name__ == "__main__":

@@ -20,5 +20,5 @@ mkdir -p "$here/results" "$root/doc/Surface_mesh_matching"
   --cases armadillo,armadillo-strong,man,man-strong,camel,hand,bear \
   --priors rigid,isometric,articulated --inits plain,spectral --distances hausdorff --no-peer --no-scaling
 python3 "$here/make_report.py" "$here/results/priors.json" "$here/results/levels.json" \
-  "$root/doc/Surface_mesh_matching/benchmark_tables.md" "$root/doc/Surface_mesh_matching/time_vs_vertices.svg"
-echo "wrote $here/results/{priors,levels}.json and doc/Surface_mesh_matching/benchmark_tables.md, time_vs_vertices.svg"
+  "$root/doc/Surface_mesh_matching/benchmark_tables.md" "$root/doc/Surface_mesh_matching/time_vs_vertices.png"
+echo "wrote $here/results/{priors,levels}.json and doc/Surface_mesh_matching/benchmark_tables.md, time_vs_vertices.png"
