@@ -1,10 +1,17 @@
 #!/usr/bin/env python3
-"""Runs each benchmark's make_report.py on the committed JSON into a temporary directory and
+"""Checks of the benchmark plots and the manuals' pictures.
+
+Runs each benchmark's make_report.py on the committed JSON into a temporary directory and
 checks that the tables it writes are the committed ones (the tables are generated, never
 edited) and, when matplotlib is installed, that each plot is a PNG of a plausible size
-(at least 400 x 250 pixels, under 150 KB, as the manuals' pictures). Without matplotlib the
-reports must still write their tables and say that they drew no plot; the check then exits
-77, which CTest reports as skipped."""
+(at least 400 x 250 pixels, under 150 KB, as the manuals' pictures). With --build DIR (the
+tools' binaries) it also runs scripts/make_pictures --only flows,isosurface into the temporary
+directory (seconds; the matching pictures take a match) and checks its PNGs the same way.
+Without matplotlib the reports must still write their tables and say that they drew no plot;
+the check then exits 77, which CTest reports as skipped.
+
+Usage: check_pictures.py [--build DIR]"""
+import argparse
 import filecmp
 import os
 import struct
@@ -36,7 +43,20 @@ def png_size(path):
     return struct.unpack(">II", head[16:24])
 
 
+def check_png(name, picture, failures):
+    size = png_size(picture) if os.path.exists(picture) else None
+    if size is None:
+        failures.append(f"{name}: no PNG written")
+    elif size[0] < 400 or size[1] < 250 or os.path.getsize(picture) > 150 * 1024:
+        failures.append(f"{name}: {size[0]} x {size[1]} pixels, {os.path.getsize(picture)} bytes")
+    else:
+        print(f"{name}: {size[0]} x {size[1]} pixels, {os.path.getsize(picture) // 1024} KB")
+
+
 def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--build", help="the tools' binaries: also run scripts/make_pictures")
+    args = parser.parse_args()
     try:
         import matplotlib  # noqa: F401
         have_matplotlib = True
@@ -58,13 +78,17 @@ def main():
                 if os.path.exists(picture) or "no plot" not in done.stdout:
                     failures.append(f"{name}: without matplotlib the report should say it drew no plot")
                 continue
-            size = png_size(picture) if os.path.exists(picture) else None
-            if size is None:
-                failures.append(f"{name}: no PNG written")
-            elif size[0] < 400 or size[1] < 250 or os.path.getsize(picture) > 150 * 1024:
-                failures.append(f"{name}: {size[0]} x {size[1]} pixels, {os.path.getsize(picture)} bytes")
+            check_png(name, picture, failures)
+        if args.build and have_matplotlib:
+            doc = os.path.join(work, "doc")
+            done = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "make_pictures"), "--build", args.build,
+                                   "--only", "flows,isosurface", "--doc", doc],
+                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            if done.returncode != 0:
+                failures.append(f"make_pictures: exit {done.returncode}\n{done.stdout}")
             else:
-                print(f"{name}: {size[0]} x {size[1]} pixels, {os.path.getsize(picture) // 1024} KB")
+                for picture in ("Surface_mesh_flows/fairing.png", "Isosurface_compression/progressive.png"):
+                    check_png("make_pictures -> " + picture, os.path.join(doc, picture), failures)
     for f in failures:
         print("FAILED:", f)
     if failures:
