@@ -135,9 +135,9 @@ def plot(data, path, key="datasets", series=None, x="bits_per_vertex", xlabel="b
     points = [{name: sorted((p[x], p["rms"]) for p in d[name] if p["rms"] > 0) for name in series} for d in ds]
     every = [p for panel in points for ps in panel.values() for p in ps]  # one scale for all panels
     for ax, d, panel in zip(axes.flat, ds, points):
-        for name, label in series.items():
-            if panel[name]:
-                ax.plot(*zip(*panel[name]), "o-", markersize=3, label=label)
+        for k, (name, label) in enumerate(series.items()):
+            if panel[name]:  # a coder's colour is the same in every panel, even where another has no points
+                ax.plot(*zip(*panel[name]), "o-", color=f"C{k}", markersize=3, label=label)
         set_scales(ax, [px for px, _ in every], [py for _, py in every])
         ax.set_title(d["name"], fontsize=9)
         ax.set_xlabel(xlabel, fontsize=8)
@@ -146,8 +146,11 @@ def plot(data, path, key="datasets", series=None, x="bits_per_vertex", xlabel="b
         ax.grid(True, which="both", alpha=0.3)
     for ax in axes.flat[len(ds):]:
         ax.set_axis_off()
-    handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=len(series))
+    legend = {}
+    for ax in axes.flat:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            legend.setdefault(label, handle)
+    fig.legend(legend.values(), legend.keys(), loc="lower center", ncol=len(legend))
     fig.tight_layout(rect=(0, 0.5 / (2.6 * rows + 0.5), 1, 1))
     save_png(fig, path)
     plt.close(fig)
