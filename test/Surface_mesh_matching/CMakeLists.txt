@@ -1,4 +1,4 @@
-add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp test_spectral_start.cpp
+add_package_test(test_surface_mesh_matching test_distances.cpp test_matching.cpp test_motion_segmentation.cpp test_spectral_start.cpp
                  test_vertex_files.cpp)
 
 # libFuzzer target of the label, landmark, part-tree and curve readers, run briefly as a test.
@@ -16,8 +16,11 @@ add_tool_test(match_meshes_quad_template match_meshes 1 "only triangle meshes" $
 add_tool_test(match_meshes_zero_area match_meshes 1 "zero area" ${bad}/zero_area.off ${good} -o ${out})
 add_tool_test(match_meshes_one_input match_meshes 1 "expected TEMPLATE and TARGET" ${good} -o ${out})
 add_tool_test(match_meshes_unknown_prior match_meshes 1 "unknown --prior" ${good} ${good} -o ${out} --prior magic)
-add_tool_test(match_meshes_articulated_without_labels match_meshes 1 "needs --segmentation"
-              ${good} ${good} -o ${out} --prior articulated)
+add_tool_test(match_meshes_automatic_parts_plain_start match_meshes 1 "automatic parts .--segmentation auto. come from the spectral start"
+              ${good} ${good} -o ${out} --prior articulated --init plain)
+# A mesh the spectral start cannot take (a single triangle): no automatic parts, the isometric prior, a warning.
+add_tool_test(match_meshes_automatic_parts_fallback match_meshes 0 "prior.: .isometric.*no automatic parts"
+              ${good} ${good} -o ${out} --quiet)
 add_tool_test(match_meshes_label_count match_meshes 1 "labels for a template of 3 vertices"
               ${good} ${good} -o ${out} --prior articulated --segmentation ${bad}/two_labels.txt)
 # A label on two separate regions (both ends of a capsule): split into one part each, with a warning.
@@ -44,8 +47,9 @@ add_tool_test(match_meshes_diverging_flow match_meshes 2 "the flow failed .diver
 
 # The spectral start's choice on the command line.
 add_tool_test(match_meshes_init_help match_meshes 0 "--init NAME.*spectral .default. or plain" --help)
-# With no options: the label-free default (the spectral start and the quasi-isometric prior).
-add_tool_test(match_meshes_label_free_default match_meshes 0 "prior.: .isometric.*init.: .spectral"
+# With no options: the label-free default (the articulated prior on the parts of the spectral
+# start's motion; a capsule matched to itself moves rigidly: one part).
+add_tool_test(match_meshes_label_free_default match_meshes 0 "prior.: .articulated.*segmentation.: .automatic.*parts.: 1,.*init.: .spectral"
               ${PROJECT_SOURCE_DIR}/data/matching/capsule.off ${PROJECT_SOURCE_DIR}/data/matching/capsule.off
               -o ${out} --quiet)
 add_tool_test(match_meshes_unknown_init match_meshes 1 "unknown --init 'magic' .plain, spectral." ${good} ${good}

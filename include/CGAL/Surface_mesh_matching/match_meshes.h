@@ -131,6 +131,10 @@ struct Matching_options {
   /// ended at 3.0% RMS (quasi-rigid) and 3.2% (quasi-isometric), far from the start's own 1.1%
   /// (the flow onto the images had not arrived); after 400, 1.8%; after 1000, 1.1% and 0.91%.
   int spectral_flow_iterations = 1000;
+  /// The spectral start's images of the template's vertices (one row each) when the caller has
+  /// them already (`spectral_start_positions()`, e.g. to find the parts of the articulated prior
+  /// with `motion_segmentation()`); empty: computed here.
+  SMF::Vertex_matrix spectral_images;
   /// With `spectral`: also run the coarsest level's stages from the plain start and keep the
   /// one whose final distance (last stage's parameters) is lower (SPEC 8's check; reported in
   /// `Matching_result::initialization_used`). Doubles the coarsest level's time.
@@ -476,8 +480,13 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   if (options.initialization == Matching_initialization::spectral) {
     const auto spectral = std::chrono::steady_clock::now();
     internal::check_spectral_options(options);  // settings are refused; only meshes fall back
+    if (options.spectral_images.rows() > 0 && options.spectral_images.rows() != rest.number_of_vertices())
+      throw SMF::Invalid_input("match_meshes: " + std::to_string(options.spectral_images.rows()) +
+                               " spectral images for " + std::to_string(rest.number_of_vertices()) + " template vertices");
     try {
-      spectral_images = template_levels.restrict_to_level(coarsest, spectral_start_positions(rest, target_geometry, options));
+      spectral_images = template_levels.restrict_to_level(
+          coarsest, options.spectral_images.rows() > 0 ? options.spectral_images
+                                                       : spectral_start_positions(rest, target_geometry, options));
     } catch (const SMF::Invalid_input& e) {  // a mesh the spectral start cannot take: the plain start
       result.spectral_start_failure = e.what();
     }
