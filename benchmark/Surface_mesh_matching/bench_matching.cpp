@@ -202,6 +202,8 @@ struct Settings {
   std::vector<int> refinements{-1};  // Matching_options::refinement_iterations; -1 its default
   std::vector<std::string> inits{"plain"};  // Matching_options::initialization
   bool peer = true;
+  SMM::Motion_segmentation_options motion;  // articulated-auto
+  bool fit_pose = true;
 };
 
 void run_case(const Case& c, const Settings& settings, Json_writer& json) {
@@ -250,6 +252,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     for (int refinement : settings.refinements)
     for (const std::string& init : settings.inits) {
       if (prior == "articulated" && c.labels.empty()) continue;
+      if (prior == "articulated-auto" && init != "spectral") continue;  // its parts come from the spectral start
       if (levels == 1 && refinement != settings.refinements.front()) continue;  // no finer level to refine
       Surface_mesh deformed = c.template_mesh;
       SMM::Matching_options options;
@@ -263,8 +266,11 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
           options.landmarks.push_back({a, row(c.target.point(Surface_mesh::Vertex_index(std::uint32_t(b))))});
       command_line::Stopwatch clock;
       SMM::Matching_result result;
+      std::vector<int> labels = c.labels;
       try {
-        result = matching_choices::with_prior({prior, c.labels, std::nullopt}, rest,
+        if (prior == "articulated-auto")  // no labels given: the parts of the spectral start's motion
+          labels = matching_choices::motion_labels(rest, SMF::Discrete_geometry::from_mesh(c.target), options, settings.motion, settings.fit_pose);
+        result = matching_choices::with_prior({prior == "articulated-auto" ? "articulated" : prior, labels, std::nullopt}, rest,
                                               [&](auto& p) { return SMM::match_meshes(deformed, c.target, p, options); });
       } catch (const SMF::Invalid_input& e) {  // a prior refusing the template (volumetric: not closed, self-intersecting)
         begin("match_meshes", prior, distance);
@@ -280,6 +286,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("iterations_per_stage", double(options.iterations_per_stage));
       json.field("refinement_iterations", double(options.refinement_iterations));
       json.field("init", init);
+      if (prior == "articulated-auto") json.field("parts", double(*std::max_element(labels.begin(), labels.end()) + 1));
       json.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
       json.field("spectral_seconds", result.spectral_seconds);
       if (std::isfinite(result.spectral_start_distance))
@@ -372,12 +379,16 @@ int main(int argc, char** argv) {
         "Matches pose pairs with known correspondence and the bear pair with every prior and\n"
         "distance, and the peer (non-rigid ICP with an ARAP term); writes JSON.",
         {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all), man-28k, armadillo-strong, man-strong"},
-         {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1"},
+         {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1; also articulated-auto (parts from the spectral start's motion)"},
          {"distances", "LIST", "only these distances (default: each case's own)"},
          {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
          {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},
          {"refinements", "LIST", "Matching_options::refinement_iterations values to run (default: its default)"},
          {"inits", "LIST", "Matching_options::initialization values to run: plain,spectral (default plain)"},
+         {"motion-radius", "R", "articulated-auto: Motion_segmentation_options::neighbourhood_radius"},
+         {"motion-tolerance", "T", "articulated-auto: Motion_segmentation_options::tolerance"},
+         {"motion-area", "A", "articulated-auto: Motion_segmentation_options::minimum_part_area"},
+         {"no-pose-fit", "", "articulated-auto: flow onto the spectral start's images, not onto the parts' fitted pose"},
          {"no-peer", "", "skip the peer"},
          {"no-scaling", "", "skip the scaling run"}});
     args.parse(argc, argv);
@@ -412,6 +423,10 @@ int main(int argc, char** argv) {
       }
     }
     settings.peer = !args.has("no-peer");
+    settings.fit_pose = !args.has("no-pose-fit");
+    settings.motion.neighbourhood_radius = args.get_double("motion-radius", settings.motion.neighbourhood_radius);
+    settings.motion.tolerance = args.get_double("motion-tolerance", settings.motion.tolerance);
+    settings.motion.minimum_part_area = args.get_double("motion-area", settings.motion.minimum_part_area);
     const std::set<std::string> wanted = split(args.get("cases"));
 
     Json_writer json;

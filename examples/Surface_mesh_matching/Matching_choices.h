@@ -10,7 +10,9 @@
 #include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
 #include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
 #include <CGAL/Surface_mesh_flows/Volumetric_isometric_prior.h>
+#include <CGAL/Surface_mesh_matching/fit_part_motions.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
+#include <CGAL/Surface_mesh_matching/motion_segmentation.h>
 
 #include "Command_line.h"
 
@@ -52,6 +54,20 @@ struct Prior_choice {
 };
 
 inline const char* prior_names() { return "l2, rigid, articulated, isometric, volumetric, h1, rigid-h1"; }
+
+/// Part labels of the template from the near-rigid motions of its spectral start; the match
+/// then starts from the articulated pose fitted to the start's images (`fit_part_motions()`),
+/// kept in `options.spectral_images`, or from the images themselves when `fit_pose` is false.
+inline std::vector<int> motion_labels(const SMF::Discrete_geometry& rest, const SMF::Discrete_geometry& target,
+                                      SMM::Matching_options& options,
+                                      const SMM::Motion_segmentation_options& segmentation = {}, bool fit_pose = true) {
+  options.initialization = SMM::Matching_initialization::spectral;
+  options.spectral_images = SMM::spectral_start_positions(rest, target, options);
+  std::vector<int> labels = SMM::motion_segmentation(rest, options.spectral_images, segmentation);
+  if (fit_pose)
+    options.spectral_images = SMM::fit_part_motions(rest, SMF::Part_segmentation(rest, labels), options.spectral_images);
+  return labels;
+}
 
 /// Builds the chosen prior for the template at rest and returns `run(prior)`.
 template <class Run>

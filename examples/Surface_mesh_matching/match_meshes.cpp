@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 namespace SMF = CGAL::Surface_mesh_flows;
@@ -33,6 +34,7 @@ struct Job {
   SMM::Matching_options options;
   std::string frames_dir;
   bool quiet = false;
+  bool automatic_parts = false;  ///< the articulated prior's parts from the spectral start's motion
 };
 
 // "template_vertex target_vertex" lines: the target vertex's position becomes the landmark.
@@ -145,6 +147,22 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
       std::cerr << "warning: " << name << " already self-intersects (" << n << " face pairs)\n";
   }
   if (!job.frames_dir.empty()) std::filesystem::create_directories(job.frames_dir);
+  std::string segmentation = job.prior.labels.empty() ? "none" : "given";
+  if (job.automatic_parts) {
+    SMF::Discrete_geometry placed = rest;  // the fits see the template where the match starts
+    if (job.options.prealign)
+      placed.set_positions((std::sqrt(target.area() / rest.area()) * (rest.positions().rowwise() - rest.centroid())).rowwise() +
+                           target.centroid());
+    try {
+      job.prior.labels = matching_choices::motion_labels(placed, target, job.options);
+      segmentation = "automatic";
+    } catch (const SMF::Invalid_input& e) {  // a mesh the spectral start cannot take
+      std::cerr << "warning: no spectral start (" << e.what()
+                << "), so no automatic parts: matched with the quasi-isometric prior from the plain start\n";
+      job.prior.name = "isometric";
+      job.options.initialization = SMM::Matching_initialization::plain;
+    }
+  }
 
   Progress_bar bar("matching", job.quiet);
   Stopwatch clock;
@@ -187,6 +205,9 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   report.field("template_vertices", double(rest.number_of_vertices()));
   report.field("target_vertices", double(target.number_of_vertices()));
   report.field("prior", job.prior.name);
+  report.field("segmentation", segmentation);
+  if (!job.prior.labels.empty())
+    report.field("parts", double(std::set<int>(job.prior.labels.begin(), job.prior.labels.end()).size()));
   report.field("distance", job.distance);
   report.field("status", SMF::to_string(result.status));
   report.field("iterations", double(result.iterations));
@@ -266,8 +287,13 @@ int main(int argc, char** argv) {
         "match_meshes", "TEMPLATE TARGET -o OUT [options]   (no arguments: run the built-in demo)",
         "Deforms TEMPLATE onto TARGET (any sampling) by the gradient flow of a soft distance\n"
         "under a prior; OUT has TEMPLATE's connectivity.",
-        {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default isometric; articulated with --segmentation)"},
-         {"segmentation", "LABELS", "one integer part label per template vertex (articulated; a label on separate regions gives one part each)"},
+        {{"prior", "NAME", std::string(matching_choices::prior_names()) + " (default articulated)"},
+         {"segmentation", "LABELS", "one integer part label per template vertex for the articulated prior (a label on\n"
+                                    "                              separate regions gives one part each); or auto (the default): the\n"
+                                    "                              near-rigid parts of the spectral start's motion (one rigid motion per\n"
+                                    "                              part, boundaries by graph cut), and the match starts from the pose\n"
+                                    "                              those parts' motions fit; meshes the spectral start cannot take are\n"
+                                    "                              matched with the isometric prior from the plain start, with a warning"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
          {"tet-quality", "Q", "volumetric: TetGen's radius-edge ratio bound, >= 1 (default 2)"},
          {"tet-max-volume", "F", "volumetric: TetGen's tetrahedron volume bound, a fraction of the enclosed volume (default 0: none)"},
@@ -298,9 +324,10 @@ int main(int argc, char** argv) {
     job.target_name = args.positional()[1];
     job.template_mesh = read_mesh(job.template_name);
     job.target = read_mesh(job.target_name);
-    // The label-free default measured best (spectral start + quasi-isometric prior); labels
-    // given without a prior mean the articulated one.
-    job.prior.name = args.get("prior", args.has("segmentation") ? "articulated" : "isometric");
+    // The default measured best: the articulated prior on the parts of the spectral start's
+    // motion (0.43-0.68% RMS on the armadillo, man and camel pose pairs, against 1.2-1.4% with
+    // the quasi-isometric prior from the same start).
+    job.prior.name = args.get("prior", "articulated");
     job.distance = args.get("distance", job.distance);
     job.quiet = args.has("quiet");
     job.frames_dir = args.get("frames");
@@ -318,8 +345,15 @@ int main(int argc, char** argv) {
     job.prior.volumetric.max_tetrahedron_volume =
         args.get_double("tet-max-volume", job.prior.volumetric.max_tetrahedron_volume);
     // the readers' File_error (an invalid_argument) names the file and line: exit code 1
-    if (args.has("segmentation"))
-      job.prior.labels = SMM::IO::read_vertex_labels(args.get("segmentation"), num_vertices(job.template_mesh));
+    const std::string segmentation = args.get("segmentation", "auto");
+    if (job.prior.name == "articulated" && segmentation == "auto") {
+      if (args.has("part-tree")) throw Bad_input("match_meshes: --part-tree names the labels of a given --segmentation");
+      if (job.options.initialization != SMM::Matching_initialization::spectral)
+        throw Bad_input("match_meshes: automatic parts (--segmentation auto) come from the spectral start (--init spectral)");
+      job.automatic_parts = true;
+    } else if (args.has("segmentation") && segmentation != "auto") {
+      job.prior.labels = SMM::IO::read_vertex_labels(segmentation, num_vertices(job.template_mesh));
+    }
     if (args.has("part-tree")) job.prior.part_tree = SMM::IO::read_part_tree(args.get("part-tree"));
     else if (!job.prior.labels.empty())  // a given tree names labels: there a split label stays refused
       job.prior.labels = connected_parts(job.prior.labels, job.template_mesh, args.get("segmentation"));
