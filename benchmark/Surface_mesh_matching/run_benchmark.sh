@@ -2,7 +2,7 @@
 # Builds and runs the matching benchmark: every case, prior and distance with the levels chosen
 # by size, plus the scaling run (results/priors.json); single level against coarse to fine with
 # the articulated prior at three iteration budgets, with the 28K-vertex man pair
-# (results/levels.json); label-free matching (results/label_free.json); then the tables and the plot in
+# (results/levels.json); label-free matching (results/label_free.json, results/automatic_parts.json); then the tables and the plot in
 # doc/Surface_mesh_matching/.
 # Usage: run_benchmark.sh [BUILD_DIR]
 set -euo pipefail
@@ -19,6 +19,10 @@ mkdir -p "$here/results" "$root/doc/Surface_mesh_matching"
 "$build/bin/bench_matching" -o "$here/results/label_free.json" \
   --cases armadillo,armadillo-strong,man,man-strong,camel,hand,bear \
   --priors rigid,isometric,articulated --inits plain,spectral --distances hausdorff --no-peer --no-scaling
+# the default: the articulated prior on the parts of the spectral start's motion (results/automatic_parts.json)
+"$build/bin/bench_matching" -o "$here/results/automatic_parts.json" \
+  --cases armadillo,armadillo-strong,man,man-strong,camel,hand,bear \
+  --priors articulated-auto --inits spectral --distances hausdorff --no-peer --no-scaling
 python3 "$here/make_report.py" "$here/results/priors.json" "$here/results/levels.json" \
   "$root/doc/Surface_mesh_matching/benchmark_tables.md" "$root/doc/Surface_mesh_matching/time_vs_vertices.png"
 echo "wrote $here/results/{priors,levels}.json and doc/Surface_mesh_matching/benchmark_tables.md, time_vs_vertices.png"
