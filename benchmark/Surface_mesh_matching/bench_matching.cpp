@@ -270,7 +270,9 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       try {
         if (prior == "articulated-auto")  // no labels given: the parts of the spectral start's motion
           labels = matching_choices::motion_labels(rest, SMF::Discrete_geometry::from_mesh(c.target), options, settings.motion, settings.fit_pose);
-        result = matching_choices::with_prior({prior == "articulated-auto" ? "articulated" : prior, labels, std::nullopt}, rest,
+        if (prior == "articulated-sdf") labels = SMF::sdf_part_labels(rest);  // no labels given: parts by thickness
+        const bool automatic = prior == "articulated-auto" || prior == "articulated-sdf";
+        result = matching_choices::with_prior({automatic ? "articulated" : prior, labels, std::nullopt}, rest,
                                               [&](auto& p) { return SMM::match_meshes(deformed, c.target, p, options); });
       } catch (const SMF::Invalid_input& e) {  // a prior refusing the template (volumetric: not closed, self-intersecting)
         begin("match_meshes", prior, distance);
@@ -286,7 +288,8 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("iterations_per_stage", double(options.iterations_per_stage));
       json.field("refinement_iterations", double(options.refinement_iterations));
       json.field("init", init);
-      if (prior == "articulated-auto") json.field("parts", double(*std::max_element(labels.begin(), labels.end()) + 1));
+      if (prior == "articulated-auto" || prior == "articulated-sdf")
+        json.field("parts", double(*std::max_element(labels.begin(), labels.end()) + 1));
       json.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
       json.field("spectral_seconds", result.spectral_seconds);
       if (std::isfinite(result.spectral_start_distance))
@@ -379,7 +382,7 @@ int main(int argc, char** argv) {
         "Matches pose pairs with known correspondence and the bear pair with every prior and\n"
         "distance, and the peer (non-rigid ICP with an ARAP term); writes JSON.",
         {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all), man-28k, armadillo-strong, man-strong"},
-         {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1; also articulated-auto (parts from the spectral start's motion)"},
+         {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1; also articulated-auto (parts from the spectral start's motion), articulated-sdf (parts by CGAL's SDF segmentation)"},
          {"distances", "LIST", "only these distances (default: each case's own)"},
          {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
          {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},

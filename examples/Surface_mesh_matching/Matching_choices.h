@@ -10,6 +10,7 @@
 #include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
 #include <CGAL/Surface_mesh_flows/Sobolev_prior.h>
 #include <CGAL/Surface_mesh_flows/Volumetric_isometric_prior.h>
+#include <CGAL/Surface_mesh_flows/sdf_part_labels.h>
 #include <CGAL/Surface_mesh_matching/fit_part_motions.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
 #include <CGAL/Surface_mesh_matching/motion_segmentation.h>

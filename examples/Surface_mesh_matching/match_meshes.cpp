@@ -35,6 +35,8 @@ struct Job {
   std::string frames_dir;
   bool quiet = false;
   bool automatic_parts = false;  ///< the articulated prior's parts from the spectral start's motion
+  std::string segmentation;      ///< how the parts were found, when not given or automatic
+  std::string parts_path;        ///< where to write the part labels used (empty: nowhere)
 };
 
 // "template_vertex target_vertex" lines: the target vertex's position becomes the landmark.
@@ -147,7 +149,7 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
       std::cerr << "warning: " << name << " already self-intersects (" << n << " face pairs)\n";
   }
   if (!job.frames_dir.empty()) std::filesystem::create_directories(job.frames_dir);
-  std::string segmentation = job.prior.labels.empty() ? "none" : "given";
+  std::string segmentation = !job.segmentation.empty() ? job.segmentation : job.prior.labels.empty() ? "none" : "given";
   if (job.automatic_parts) {
     SMF::Discrete_geometry placed = rest;  // the fits see the template where the match starts
     if (job.options.prealign)
@@ -182,6 +184,11 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
     std::cerr << "warning: the flow stalled (no shorter step decreased the distance); OUT is its last state\n";
 
   write_mesh(output, job.template_mesh);
+  if (!job.parts_path.empty()) {  // one label per line, as --segmentation reads them
+    std::ofstream out(job.parts_path);
+    if (!out) throw Failure("cannot write " + job.parts_path);
+    for (int label : job.prior.labels) out << label << "\n";
+  }
   if (!correspondence_path.empty()) {
     std::ofstream out(correspondence_path);
     if (!out) throw Failure("cannot write " + correspondence_path);
@@ -293,7 +300,9 @@ int main(int argc, char** argv) {
                                     "                              near-rigid parts of the spectral start's motion (one rigid motion per\n"
                                     "                              part, boundaries by graph cut), and the match starts from the pose\n"
                                     "                              those parts' motions fit; meshes the spectral start cannot take are\n"
-                                    "                              matched with the isometric prior from the plain start, with a warning"},
+                                    "                              matched with the isometric prior from the plain start, with a warning;\n"
+                                    "                              or sdf[:K]: parts by thickness (CGAL's shape diameter function and\n"
+                                    "                              graph cut, K clusters, default 5), from the template alone"},
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
          {"tet-quality", "Q", "volumetric: TetGen's radius-edge ratio bound, >= 1 (default 2)"},
          {"tet-max-volume", "F", "volumetric: TetGen's tetrahedron volume bound, a fraction of the enclosed volume (default 0: none)"},
@@ -309,6 +318,7 @@ int main(int argc, char** argv) {
                           "                              the lower distance; the report says which; meshes too small or of several\n"
                           "                              components start plain with a warning)"},
          {"report", "FILE", "write the JSON report there too"},
+         {"write-parts", "FILE", "write the articulated prior's part labels (one per template vertex, as --segmentation reads them)"},
          {"correspondence", "FILE", "per template vertex: target face, barycentric coordinates, point"},
          {"frames", "DIR", "write the template after every accepted step as DIR/frame_NNNNN.off"}});
     args.parse(argc, argv);
@@ -331,6 +341,7 @@ int main(int argc, char** argv) {
     job.distance = args.get("distance", job.distance);
     job.quiet = args.has("quiet");
     job.frames_dir = args.get("frames");
+    job.parts_path = args.get("write-parts");
     job.options.prealign = args.has("prealign");
     job.options.initialization = matching_choices::initialization_named(args.get("init", "spectral"));
     const long levels = args.get_int("levels", 0);
@@ -351,6 +362,21 @@ int main(int argc, char** argv) {
       if (job.options.initialization != SMM::Matching_initialization::spectral)
         throw Bad_input("match_meshes: automatic parts (--segmentation auto) come from the spectral start (--init spectral)");
       job.automatic_parts = true;
+    } else if (segmentation == "sdf" || segmentation.rfind("sdf:", 0) == 0) {
+      SMF::Sdf_part_labels_options sdf;
+      if (segmentation.size() > 4) {
+        try {
+          sdf.clusters = std::stoi(segmentation.substr(4));
+        } catch (const std::exception&) {
+          throw Bad_input("match_meshes: --segmentation sdf:K needs an integer K, not '" + segmentation.substr(4) + "'");
+        }
+      }
+      try {
+        job.prior.labels = SMF::sdf_part_labels(checked_geometry(job.template_mesh, job.template_name), sdf);
+      } catch (const SMF::Invalid_input& e) {
+        throw Bad_input(std::string("match_meshes: ") + e.what());
+      }
+      job.segmentation = "sdf";
     } else if (args.has("segmentation") && segmentation != "auto") {
       job.prior.labels = SMM::IO::read_vertex_labels(segmentation, num_vertices(job.template_mesh));
     }

@@ -18,6 +18,10 @@ add_tool_test(match_meshes_one_input match_meshes 1 "expected TEMPLATE and TARGE
 add_tool_test(match_meshes_unknown_prior match_meshes 1 "unknown --prior" ${good} ${good} -o ${out} --prior magic)
 add_tool_test(match_meshes_automatic_parts_plain_start match_meshes 1 "automatic parts .--segmentation auto. come from the spectral start"
               ${good} ${good} -o ${out} --prior articulated --init plain)
+add_tool_test(match_meshes_sdf_bad_clusters match_meshes 1 "clusters must be at least 1"
+              ${good} ${good} -o ${out} --segmentation sdf:0)
+add_tool_test(match_meshes_sdf_not_a_number match_meshes 1 "sdf:K needs an integer K"
+              ${good} ${good} -o ${out} --segmentation sdf:many)
 # A mesh the spectral start cannot take (a single triangle): no automatic parts, the isometric prior, a warning.
 add_tool_test(match_meshes_automatic_parts_fallback match_meshes 0 "prior.: .isometric.*no automatic parts"
               ${good} ${good} -o ${out} --quiet)

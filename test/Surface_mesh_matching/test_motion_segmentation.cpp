@@ -1,6 +1,8 @@
 // Parts from a motion: the near-rigid pieces of a bent rod found without labels (exactly, and
 // from noisy images), one part for a rigid motion, the articulated pose fitted to the parts
-// (exact for a rigid motion, near the truth for a bend), and bad input refused.
+// (exact for a rigid motion, near the truth for a bend), and bad input refused; parts by
+// thickness (CGAL's SDF segmentation) connected, large enough and numbered largest first.
+#include <CGAL/Surface_mesh_flows/sdf_part_labels.h>
 #include <CGAL/Surface_mesh_matching/fit_part_motions.h>
 #include <CGAL/Surface_mesh_matching/motion_segmentation.h>
 #include <CGAL/Surface_mesh_matching/pose_pair.h>
@@ -103,4 +105,32 @@ TEST(MotionSegmentation, RefusesBadImagesAndSettings) {
   }
   const SMF::Part_segmentation one_part(rest, std::vector<int>(std::size_t(X.rows()), 0));
   EXPECT_THROW(SMM::fit_part_motions(rest, one_part, X.topRows(4)), SMF::Invalid_input);
+}
+
+TEST(SdfPartLabels, PartsAreConnectedLargeEnoughAndNumberedLargestFirst) {
+  const std::string path = fixtures::cgal_sample_mesh("elephant.off");
+  if (path.empty()) GTEST_SKIP() << "CGAL's sample meshes (libcgal-demo) are not installed";
+  fixtures::Mesh mesh;
+  ASSERT_TRUE(CGAL::IO::read_polygon_mesh(path, mesh));
+  const SMF::Discrete_geometry g = SMF::Discrete_geometry::from_mesh(mesh);
+  SMF::Sdf_part_labels_options options;
+  const std::vector<int> labels = SMF::sdf_part_labels(g, options);
+  const int K = parts_of(labels);
+  EXPECT_GE(K, 3) << "an elephant's trunk, legs and body differ in thickness";
+  // connected: splitting changes nothing; large enough; numbered by decreasing size
+  EXPECT_EQ(SMF::split_disconnected_parts(g, labels), labels);
+  std::vector<double> area(std::size_t(K), 0);
+  std::vector<int> size(std::size_t(K), 0);
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    area[std::size_t(labels[i])] += g.mass()(Eigen::Index(i));
+    ++size[std::size_t(labels[i])];
+  }
+  for (int k = 0; k < K; ++k) {
+    EXPECT_GE(area[std::size_t(k)], options.minimum_part_area * g.area()) << "part " << k;
+    if (k > 0) EXPECT_LE(size[std::size_t(k)], size[std::size_t(k - 1)]);
+  }
+  // the articulated prior accepts them as they are
+  EXPECT_NO_THROW(SMF::Part_segmentation(g, labels));
+  options.clusters = 0;
+  EXPECT_THROW(SMF::sdf_part_labels(g, options), SMF::Invalid_input);
 }
