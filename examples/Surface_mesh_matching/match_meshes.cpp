@@ -149,6 +149,7 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
       std::cerr << "warning: " << name << " already self-intersects (" << n << " face pairs)\n";
   }
   if (!job.frames_dir.empty()) std::filesystem::create_directories(job.frames_dir);
+  Stopwatch clock;  // the automatic parts' spectral start and segmentation count too
   std::string segmentation = !job.segmentation.empty() ? job.segmentation : job.prior.labels.empty() ? "none" : "given";
   if (job.automatic_parts) {
     SMF::Discrete_geometry placed = rest;  // the fits see the template where the match starts
@@ -167,7 +168,6 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   }
 
   Progress_bar bar("matching", job.quiet);
-  Stopwatch clock;
   SMM::Matching_result result;
   try {
     result = matching_choices::with_prior(job.prior, rest, [&](auto& prior) { return run_with(prior, job, bar); });
