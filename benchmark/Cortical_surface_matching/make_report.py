@@ -197,6 +197,16 @@ def report(manifest, work, results_json, tables_md, picture_dir):
     pictures(runs, work, picture_dir)
 
 
+# DK's colour-table index 4 (corpus callosum) is medial wall, not one of the protocol's 34
+# cortical regions; onavg has no vertex of it, so the all-label mean counts it as Dice 0.
+DK_NON_CORTICAL = {'4'}
+
+
+def cortical_dice(dice):
+    values = [v for k, v in dice['per_label'].items() if k not in DK_NON_CORTICAL]
+    return sum(values) / len(values) if values else float('nan')
+
+
 def sec(rep, k):
     return rep['seconds'][k]
 
@@ -223,8 +233,8 @@ def write_tables(runs, path):
     e2 = by('E2')
     if e2:
         L += ['## E2: DK labels between different brains', '',
-              '| run | options | Dice before | Dice after | Dice of S\'s labels on T | curve distance (constrained) before -> after | held-out boundaries: mean curve distance before -> after | seconds | load |',
-              '|---|---|---|---|---|---|---|---|---|']
+              '| run | options | Dice before | Dice after | Dice after, 34 cortical regions | Dice of S\'s labels on T | curve distance (constrained) before -> after | held-out boundaries: mean curve distance before -> after | seconds | load |',
+              '|---|---|---|---|---|---|---|---|---|---|']
         for r in e2:
             rep = r['report']
             cd = '-'
@@ -234,10 +244,14 @@ def write_tables(runs, path):
             hb = [v['before'] for v in hd.values() if not math.isnan(v['before'])]
             ha = [v['after'] for v in hd.values() if not math.isnan(v['after'])]
             hs = '%s -> %s' % (fmt(sum(hb) / len(hb)), fmt(sum(ha) / len(ha))) if hb and ha else '-'
-            L.append('| %s | %s | %s | **%s** | %s | %s | %s | %s | %.1f |' % (
+            L.append('| %s | %s | %s | **%s** | %s | %s | %s | %s | %s | %.1f |' % (
                 r['name'], r['options'] or 'defaults', fmt(rep['dice_before']['mean'], 3),
-                fmt(rep['dice_after']['mean'], 3), fmt(rep['dice_subject_after']['mean'], 3), cd, hs,
+                fmt(rep['dice_after']['mean'], 3), fmt(cortical_dice(rep['dice_after']), 3),
+                fmt(rep['dice_subject_after']['mean'], 3), cd, hs,
                 fmt(sec(rep, 'total'), 1), r['load_average_1min']))
+        L.append('')
+        L.append('Dice: the mean over the template\'s labels (label 0 left out); the 34 cortical regions '
+                 'leave out DK index 4 (corpus callosum, medial wall; onavg has none of it).')
         L.append('')
         L.append('Held-out boundaries (not constrained in any run): ' + ', '.join(
             '%s' % k for k in (e2[0].get('held_out_curve_distance_mm') or {}).keys()) + '.')

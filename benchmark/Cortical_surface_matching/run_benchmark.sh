@@ -37,7 +37,7 @@ echo "run_benchmark.sh: outputs in $work"
 
 # run NAME KIND TEMPLATE_GEOMETRY_OFF SUBJECT_GEOMETRY_OFF TLABELS SLABELS HELD_OUT NOTE -- match_cortex arguments
 run() {
-  name=$1 kind=$2 tgeo=$3 sgeo=$4 tlab=$5 slab=$6 held=$7 note=$8
+  name=$1 kind=$2 tgeo=$3 sgeo=$4 tlab=$5 slab=$6 held_out=$7 note=$8
   shift 9
   load=$(cut -d' ' -f1 /proc/loadavg)
   echo "== $name (load $load): match_cortex $*"
@@ -47,7 +47,7 @@ run() {
     echo "   failed (exit $?), see $work/$name.log"; tail -3 "$work/$name.log"
     rm -f "$work/$name.json"
   fi
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$kind" "$tgeo" "$sgeo" "$tlab" "$slab" "$held" "$load" "$note" >> "$manifest"
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$kind" "$tgeo" "$sgeo" "$tlab" "$slab" "$held_out" "$load" "$note" >> "$manifest"
 }
 
 fsa5_white=$data/fsaverage5/white_left.gii.gz

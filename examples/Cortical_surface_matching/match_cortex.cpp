@@ -29,6 +29,7 @@
 namespace CSM = CGAL::Cortical_surface_matching;
 namespace SMF = CGAL::Surface_mesh_flows;
 namespace SMM_IO = CGAL::Surface_mesh_matching::IO;
+namespace SMM = CGAL::Surface_mesh_matching;
 using namespace command_line;
 using Json = nlohmann::ordered_json;
 
@@ -212,6 +213,14 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
                        {"mapping", match.mapping_seconds},
                        {"total", seconds},
                        {"cpu", double(std::clock()) / CLOCKS_PER_SEC}};  // all threads, reading included
+  // where the matching's time goes: hierarchies, each level coarsest first, the refinement
+  Json levels = Json::array();
+  for (const SMM::Matching_level& l : match.matching.levels)
+    levels.push_back({{"template_vertices", l.template_vertices}, {"subject_vertices", l.target_vertices},
+                      {"iterations", l.iterations}, {"seconds", l.seconds}});
+  report["matching_stages"] = {{"hierarchies_seconds", match.matching.preparation_seconds},
+                               {"levels", levels},
+                               {"refinement_iterations", match.refinement.iterations + match.implicit_refinement.iterations}};
   const CSM::Surface_distances before = CSM::surface_distances(S.V, S.F, T.V, T.F);
   const CSM::Surface_distances after = CSM::surface_distances(match.mapped, S.F, T.V, T.F);
   const CSM::Surface_distances flattened =
@@ -348,7 +357,7 @@ int main(int argc, char** argv) {
          {"template-curves", "FILE", "one curve a line: template vertex indices (with --subject-curves)"},
          {"subject-curves", "FILE", "one curve a line, same order: subject vertex indices, or 'xyz x y z x y z ...'"},
          {"curves-from-labels", "A:B,...", "curves = the vertices labelled A next to label B, on both surfaces"},
-         {"curve-weight", "W", "weight of each curve term relative to the surface distance (default 1)"},
+         {"curve-weight", "W", "weight of each curve term relative to the surface distance (default 0.1)"},
          {"landmarks", "FILE", "'template_vertex subject_vertex' lines"},
          {"first-vertices", "N", "keep the subject's vertices 0..N-1 and their faces (e.g. 40962: the left hemisphere of a CIVET brain-surface.obj)"},
          {"template-first-vertices", "N", "the same for the template"},
@@ -389,7 +398,7 @@ int main(int argc, char** argv) {
                                    first_vertices("first-vertices"));
     CSM::Cortical_matching_options& o = settings.options;
 
-    const double curve_weight = args.get_double("curve-weight", 1.0);
+    const double curve_weight = args.get_double("curve-weight", CSM::Curve_pair().weight);
     if (!(curve_weight > 0)) throw Bad_input("match_cortex: --curve-weight must be positive");
     if (args.has("template-curves"))
       settings.curves = read_curves(args.get("template-curves"), args.get("subject-curves"), S, T, curve_weight);

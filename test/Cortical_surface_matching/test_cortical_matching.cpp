@@ -1,6 +1,6 @@
 // Cortical surface matching: flattening, the curve constraint energy, field transfer, metrics,
 // and recovery of a known warp of a synthetic folded surface.
-#include <CGAL/Cortical_surface_matching/Curve_constraint_energy.h>
+#include <CGAL/Surface_mesh_matching/Curve_constraint_energy.h>
 #include <CGAL/Cortical_surface_matching/cortical_metrics.h>
 #include <CGAL/Cortical_surface_matching/folded_sphere.h>
 #include <CGAL/Cortical_surface_matching/label_boundary.h>
@@ -14,6 +14,7 @@
 
 namespace CSM = CGAL::Cortical_surface_matching;
 namespace SMF = CGAL::Surface_mesh_flows;
+namespace SMM = CGAL::Surface_mesh_matching;
 using SMF::Face_matrix;
 using SMF::Vertex_matrix;
 
@@ -120,7 +121,7 @@ TEST(Curve_constraint_energy, differential_matches_finite_differences) {
   const std::vector<int> chain{3, 10, 11, 25, 40, 41, 60};
   const std::vector<int> second{3, 70, 71};  // vertex 3 in two curves
   for (double alpha : {2.0, 4.0}) {
-    const CSM::Curve_constraint_energy energy({{chain, points, 1.5}, {second, points.topRows(5), 0.5}}, alpha, 2.0);
+    const SMM::Curve_constraint_energy energy({{chain, points, 1.5}, {second, points.topRows(5), 0.5}}, alpha, 2.0);
     SMF::Discrete_geometry g(s.positions, s.faces);
     Vertex_matrix dE;
     energy.differential(g, dE);
@@ -156,16 +157,16 @@ TEST(Curve_constraint_energy, vanishes_on_the_curve_and_rejects_bad_input) {
   fo.subdivisions = 1;
   const CSM::Folded_sphere s = CSM::make_folded_sphere(fo);
   const std::vector<int> chain{1, 2, 5};
-  const CSM::Curve_constraint_energy on({{chain, rows_of(s.positions, chain), 1}}, 2, 1e-3);
+  const SMM::Curve_constraint_energy on({{chain, rows_of(s.positions, chain), 1}}, 2, 1e-3);
   const SMF::Discrete_geometry g(s.positions, s.faces);
   // a soft distance: about (n^(1/(2 alpha)) - 1) eps for identical point sets, far below a shifted copy's
   EXPECT_LT(on.value(g), 1e-3);
-  const CSM::Curve_constraint_energy shifted({{chain, rows_of(s.positions, chain).rowwise() + Eigen::RowVector3d(0, 0, 1), 1}}, 2, 1e-3);
+  const SMM::Curve_constraint_energy shifted({{chain, rows_of(s.positions, chain).rowwise() + Eigen::RowVector3d(0, 0, 1), 1}}, 2, 1e-3);
   EXPECT_GT(shifted.value(g), 0.9);
   EXPECT_LT(shifted.value(g), 2.0);
-  EXPECT_THROW(CSM::Curve_constraint_energy({{{}, s.positions, 1}}), SMF::Invalid_input);
-  EXPECT_THROW(CSM::Curve_constraint_energy({{chain, s.positions, -1}}), SMF::Invalid_input);
-  const CSM::Curve_constraint_energy out_of_range({{{1, 100000}, s.positions, 1}});
+  EXPECT_THROW(SMM::Curve_constraint_energy({{{}, s.positions, 1}}), SMF::Invalid_input);
+  EXPECT_THROW(SMM::Curve_constraint_energy({{chain, s.positions, -1}}), SMF::Invalid_input);
+  const SMM::Curve_constraint_energy out_of_range({{{1, 100000}, s.positions, 1}});
   EXPECT_THROW(out_of_range.value(g), SMF::Invalid_input);
 }
 

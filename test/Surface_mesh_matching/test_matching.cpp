@@ -1,5 +1,5 @@
 // The matcher: recovery of known motions between differently sampled shapes, single level and
-// coarse to fine, monotone stages, correspondences on the target, priors on coarse levels, bad
+// coarse to fine, monotone stages, correspondences on the target, priors and curves on coarse levels, bad
 // input.
 #include <CGAL/Surface_mesh_flows/L2_prior.h>
 #include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <iostream>
 #include <mutex>
 #include <stdexcept>
 
@@ -118,6 +119,49 @@ TEST(MatchMeshes, LandmarksResolveWhatTheDistanceCannotSee) {
   EXPECT_GT(without, 0.3 * SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal());
   EXPECT_LT(with, 0.1 * without);
   EXPECT_LT(with, 0.03 * SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal());
+}
+
+TEST(MatchMeshes, CurvesActOnTheCoarseLevelToo) {
+  // The spheroid turned by 90 degrees about z again, now with a curve: a band of template
+  // vertices along a meridian, whose target is that band turned. The finer level takes no step,
+  // so whatever brings the band to its curve happened on the coarse level.
+  auto spheroid = [](int levels) {
+    fixtures::Matrices m = fixtures::icosphere(levels);
+    m.V.col(2) *= 0.6;
+    return m;
+  };
+  const fixtures::Matrices rest = spheroid(4);
+  fixtures::Matrices moved = spheroid(4);
+  const Eigen::Matrix3d R = fixtures::rotation(90, {0, 0, 1});
+  moved.V = fixtures::rigidly_moved(moved.V, R, Eigen::RowVector3d::Zero());
+  const Vertex_matrix truth = fixtures::rigidly_moved(rest.V, R, Eigen::RowVector3d::Zero());
+  std::vector<int> band;
+  for (int v = 0; v < rest.V.rows(); ++v)
+    if (std::abs(rest.V(v, 1)) < 0.15 && rest.V(v, 0) > 0) band.push_back(v);
+  Vertex_matrix curve(Eigen::Index(band.size()), 3);
+  for (std::size_t k = 0; k < band.size(); ++k) curve.row(Eigen::Index(k)) = truth.row(band[k]);
+  const double diagonal = SMF::Discrete_geometry(moved.V, moved.F).bounding_box_diagonal();
+  auto band_error = [&](bool with_curve) {
+    fixtures::Mesh template_mesh = fixtures::to_mesh(rest), target = fixtures::to_mesh(moved);
+    SMM::Matching_options options;
+    options.levels = 2;
+    options.refinement_iterations = 0;
+    if (with_curve) options.curves.push_back({band, curve, 1.0});
+    SMF::Quasi_rigid_prior prior;
+    const SMM::Matching_result r = SMM::match_meshes(template_mesh, target, prior, options);
+    EXPECT_TRUE(r.ok()) << SMF::to_string(r.status);
+    EXPECT_EQ(r.levels.size(), 2u);
+    EXPECT_EQ(r.levels.back().iterations, 0);
+    const Vertex_matrix result = SMF::Discrete_geometry::from_mesh(template_mesh).positions();
+    double e = 0;
+    for (int v : band) e += (result.row(v) - truth.row(v)).norm() / double(band.size());
+    return e;
+  };
+  const double with = band_error(true), without = band_error(false);
+  std::cout << "band error / diagonal: with the curve " << with / diagonal << ", without " << without / diagonal << "\n";
+  EXPECT_GT(without, 0.2 * diagonal);
+  EXPECT_LT(with, 0.1 * without);
+  EXPECT_LT(with, 0.03 * diagonal);
 }
 
 TEST(MatchMeshes, CoarseToFineRecoversARigidMotionAndKeepsLandmarks) {
@@ -238,13 +282,20 @@ TEST(MatchMeshes, ArticulatedPriorIsRestrictedToEachLevel) {
   EXPECT_TRUE(ran);
 }
 
-TEST(BadInput, MatcherRejectsBadLandmarksAndEmptyStages) {
+TEST(BadInput, MatcherRejectsBadLandmarksCurvesAndEmptyStages) {
   fixtures::Mesh a = fixtures::to_mesh(ellipsoid(1)), b = fixtures::to_mesh(ellipsoid(2));
   SMF::L2_prior prior;
   SMM::Matching_options options;
   options.landmarks.push_back({1000, Eigen::RowVector3d::Zero()});
   EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);
   options.landmarks.clear();
+  options.curves.push_back({{0, 1000}, Vertex_matrix::Zero(2, 3), 1.0});
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);  // vertex out of range
+  options.curves = {{{0, 1}, Vertex_matrix::Zero(2, 3), -1.0}};
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);  // negative weight
+  options.curves = {{{}, Vertex_matrix::Zero(2, 3), 1.0}};
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);  // empty chain
+  options.curves.clear();
   options.stages.clear();
   EXPECT_THROW(SMM::match_meshes(a, b, prior, options), SMF::Invalid_input);
   fixtures::Mesh empty;

@@ -2,7 +2,6 @@
 #ifndef CGAL_CORTICAL_SURFACE_MATCHING_MATCH_CORTICAL_SURFACES_H
 #define CGAL_CORTICAL_SURFACE_MATCHING_MATCH_CORTICAL_SURFACES_H
 
-#include <CGAL/Cortical_surface_matching/Curve_constraint_energy.h>
 #include <CGAL/Cortical_surface_matching/Surface_map.h>
 #include <CGAL/Cortical_surface_matching/partial_flattening.h>
 #include <CGAL/Surface_mesh_flows/Rigid_sobolev_prior.h>
@@ -21,7 +20,12 @@ namespace Cortical_surface_matching {
 struct Curve_pair {
   std::vector<int> template_vertices;
   Surface_mesh_flows::Vertex_matrix subject_points;  ///< m x 3, on T
-  double weight = 1;                                 ///< relative to the surface distance term
+  /// Relative to the surface distance term. 0.1 by measurement (central sulcus constrained,
+  /// four other sulci held out, curves on every level): fsaverage5 -> onavg DK Dice 0.880 and
+  /// held-out distance 1.38 mm, -> HCP 0.896 and 1.35 mm; weight 1 gave 0.824 / 1.91 mm and
+  /// 0.888 / 1.38 mm (the curve term outweighs the surface and drags the regions around it),
+  /// 0.03 gave 0.884 / 1.42 mm and 0.898 / 1.36 mm.
+  double weight = 0.1;
 };
 
 namespace internal {
@@ -41,7 +45,9 @@ struct Cortical_matching_options {
   bool flatten = true;
   Flattening_options flattening;
   /// The coarse-to-fine pseudo-Hausdorff match of S' onto T' (step 2): continuation stages,
-  /// levels, landmarks (targets on T; carried to T' here), etc. See `Matching_options`.
+  /// levels, landmarks (targets on T; carried to T' here), the curve terms' `curve_alpha` and
+  /// `curve_epsilon` (the curves themselves are `match_cortical_surfaces()`' argument), etc.
+  /// See `Matching_options`.
   /// Defaults of `Matching_options` except `iterations_per_stage` = 100.
   Surface_mesh_matching::Matching_options matching = internal::cortical_matching_defaults();
   double rigid_penalty = 1e-3;  ///< lR of the rigid + H1 prior (< 1 favours rigid motion)
@@ -54,8 +60,6 @@ struct Cortical_matching_options {
   /// at most this many explicit steps, then `refinement_implicit_iterations` implicit ones.
   int refinement_iterations = 30;
   int refinement_implicit_iterations = 5;
-  double curve_alpha = 2;        ///< alpha of the curve terms
-  double curve_epsilon = 0.002;  ///< eps of the curve terms, relative to T's bounding-box diagonal
 };
 
 /// What `match_cortical_surfaces()` returns.
@@ -167,6 +171,8 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
     p.row(0) = l.target;
     l.target = to_flattened(p).row(0);
   }
+  // on every level of the match, and in the refinement
+  for (const Curve_pair& c : curves) matching.curves.push_back({c.template_vertices, to_flattened(c.subject_points), c.weight});
   SMF::Rigid_sobolev_prior<> prior(options.rigid_penalty, options.smoothness);
   prior.set_refactorization_tolerance(options.refactorization_tolerance);
   result.matching = SMM::match_meshes(S, T, prior, matching, np);
@@ -186,33 +192,28 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
     d.alpha = matching.stages.back().alpha;
     d.epsilon = matching.stages.back().epsilon;
     const SMM::Pseudo_hausdorff_energy distance(target, reference, d);
-    std::vector<Curve_constraint> constraints;
-    for (const Curve_pair& c : curves) constraints.push_back({c.template_vertices, to_flattened(c.subject_points), c.weight});
-    const Curve_constraint_energy curve_energy(constraints, options.curve_alpha, options.curve_epsilon * s);
-    std::vector<SMF::Point_constraint_energy::Constraint> points;
-    for (const SMM::Landmark& l : matching.landmarks)
-      points.push_back({l.vertex, l.target, matching.landmark_weight / (double(matching.landmarks.size()) * s)});
-    const SMF::Point_constraint_energy landmark_energy(points);
-    const SMF::Energy_sum<Curve_constraint_energy, SMF::Point_constraint_energy> constraint_energy(curve_energy, landmark_energy);
-    const SMF::Energy_sum<SMM::Pseudo_hausdorff_energy, decltype(constraint_energy)> energy(distance, constraint_energy);
-    SMF::Sobolev_prior<> h1(options.smoothness);
-    h1.set_refactorization_tolerance(options.refactorization_tolerance);
-    SMF::Flow_options flow;
-    flow.relative_energy_tolerance = matching.relative_energy_tolerance;
-    result.refinement = SMF::explicit_euler_flow(g, energy, h1, flow, np.number_of_iterations(options.refinement_iterations));
-    result.iterations += result.refinement.iterations;
-    const bool refinement_failed = result.refinement.status == SMF::Flow_status::diverged ||
-                                   result.refinement.status == SMF::Flow_status::solver_failed;
-    // a refinement that stalls ends at its last accepted state; the match's outcome stands
-    if (refinement_failed) result.status = result.refinement.status;
-    if (result.refinement.iterations > 0 && options.refinement_implicit_iterations > 0 && !refinement_failed) {
-      SMF::Flow_options implicit = flow;
-      implicit.time_step = 10 * result.refinement.time / result.refinement.iterations;
-      result.implicit_refinement =
-          SMF::implicit_euler_flow(g, energy, h1, implicit, np.number_of_iterations(options.refinement_implicit_iterations));
-      result.iterations += result.implicit_refinement.iterations;
-      // as in match_meshes: an implicit refinement that cannot go on ends at its last state
-    }
+    const SMM::internal::Level_constraints constraints{matching.landmarks, matching.curves, matching.curve_epsilon * s};
+    constraints.with_energy(matching, s, [&](const auto& constraint_energy) {
+      const SMF::Energy_sum<SMM::Pseudo_hausdorff_energy, std::decay_t<decltype(constraint_energy)>> energy(distance, constraint_energy);
+      SMF::Sobolev_prior<> h1(options.smoothness);
+      h1.set_refactorization_tolerance(options.refactorization_tolerance);
+      SMF::Flow_options flow;
+      flow.relative_energy_tolerance = matching.relative_energy_tolerance;
+      result.refinement = SMF::explicit_euler_flow(g, energy, h1, flow, np.number_of_iterations(options.refinement_iterations));
+      result.iterations += result.refinement.iterations;
+      const bool refinement_failed = result.refinement.status == SMF::Flow_status::diverged ||
+                                     result.refinement.status == SMF::Flow_status::solver_failed;
+      // a refinement that stalls ends at its last accepted state; the match's outcome stands
+      if (refinement_failed) result.status = result.refinement.status;
+      if (result.refinement.iterations > 0 && options.refinement_implicit_iterations > 0 && !refinement_failed) {
+        SMF::Flow_options implicit = flow;
+        implicit.time_step = 10 * result.refinement.time / result.refinement.iterations;
+        result.implicit_refinement =
+            SMF::implicit_euler_flow(g, energy, h1, implicit, np.number_of_iterations(options.refinement_implicit_iterations));
+        result.iterations += result.implicit_refinement.iterations;
+        // as in match_meshes: an implicit refinement that cannot go on ends at its last state
+      }
+    });
   }
   result.deformed_template = g.positions();
   result.matching_seconds = seconds_since(start);

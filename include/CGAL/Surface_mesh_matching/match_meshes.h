@@ -6,6 +6,7 @@
 #include <CGAL/Surface_mesh_flows/Point_constraint_energy.h>
 #include <CGAL/Surface_mesh_flows/explicit_euler_flow.h>
 #include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
+#include <CGAL/Surface_mesh_matching/Curve_constraint_energy.h>
 #include <CGAL/Surface_mesh_matching/Mesh_hierarchy.h>
 #include <CGAL/Surface_mesh_matching/Prior_on_levels.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
@@ -99,6 +100,15 @@ struct Matching_options {
   /// diagonal), comparable to the distance for weight ~ 1.
   double landmark_weight = 1.0;
   std::vector<Landmark> landmarks;
+  /// Curve constraints (`Curve_constraint_energy`, weights relative to the distance term): chains
+  /// of template vertices that should lie on curves sampled in the target's coordinates. They act
+  /// on every level: a coarse level's chain is the chain's vertices that the level keeps (a curve
+  /// with none left is skipped there), and its eps widens with the level's spacing as the
+  /// distance's does. Without them, a coarse level aligns the surfaces and leaves the curves to
+  /// the finest level, where they can only pull their neighbourhood along.
+  std::vector<Curve_constraint> curves;
+  double curve_alpha = 2;        ///< alpha of the curve terms (>= 1)
+  double curve_epsilon = 0.002;  ///< eps of the curve terms on the input level, relative to the target diagonal
   /// Translate and scale the template to the target's centroid and area before matching.
   bool prealign = false;
   /// Coarse to fine (SPEC 4, text 3.5.2): template and target are simplified into this many
@@ -211,46 +221,76 @@ auto with_distance(const Matching_options& options, const SMF::Discrete_geometry
   return f(Pseudo_L2_energy(target, reference, d, L2_sides::target_to_template));
 }
 
+// The landmarks and curves of one level, in that level's vertex numbering.
+struct Level_constraints {
+  std::vector<Landmark> landmarks;
+  std::vector<Curve_constraint> curves;
+  double curve_epsilon = 1;  ///< absolute
+
+  // `options`' constraints on level k of `levels`; `spacing` widens the curves' eps.
+  static Level_constraints on_level(const Matching_options& options, const Mesh_hierarchy& levels, std::size_t k,
+                                    double target_diagonal, double spacing) {
+    Level_constraints c;
+    for (const Landmark& l : options.landmarks) c.landmarks.push_back({levels.index_in_level(k, l.vertex), l.target});
+    for (const Curve_constraint& curve : options.curves) {
+      Curve_constraint kept{{}, curve.target_points, curve.weight};
+      for (int v : curve.template_vertices)
+        if (const int i = levels.index_in_level(k, v); i >= 0) kept.template_vertices.push_back(i);
+      if (!kept.template_vertices.empty()) c.curves.push_back(std::move(kept));
+    }
+    c.curve_epsilon = options.curve_epsilon * target_diagonal * std::max(1.0, spacing);
+    return c;
+  }
+  // The sum of the curve and landmark terms (the landmarks weighted as `options.landmark_weight`
+  // says), passed to `f`.
+  template <class F>
+  auto with_energy(const Matching_options& options, double target_diagonal, F&& f) const {
+    std::vector<SMF::Point_constraint_energy::Constraint> points;
+    for (const Landmark& l : landmarks)
+      points.push_back({l.vertex, l.target, options.landmark_weight / (double(landmarks.size()) * target_diagonal)});
+    const SMF::Point_constraint_energy landmark_energy(points);
+    const Curve_constraint_energy curve_energy(curves, options.curve_alpha, curve_epsilon);
+    return f(SMF::Energy_sum<Curve_constraint_energy, SMF::Point_constraint_energy>(curve_energy, landmark_energy));
+  }
+};
+
 // Runs `stages` (at most `iterations` explicit steps each), then `implicit_iterations` implicit
 // steps, on one level: the template state `g` (masses frozen at `reference`) onto `target`.
 template <class Prior, class NamedParameters>
 void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& reference,
                 const SMF::Discrete_geometry& target, Prior& prior, const Matching_options& options,
                 const std::vector<Matching_stage>& stages, int iterations, int implicit_iterations,
-                const std::vector<Landmark>& landmarks, const NamedParameters& np, Matching_result& result) {
-  const double s = target.bounding_box_diagonal();
-  std::vector<SMF::Point_constraint_energy::Constraint> constraints;
-  for (const Landmark& l : landmarks)
-    constraints.push_back({l.vertex, l.target, options.landmark_weight / (double(landmarks.size()) * s)});
-  const SMF::Point_constraint_energy landmark_energy(constraints);
+                const Level_constraints& constraints, const NamedParameters& np, Matching_result& result) {
+  constraints.with_energy(options, target.bounding_box_diagonal(), [&](const auto& constraint_energy) {
 
-  double last_explicit_step = 0;
-  SMF::Flow_options flow;
-  flow.relative_energy_tolerance = options.relative_energy_tolerance;
-  for (std::size_t k = 0; k < stages.size() && !result.failed(); ++k) {
-    with_distance(options, target, reference, stages[k], [&](const auto& distance) {
-      const SMF::Energy_sum<std::decay_t<decltype(distance)>, SMF::Point_constraint_energy> energy(
-          distance, landmark_energy);
-      SMF::Flow_result r = SMF::explicit_euler_flow(g, energy, prior, flow, np.number_of_iterations(iterations));
-      if (r.iterations > 0) last_explicit_step = r.time / r.iterations;
-      result.stages.push_back(r);
-      result.iterations += r.iterations;
-      result.status = r.status;
-      if (k + 1 < stages.size() || implicit_iterations == 0 || !(last_explicit_step > 0) ||
-          result.failed())
-        return;
-      SMF::Flow_options implicit = flow;
-      implicit.time_step = 10 * last_explicit_step;
-      SMF::Flow_result ri = SMF::implicit_euler_flow(
-          g, energy, prior, implicit, np.number_of_iterations(implicit_iterations));
-      result.stages.push_back(ri);
-      result.iterations += ri.iterations;
-      // A refinement that cannot go on (its linear solve fails, or no shortened step decreases
-      // the energy) ends at its last accepted state; the explicit flow's outcome stands.
-      if (ri.status != SMF::Flow_status::solver_failed && ri.status != SMF::Flow_status::stalled)
-        result.status = ri.status;
-    });
-  }
+    double last_explicit_step = 0;
+    SMF::Flow_options flow;
+    flow.relative_energy_tolerance = options.relative_energy_tolerance;
+    for (std::size_t k = 0; k < stages.size() && !result.failed(); ++k) {
+      with_distance(options, target, reference, stages[k], [&](const auto& distance) {
+        const SMF::Energy_sum<std::decay_t<decltype(distance)>, std::decay_t<decltype(constraint_energy)>> energy(
+            distance, constraint_energy);
+        SMF::Flow_result r = SMF::explicit_euler_flow(g, energy, prior, flow, np.number_of_iterations(iterations));
+        if (r.iterations > 0) last_explicit_step = r.time / r.iterations;
+        result.stages.push_back(r);
+        result.iterations += r.iterations;
+        result.status = r.status;
+        if (k + 1 < stages.size() || implicit_iterations == 0 || !(last_explicit_step > 0) ||
+            result.failed())
+          return;
+        SMF::Flow_options implicit = flow;
+        implicit.time_step = 10 * last_explicit_step;
+        SMF::Flow_result ri = SMF::implicit_euler_flow(
+            g, energy, prior, implicit, np.number_of_iterations(implicit_iterations));
+        result.stages.push_back(ri);
+        result.iterations += ri.iterations;
+        // A refinement that cannot go on (its linear solve fails, or no shortened step decreases
+        // the energy) ends at its last accepted state; the explicit flow's outcome stands.
+        if (ri.status != SMF::Flow_status::solver_failed && ri.status != SMF::Flow_status::stalled)
+          result.status = ri.status;
+      });
+    }
+  });
 }
 
 // The coarsest level from the spectral start's `images` of its vertices: the prior flow onto
@@ -260,7 +300,7 @@ template <class Prior, class NamedParameters>
 void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_geometry& reference,
                              const SMF::Discrete_geometry& target, const SMF::Vertex_matrix& images, Prior& prior,
                              const Matching_options& options, const std::vector<Matching_stage>& stages,
-                             const std::vector<Landmark>& landmarks, const NamedParameters& np,
+                             const Level_constraints& constraints, const NamedParameters& np,
                              Matching_result& result) {
   const auto start = std::chrono::steady_clock::now();
   const double diagonal = target.bounding_box_diagonal();
@@ -278,7 +318,7 @@ void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_
   }
   auto run = [&](SMF::Discrete_geometry& g, Matching_result& partial) {
     run_stages(g, reference, target, prior, options, stages, options.iterations_per_stage,
-               options.implicit_iterations, landmarks, np, partial);
+               options.implicit_iterations, constraints, np, partial);
     return with_distance(options, target, reference, stages.back(),
                          [&](const auto& distance) { return distance.value(g); });
   };
@@ -423,7 +463,8 @@ inline SMF::Vertex_matrix spectral_start_positions(const SMF::Discrete_geometry&
 /// The template keeps its connectivity; the result holds, for each template vertex, its
 /// closest point on the target (face and barycentric coordinates).
 ///
-///   E(X) = d(X, Y) + w mean_k |x_{v_k} - p_k|^2 / s       (d: pseudo-Hausdorff or pseudo-L2)
+///   E(X) = d(X, Y) + w mean_k |x_{v_k} - p_k|^2 / s + sum_c w_c D_c(X_chain_c, curve_c)
+///   (d: pseudo-Hausdorff or pseudo-L2; D_c: `Curve_constraint_energy`)
 ///
 /// \tparam TriangleMesh a model of `FaceListGraph` (triangles); the template also of
 ///         `MutableFaceGraph` for the positions
@@ -434,7 +475,7 @@ inline SMF::Vertex_matrix spectral_start_positions(const SMF::Discrete_geometry&
 ///        has that level's rows), `do_self_intersection_tests` (false)
 /// \param np2 for the target: `vertex_point_map`, `vertex_index_map`
 /// \throws Surface_mesh_flows::Invalid_input on invalid meshes (see `extract_mesh_matrices()`),
-///         landmarks out of range, an empty stage list, or levels the simplification cannot
+///         landmarks or curves out of range, an empty stage list, or levels the simplification cannot
 ///         reach (see `build_mesh_hierarchy()`)
 /// A flow that stalls (no shortened step decreases the energy) leaves the template at its last
 /// accepted state, with status `stalled`; a failed flow (`diverged`, or `solver_failed` in an
@@ -455,6 +496,12 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     if (l.vertex < 0 || l.vertex >= g.number_of_vertices() || !l.target.allFinite())
       throw SMF::Invalid_input("match_meshes: landmark on vertex " + std::to_string(l.vertex) +
                                " is out of range or not finite");
+  const Curve_constraint_energy curve_check(options.curves, options.curve_alpha);  // throws on bad curves
+  for (std::size_t k = 0; k < options.curves.size(); ++k)
+    for (int v : options.curves[k].template_vertices)
+      if (v >= g.number_of_vertices())
+        throw SMF::Invalid_input("match_meshes: curve " + std::to_string(k) + ": template vertex " + std::to_string(v) +
+                                 " is out of range (the template has " + std::to_string(g.number_of_vertices()) + " vertices)");
   if (options.prealign) {
     const double scale = std::sqrt(target_geometry.area() / g.area());
     g.set_positions((scale * (g.positions().rowwise() - g.centroid())).rowwise() + target_geometry.centroid());
@@ -503,8 +550,6 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     const SMF::Discrete_geometry& level_reference = k > 0 ? *coarse_reference : rest;
     const SMF::Discrete_geometry& level_target = kt > 0 ? *coarse_target : target_geometry;
     SMF::Discrete_geometry level(X, template_levels.faces(k));
-    std::vector<Landmark> landmarks;
-    for (const Landmark& l : options.landmarks) landmarks.push_back({template_levels.index_in_level(k, l.vertex), l.target});
     // The sharpest eps follows the sampling: a level with n vertices of the same area is
     // spaced sqrt(Q / n) times wider than the input target, and cannot resolve finer.
     std::vector<Matching_stage> stages =
@@ -513,15 +558,17 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
                                      double(level_target.number_of_vertices()));
     for (Matching_stage& stage : stages)
       stage.epsilon = std::max(stage.epsilon, spacing * options.stages.back().epsilon);
+    const internal::Level_constraints constraints = internal::Level_constraints::on_level(
+        options, template_levels, k, target_geometry.bounding_box_diagonal(), spacing);
     auto run = [&](auto& level_prior) {
       if (k == coarsest && spectral_images.rows() > 0) {
         internal::run_from_spectral_start(level, level_reference, level_target, spectral_images, level_prior,
-                                          options, stages, landmarks, np1, result);
+                                          options, stages, constraints, np1, result);
         return;
       }
       internal::run_stages(level, level_reference, level_target, level_prior, options, stages,
                            k == coarsest ? options.iterations_per_stage : options.refinement_iterations,
-                           k == coarsest ? options.implicit_iterations : 0, landmarks, np1, result);
+                           k == coarsest ? options.implicit_iterations : 0, constraints, np1, result);
     };
     if (k == 0)
       run(prior);

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-#ifndef CGAL_CORTICAL_SURFACE_MATCHING_CURVE_CONSTRAINT_ENERGY_H
-#define CGAL_CORTICAL_SURFACE_MATCHING_CURVE_CONSTRAINT_ENERGY_H
+#ifndef CGAL_SURFACE_MESH_MATCHING_CURVE_CONSTRAINT_ENERGY_H
+#define CGAL_SURFACE_MESH_MATCHING_CURVE_CONSTRAINT_ENERGY_H
 
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 
@@ -9,7 +9,7 @@
 #include <vector>
 
 namespace CGAL {
-namespace Cortical_surface_matching {
+namespace Surface_mesh_matching {
 
 /// One curve constraint: the template vertices `template_vertices` (a chain or a point set on
 /// the template) should lie on the curve sampled by the rows of `target_points` (m x 3, in the
@@ -143,7 +143,7 @@ private:
   double alpha_, epsilon_;
 };
 
-}  // namespace Cortical_surface_matching
+}  // namespace Surface_mesh_matching
 }  // namespace CGAL
 
 #endif
