@@ -65,7 +65,7 @@ Surface read_surface(const std::string& path, const std::string& labels_path, bo
                                                                                         : std::string(e.what()));
   }
   if (!quiet)
-    for (const std::string& message : repairs.messages) std::cerr << "warning: " << path << ": " << message << "\n";
+    for (const std::string& message : repairs.messages) std::cerr << "warning: " << message << "\n";  // it names the file
   s.V = std::move(surface.vertices);
   s.F = std::move(surface.faces);
   try {

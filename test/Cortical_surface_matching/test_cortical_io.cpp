@@ -329,9 +329,10 @@ TEST(CorticalIo, RepairReorientsFlippedFacesKeepingVertices) {
     EXPECT_FALSE(CGAL::Polygon_mesh_processing::is_polygon_soup_a_polygon_mesh(polygons));
   }
   const cio::Repair_report r = cio::repair_surface(s);
-  // Three reversed, or all others reversed and then all flipped outward.
-  EXPECT_TRUE(r.reversed_faces.size() == 3 || (r.reversed_all && r.reversed_faces.size() == 317u))
-      << r.reversed_faces.size();
+  // The three reversed (the surface keeps the orientation most of its faces have), not the 317 others.
+  EXPECT_EQ(r.reversed_faces, (std::vector<int>{7, 100, 201}));
+  EXPECT_FALSE(r.reversed_all);
+  EXPECT_EQ(r.repair_messages, 1u);
   EXPECT_TRUE(consistently_oriented(s.faces));
   EXPECT_EQ(s.number_of_vertices(), original.number_of_vertices());
   EXPECT_TRUE(r.vertex_indexing_kept());

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// Machinery of repair_surface.h: edge keys and the oriented-manifold test of a triangle soup.
-#ifndef CGAL_CORTICAL_SURFACE_MATCHING_IO_INTERNAL_SOUP_TOPOLOGY_H
-#define CGAL_CORTICAL_SURFACE_MATCHING_IO_INTERNAL_SOUP_TOPOLOGY_H
+// Machinery of repair_triangle_soup.h: edge keys and counts, face components, and the
+// oriented-manifold test of a triangle soup.
+#ifndef CGAL_DEFORMABLE_SHAPE_ANALYSIS_IO_INTERNAL_SOUP_TOPOLOGY_H
+#define CGAL_DEFORMABLE_SHAPE_ANALYSIS_IO_INTERNAL_SOUP_TOPOLOGY_H
+
+#include <CGAL/Union_find.h>
 
 #include <algorithm>
 #include <array>
@@ -11,7 +14,7 @@
 #include <vector>
 
 namespace CGAL {
-namespace Cortical_surface_matching {
+namespace Deformable_shape_analysis {
 namespace IO {
 
 namespace internal {
@@ -22,11 +25,61 @@ inline std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
 }
 
+/// The undirected edges of a triangle soup: how many, how many with one face (boundary) and with
+/// more than two (non-manifold), and the first non-manifold one by vertex indices ({-1, -1}: none).
+struct Edge_counts {
+  std::size_t edges = 0, boundary = 0, non_manifold = 0;
+  std::pair<int, int> first_non_manifold{-1, -1};
+};
+
+inline Edge_counts edge_counts(const std::vector<std::array<std::size_t, 3>>& faces) {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(faces.size() * 3);
+  for (const auto& f : faces)
+    for (int c = 0; c < 3; ++c) keys.push_back(edge_key(int(f[c]), int(f[(c + 1) % 3])));
+  std::sort(keys.begin(), keys.end());
+  Edge_counts counts;
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    if (j - i == 1) ++counts.boundary;
+    else if (j - i > 2 && counts.non_manifold++ == 0)
+      counts.first_non_manifold = {int(keys[i] >> 32), int(keys[i] & 0xffffffffu)};
+    ++counts.edges;
+    i = j;
+  }
+  return counts;
+}
+
+/// Labels the faces of a triangle soup by connected component (faces sharing a vertex are
+/// connected: for a manifold soup the same as sharing edges) and returns the number of components.
+inline std::size_t face_components(const std::vector<std::array<std::size_t, 3>>& faces, std::size_t number_of_points,
+                                   std::vector<std::size_t>& component_of) {
+  using Sets = CGAL::Union_find<std::size_t>;
+  Sets sets;
+  std::vector<Sets::handle> set_of;
+  set_of.reserve(number_of_points);
+  for (std::size_t v = 0; v < number_of_points; ++v) set_of.push_back(sets.make_set(v));
+  for (const auto& f : faces) {
+    sets.unify_sets(set_of[f[0]], set_of[f[1]]);
+    sets.unify_sets(set_of[f[0]], set_of[f[2]]);
+  }
+  std::vector<std::size_t> label(number_of_points, std::size_t(-1));
+  std::size_t count = 0;
+  component_of.resize(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    std::size_t& l = label[*sets.find(set_of[faces[f][0]])];
+    if (l == std::size_t(-1)) l = count++;
+    component_of[f] = l;
+  }
+  return count;
+}
+
 /// Whether a triangle soup is what CGAL's polygon_soup_to_polygon_mesh needs: every directed
 /// edge at most once (consistent orientation, at most two faces per edge) and the faces around
 /// each vertex one fan. The same answer as PMP::is_polygon_soup_a_polygon_mesh for triangles,
 /// hand-written because that one builds ordered sets: 2.9 s on the 330K-face fsaverage white
-/// (loaded machine), and replacing it took repair_surface there from 5.3 s to 1.5 s.
+/// (loaded machine), and replacing it took the repair there from 5.3 s to 1.5 s.
 inline bool is_oriented_manifold_soup(const std::vector<std::array<std::size_t, 3>>& faces,
                                       std::size_t number_of_points) {
   std::vector<std::uint64_t> directed;
@@ -86,7 +139,7 @@ inline bool is_oriented_manifold_soup(const std::vector<std::array<std::size_t, 
 }  // namespace internal
 
 }  // namespace IO
-}  // namespace Cortical_surface_matching
+}  // namespace Deformable_shape_analysis
 }  // namespace CGAL
 
 #endif
