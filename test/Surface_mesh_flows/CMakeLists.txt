@@ -12,7 +12,17 @@ add_tool_test(fair_mesh_garbage_file fair_mesh 1 "cannot be read" ${bad}/garbage
 add_tool_test(fair_mesh_truncated_file fair_mesh 1 "cannot be read|bytes can hold .truncated" ${bad}/truncated.off -o ${out})
 add_tool_test(fair_mesh_quad_face fair_mesh 1 "only triangle meshes" ${bad}/quad.off -o ${out})
 add_tool_test(fair_mesh_nan_coordinate fair_mesh 1 "non-finite|cannot be read" ${bad}/nan.off -o ${out})
-add_tool_test(fair_mesh_zero_area_face fair_mesh 1 "zero area" ${bad}/zero_area.off -o ${out})
+# The artefacts read_mesh repairs with the vertex indexing kept, each with its warning, and
+# what it refuses (an edge of three faces, a pinched vertex: separating them renumbers vertices).
+add_tool_test(fair_mesh_zero_area_face fair_mesh 0 "volume_after.*warning: .*zero_area.off: found 1 zero-area faces; moved 1 vertices"
+              ${bad}/zero_area.off -o ${out})
+add_tool_test(fair_mesh_coincident_vertices fair_mesh 0 "volume_after.*found 2 zero-area faces; moved 1 vertices"
+              ${bad}/coincident_vertices.off -o ${out})
+add_tool_test(fair_mesh_reversed_face fair_mesh 0 "volume_after.*warning: .*reversed_face.off: reversed 1 faces oriented against their neighbours"
+              ${bad}/reversed_face.off -o ${out} --volume-control 1e-6)
+add_tool_test(fair_mesh_fin fair_mesh 1 "fin.off: an edge has more than two faces .the first joins vertices 0 and 1."
+              ${bad}/fin.off -o ${out})
+add_tool_test(fair_mesh_pinched_vertex fair_mesh 1 "pinched.off: vertex 0 is pinched" ${bad}/pinched.off -o ${out})
 add_tool_test(fair_mesh_open_with_volume_control fair_mesh 1 "open" ${bad}/open_triangle.off
               -o ${out} --volume-control 1e-6)
 add_tool_test(fair_mesh_bad_option_value fair_mesh 1 "finite number" ${bad}/open_triangle.off

@@ -13,7 +13,12 @@ add_tool_test(match_meshes_help match_meshes 0 "--segmentation" --help)
 add_tool_test(match_meshes_empty_template match_meshes 1 "empty" ${bad}/empty.off ${good} -o ${out})
 add_tool_test(match_meshes_garbage_target match_meshes 1 "cannot be read" ${good} ${bad}/garbage.off -o ${out})
 add_tool_test(match_meshes_quad_template match_meshes 1 "only triangle meshes" ${bad}/quad.off ${good} -o ${out})
-add_tool_test(match_meshes_zero_area match_meshes 1 "zero area" ${bad}/zero_area.off ${good} -o ${out})
+# Repaired on reading (warnings), matched onto themselves with a finite distance; a fin refused.
+add_tool_test(match_meshes_coincident_vertices match_meshes 0 "hausdorff_final.: [0-9].*found 2 zero-area faces; moved 1 vertices"
+              ${bad}/coincident_vertices.off ${bad}/coincident_vertices.off -o ${out} --quiet)
+add_tool_test(match_meshes_reversed_face match_meshes 0 "hausdorff_final.: [0-9].*reversed 1 faces oriented against their neighbours"
+              ${bad}/reversed_face.off ${bad}/reversed_face.off -o ${out} --quiet)
+add_tool_test(match_meshes_fin match_meshes 1 "fin.off: an edge has more than two faces" ${good} ${bad}/fin.off -o ${out})
 add_tool_test(match_meshes_one_input match_meshes 1 "expected TEMPLATE and TARGET" ${good} -o ${out})
 add_tool_test(match_meshes_unknown_prior match_meshes 1 "unknown --prior" ${good} ${good} -o ${out} --prior magic)
 add_tool_test(match_meshes_automatic_parts_plain_start match_meshes 1 "automatic parts .--segmentation auto. come from the spectral start"

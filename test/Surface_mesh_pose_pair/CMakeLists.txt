@@ -14,6 +14,8 @@ add_tool_test(make_pose_pair_quad_face make_pose_pair 1 "only triangle meshes" $
               --bend "0.5,0.5,0,1,0,0,30")
 add_tool_test(make_pose_pair_nan_coordinate make_pose_pair 1 "non-finite|cannot be read" ${bad}/nan.off ${outputs}
               --bend "0,0,0,1,0,0,30")
+add_tool_test(make_pose_pair_pinched_vertex make_pose_pair 1 "pinched.off: vertex 0 is pinched" ${bad}/pinched.off ${outputs}
+              --bend "0,0,0,1,0,0,30")
 add_tool_test(make_pose_pair_missing_output make_pose_pair 1 "missing -o" ${bad}/open_triangle.off
               --ground-truth ${out}_truth.off --bend ${thumb})
 add_tool_test(make_pose_pair_missing_ground_truth make_pose_pair 1 "missing --ground-truth" ${bad}/open_triangle.off
