@@ -40,8 +40,8 @@ using Soup_triangle = std::array<std::size_t, 3>;
 struct Repair_options {
   /// Make the face orientation consistent (CGAL `orient_polygon_soup`, which reverses the
   /// faces that disagree with their component's first face and duplicates a vertex only where
-  /// the surface is pinched), then give each component the orientation most of its faces had
-  /// (so one reversed face is the one reversed, whichever it is).
+  /// the surface is pinched or an edge has more than two faces), then give each component the
+  /// orientation most of its faces had (so one reversed face is the one reversed, whichever).
   bool orient = true;
   /// Then, with `orient`, reverse a closed surface whose enclosed volume is negative (inward),
   /// even one whose orientation was already consistent.
