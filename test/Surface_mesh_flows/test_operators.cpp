@@ -1,5 +1,9 @@
-// Layer 1: discrete operators on analytic shapes and their algebraic invariants.
+// Layer 1: discrete operators on analytic shapes and their algebraic invariants; the sparse
+// Cholesky factorization of their SPD systems.
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
+#include <CGAL/Surface_mesh_flows/internal/Sparse_cholesky.h>
+
+#include <unsupported/Eigen/KroneckerProduct>
 
 #include "test_fixtures.h"
 
@@ -169,6 +173,50 @@ TEST(Operators, SurfaceMeshAndPolyhedronGiveTheSameGeometry) {
   EXPECT_NEAR(a.area(), b.area(), 1e-12);
   EXPECT_NEAR(a.volume(), b.volume(), 1e-12);
   EXPECT_NEAR(a.angle_defect().sum(), b.angle_defect().sum(), 1e-12);
+}
+
+namespace {
+// The H1 metric M - lambda L_d of a sphere (SPD), the system the Sobolev priors factor.
+SMF::Sparse_matrix h1_metric(int levels, double lambda) {
+  const Discrete_geometry g = sphere_geometry(levels, 1.0);
+  return SMF::Sparse_matrix(SMF::Sparse_matrix(g.mass().asDiagonal()) - lambda * g.cotangent_laplacian());
+}
+double relative_residual(const SMF::Sparse_matrix& A, const Vertex_matrix& X, const Vertex_matrix& B) {
+  return (A * X - B).norm() / B.norm();
+}
+}  // namespace
+
+TEST(SparseCholesky, SolvesAndRefactorsOnTheSamePatternAndOnANewOne) {
+  const SMF::Sparse_matrix A = h1_metric(3, 0.01);
+  const Vertex_matrix B = Vertex_matrix::Random(A.rows(), 3);
+  SMF::internal::Sparse_cholesky solver;
+  solver.compute(A);
+  ASSERT_EQ(solver.info(), Eigen::Success);
+  EXPECT_LT(relative_residual(A, solver.solve(B), B), 1e-12);
+  // new values on the same pattern (the analysis is kept), then another mesh's pattern
+  const SMF::Sparse_matrix stiffer = h1_metric(3, 0.5);
+  solver.compute(stiffer);
+  ASSERT_EQ(solver.info(), Eigen::Success);
+  EXPECT_LT(relative_residual(stiffer, solver.solve(B), B), 1e-12);
+  const SMF::Sparse_matrix finer = h1_metric(4, 0.01);
+  const Vertex_matrix Bf = Vertex_matrix::Random(finer.rows(), 3);
+  solver.compute(finer);
+  ASSERT_EQ(solver.info(), Eigen::Success);
+  EXPECT_LT(relative_residual(finer, solver.solve(Bf), Bf), 1e-12);
+}
+
+TEST(SparseCholesky, SolvesASystemLargeEnoughForTheSupernodalPath) {
+  // 10 differently scaled copies of a 10242-vertex metric: above supernodal_from, so CHOLMOD's
+  // LLT when linked
+  const SMF::Sparse_matrix A1 = h1_metric(5, 0.01);
+  Eigen::VectorXd scales = Eigen::VectorXd::LinSpaced(10, 1, 10);
+  const SMF::Sparse_matrix A = Eigen::kroneckerProduct(SMF::Sparse_matrix(Eigen::MatrixXd(scales.asDiagonal()).sparseView()), A1);
+  ASSERT_GE(A.rows(), SMF::internal::Sparse_cholesky::supernodal_from);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(A.rows());
+  SMF::internal::Sparse_cholesky solver(A);
+  ASSERT_EQ(solver.info(), Eigen::Success);
+  const Eigen::VectorXd x = solver.solve(b);
+  EXPECT_LT((A * x - b).norm() / b.norm(), 1e-10);
 }
 
 TEST(BadInput, ExtractionRejectsWhatFlowsCannotUse) {

@@ -71,8 +71,8 @@ struct Quasi_isometric_options {
 /// for the lag test, 6 products, and a numeric factorization when refactoring; each
 /// `apply_inverse()` is one solve.
 /// \tparam Solver an Eigen sparse SPD solver with `analyzePattern`/`factorize` (default
-///         SimplicialLDLT; `internal::Quasi_isometric_solver` is the PCG of the text)
-template <class Solver = Eigen::SimplicialLDLT<Sparse_matrix>>
+///         `internal::Sparse_cholesky`; `internal::Quasi_isometric_solver` is the PCG of the text)
+template <class Solver = internal::Sparse_cholesky>
 class Quasi_isometric_prior {
 public:
   explicit Quasi_isometric_prior(Quasi_isometric_options options = {})

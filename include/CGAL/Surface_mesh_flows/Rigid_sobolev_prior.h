@@ -28,7 +28,7 @@ namespace Surface_mesh_flows {
 /// A model of `FlowPrior` with `apply()` (implicit steps run matrix-free CG) and `move()`
 /// (explicit steps apply the rigid part exactly). `update()` factors S once (one sparse
 /// Cholesky) and solves 3 columns; each application is 3 triangular solve pairs plus O(P).
-/// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default SimplicialLDLT)
+/// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default `internal::Sparse_cholesky`)
 template <class SolverTraits = internal::Default_symmetric_solver>
 class Rigid_sobolev_prior {
 public:

@@ -24,7 +24,7 @@ enum class Sobolev_scale {
 /// A model of `FlowPrior` with a metric matrix; `update()` assembles ML once per step and factors
 /// it (cost of one sparse Cholesky) unless `set_refactorization_tolerance()` lets it keep the
 /// last factored ML; each application is two triangular solves per coordinate.
-/// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default SimplicialLDLT)
+/// \tparam SolverTraits a CGAL sparse solver traits for SPD systems (default `internal::Sparse_cholesky`)
 template <class SolverTraits = internal::Default_symmetric_solver>
 class Sobolev_prior {
 public:

@@ -8,9 +8,9 @@
 #include <CGAL/Surface_mesh_flows/Flow_types.h>
 #include <CGAL/Surface_mesh_flows/Rigid_motion_projections.h>
 #include <CGAL/Surface_mesh_flows/internal/Rigid_fit.h>
+#include <CGAL/Surface_mesh_flows/internal/Sparse_cholesky.h>
 
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -36,8 +36,8 @@ namespace internal {
 /// is numeric only. Optionally the trailing block A_II (vertices >= `split`) is factored too
 /// (the volumetric prior eliminates its interior with it).
 /// \tparam Solver an Eigen sparse solver for SPD matrices with `analyzePattern`, `factorize`
-///         and `solve` (SimplicialLDLT; ConjugateGradient for the PCG of the text)
-template <class Solver = Eigen::SimplicialLDLT<Sparse_matrix>>
+///         and `solve` (`Sparse_cholesky`; ConjugateGradient for the PCG of the text)
+template <class Solver = Sparse_cholesky>
 class Lagged_edge_metric {
 public:
 

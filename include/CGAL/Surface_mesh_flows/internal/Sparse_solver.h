@@ -5,6 +5,7 @@
 #define CGAL_SURFACE_MESH_FLOWS_INTERNAL_SPARSE_SOLVER_H
 
 #include <CGAL/Surface_mesh_flows/Flow_types.h>
+#include <CGAL/Surface_mesh_flows/internal/Sparse_cholesky.h>
 
 #include <CGAL/Eigen_solver_traits.h>
 
@@ -17,9 +18,9 @@ namespace CGAL {
 namespace Surface_mesh_flows {
 namespace internal {
 
-/// The default solver for the symmetric positive-definite systems of the package.
-using Default_symmetric_solver =
-    CGAL::Eigen_solver_traits<Eigen::SimplicialLDLT<CGAL::Eigen_sparse_matrix<double>::EigenType>>;
+/// The default solver for the symmetric positive-definite systems of the package (SimplicialLDLT,
+/// or CHOLMOD's supernodal LLT on large systems; the pattern analyzed once per mesh).
+using Default_symmetric_solver = CGAL::Eigen_solver_traits<Sparse_cholesky>;
 /// The default solver for the non-symmetric systems (volume-controlled prior): identity plus a
 /// step-scaled Laplacian-like term, diagonally dominant for the steps fairing uses, so
 /// Jacobi-preconditioned BiCGSTAB is far cheaper than a sparse LU or an ILUT factorization.
