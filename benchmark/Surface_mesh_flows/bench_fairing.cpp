@@ -2,7 +2,8 @@
 // Fairing benchmark: plain implicit fairing, volume-controlled implicit fairing (SPEC 2.6) and
 // CGAL's smooth_shape, each tuned to the same smoothness on noisy copies of CGAL's sample
 // meshes. For each method: volume and area change, symmetric Hausdorff distance to the
-// noise-free mesh, time. Writes JSON (see doc/Surface_mesh_flows/benchmark.md).
+// noise-free mesh, time. Then the cost of fair_mesh's defaults (10 steps of 1e-4) on the clean
+// meshes, volume-controlled against plain. Writes JSON (see doc/Surface_mesh_flows/benchmark.md).
 
 #include "Command_line.h"
 #include "Mesh_io.h"
@@ -184,6 +185,43 @@ std::string json_number(double x) {
   return s.str();
 }
 
+std::string sample_mesh_path(const std::string& name) {
+  return name.find('/') != std::string::npos ? name : std::string(CGAL_SAMPLE_MESH_DIR) + "/" + name + ".off";
+}
+
+// The cost of `implicit_fairing()` at fair_mesh's defaults (10 steps of 1e-4) on the clean mesh,
+// plain and volume-controlled, with CGAL's smooth_shape over the same time as the peer: what a
+// user trying the tool on a mesh pays. JSON objects, one per mesh.
+std::string cost_at_defaults(const std::vector<std::string>& names) {
+  std::ostringstream json;
+  for (std::size_t m = 0; m < names.size(); ++m) {
+    const Surface_mesh clean = command_line::read_mesh(sample_mesh_path(names[m]));
+    if (!CGAL::is_closed(clean)) throw command_line::Bad_input(names[m] + ": needs a closed mesh");
+    json << (m ? "," : "") << "\n    {\"name\": \"" << names[m] << "\", \"vertices\": " << num_vertices(clean);
+    double plain_cpu = 0;
+    for (double lambda : {1.0, 1e-6}) {
+      Surface_mesh mesh = clean;
+      SMF::Fairing_options options;
+      options.volume_control = lambda;
+      const std::clock_t start = std::clock();
+      const SMF::Flow_result r = SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(10));
+      const double cpu = double(std::clock() - start) / CLOCKS_PER_SEC;
+      if (lambda == 1) plain_cpu = cpu;
+      std::cerr << names[m] << (lambda == 1 ? " plain" : " volume-controlled") << ": " << SMF::to_string(r.status)
+                << " after " << r.iterations << " steps, " << cpu << " s cpu\n";
+      json << ",\n     \"" << (lambda == 1 ? "plain" : "volume_controlled") << "\": {\"status\": \""
+           << SMF::to_string(r.status) << "\", \"iterations\": " << r.iterations
+           << ", \"rejected_steps\": " << r.rejected_steps << ", \"cpu_seconds\": " << json_number(cpu) << "}";
+      if (lambda < 1) json << ", \"volume_controlled_vs_plain\": " << json_number(cpu / plain_cpu);
+    }
+    Surface_mesh mesh = clean;
+    const std::clock_t start = std::clock();
+    PMP::smooth_shape(mesh, 1e-4 * PMP::area(mesh), CGAL::parameters::number_of_iterations(10u));
+    json << ", \"smooth_shape_cpu_seconds\": " << json_number(double(std::clock() - start) / CLOCKS_PER_SEC) << "}";
+  }
+  return json.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -199,6 +237,8 @@ int main(int argc, char** argv) {
          {"target", "F", "target roughness as a fraction of the noise-free mesh's; repeatable (1, 0.8)"},
          {"tolerance", "T", "relative tolerance on the target roughness (0.01)"},
          {"hausdorff-error", "E", "error bound of the Hausdorff distance, relative (1e-4)"},
+         {"defaults-meshes", "LIST", "comma-separated closed meshes whose cost at fair_mesh's defaults is\n"
+                                     "measured (homer,elephant,fandisk,bull,camel,man,armadillo; 'none')"},
          {"verbose", "", "print every run of the time-step search"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
@@ -234,9 +274,7 @@ int main(int argc, char** argv) {
          << "  \"meshes\": [";
     for (std::size_t m = 0; m < names.size(); ++m) {
       const std::string& name = names[m];
-      const std::string path = name.find('/') != std::string::npos
-                                   ? name
-                                   : std::string(CGAL_SAMPLE_MESH_DIR) + "/" + name + ".off";
+      const std::string path = sample_mesh_path(name);
       const Surface_mesh clean = command_line::read_mesh(path);
       if (!CGAL::is_closed(clean) || !CGAL::is_triangle_mesh(clean))
         throw command_line::Bad_input(path + ": needs a closed triangle mesh");
@@ -310,7 +348,12 @@ int main(int argc, char** argv) {
       }
       json << "]}";
     }
-    json << "\n  ]\n}\n";
+    json << "\n  ],\n  \"cost_at_defaults\": [";
+    std::vector<std::string> defaults_meshes;
+    std::istringstream list(args.get("defaults-meshes", "homer,elephant,fandisk,bull,camel,man,armadillo"));
+    for (std::string name; std::getline(list, name, ',');)
+      if (!name.empty() && name != "none") defaults_meshes.push_back(name);
+    json << cost_at_defaults(defaults_meshes) << "\n  ]\n}\n";
 
     const std::string output = args.get("o");
     if (output.empty()) {

@@ -90,8 +90,8 @@ TEST(Partial_flattening, volume_control_keeps_the_volume) {
   EXPECT_LT(std::abs(c.volume() / before.volume() - 1), 0.2 * std::abs(p.volume() / before.volume() - 1));
   // it flattens too
   EXPECT_LT(CSM::total_absolute_mean_curvature(c), 0.9 * CSM::total_absolute_mean_curvature(before));
-  // the default solver tolerance (1e-8) gives the surface of a 1e-13 solve, to 1e-6 of its size
-  controlled_options.solver_tolerance = 1e-13;
+  // the default solver tolerance (1e-8) gives the surface of a 1e-12 solve, to 1e-6 of its size
+  controlled_options.solver_tolerance = 1e-12;
   CSM::internal::Mesh tight = mesh_of(s.positions, s.faces);
   ASSERT_TRUE(CSM::partially_flatten(tight, controlled_options).ok());
   const SMF::Discrete_geometry t = SMF::Discrete_geometry::from_mesh(tight);

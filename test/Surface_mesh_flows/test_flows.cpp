@@ -305,6 +305,32 @@ TEST(Fairing, VolumeControlKeepsVolumeWherePlainFairingShrinks) {
   EXPECT_LT(controlled.area(), a0);
 }
 
+TEST(Fairing, VolumeControlledStepsThroughTheNormalComponentsSolveTheFullSystem) {
+  // The default solve (P unknowns, GMRES around the Cholesky factor of M + dt A) and the
+  // explicit 3P x 3P system (Id - dt L_VP^-1 M^-1 L_d) X' = X solved by a sparse LU give the
+  // same surface: the reduction is exact.
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V.col(0) *= 1.6;
+  fixtures::Mesh noisy = fixtures::to_mesh(m);
+  command_line::add_normal_noise(noisy, 0.01, 2);
+  SMF::Fairing_options options;
+  options.volume_control = 1e-6;
+  options.time_step = 5e-4;
+  fixtures::Mesh reduced = noisy, full = noisy;
+  ASSERT_TRUE(SMF::implicit_fairing(reduced, options, CGAL::parameters::number_of_iterations(5)).ok());
+  using LU = CGAL::Eigen_solver_traits<Eigen::SparseLU<SMF::Sparse_matrix, Eigen::COLAMDOrdering<int>>>;
+  ASSERT_TRUE(SMF::implicit_fairing(full, options, CGAL::parameters::number_of_iterations(5).sparse_linear_solver(LU()))
+                  .ok());
+  const Discrete_geometry r = Discrete_geometry::from_mesh(reduced), f = Discrete_geometry::from_mesh(full),
+                          before = Discrete_geometry::from_mesh(noisy);
+  EXPECT_LT((r.positions() - f.positions()).cwiseAbs().maxCoeff(), 1e-9 * before.bounding_box_diagonal());
+  EXPECT_GT((r.positions() - before.positions()).cwiseAbs().maxCoeff(), 1e-3 * before.bounding_box_diagonal());
+  EXPECT_NEAR(r.volume(), before.volume(), 0.01 * before.volume());
+  // a tolerance out of (0, 1) is refused
+  options.solver_tolerance = 0;
+  fixtures::expect_invalid([&] { SMF::implicit_fairing(reduced, options); }, "solver_tolerance");
+}
+
 TEST(Fairing, VolumeControlOnANoisyCgalMesh) {
   const std::string path = fixtures::cgal_sample_mesh("homer.off");
   if (path.empty()) GTEST_SKIP() << "CGAL sample meshes (libcgal-demo) not installed";

@@ -1,7 +1,8 @@
 // Layer 1: discrete operators on analytic shapes and their algebraic invariants; the sparse
-// Cholesky factorization of their SPD systems.
+// Cholesky factorization of their SPD systems; the restarted GMRES of the non-symmetric ones.
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 #include <CGAL/Surface_mesh_flows/internal/Sparse_cholesky.h>
+#include <CGAL/Surface_mesh_flows/internal/restarted_gmres.h>
 
 #include <unsupported/Eigen/KroneckerProduct>
 
@@ -231,6 +232,35 @@ TEST(SparseCholesky, KeepsTheOrderingThatPredictsFewerFlopsOnLargeSystems) {
   EXPECT_EQ(solver.uses_cholmod_ordering(), nested.predicted_flops() < amd.predicted_flops());
   EXPECT_DOUBLE_EQ(solver.predicted_flops(), std::min(nested.predicted_flops(), amd.predicted_flops()));
 #endif
+}
+
+TEST(RestartedGmres, SolvesANonSymmetricSystemAcrossRestartsAndReportsItsResidual) {
+  // I + a non-symmetric perturbation of norm <= 0.6 (Frobenius bounds it): GMRES converges, also
+  // when restarted every 5
+  std::srand(3);
+  const Eigen::Index n = 120;
+  const Eigen::MatrixXd E = Eigen::MatrixXd::Random(n, n);
+  const Eigen::MatrixXd S = Eigen::MatrixXd::Identity(n, n) + 0.6 * E / E.norm();
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(n), exact = S.partialPivLu().solve(b);
+  auto product = [&](const Eigen::VectorXd& v) { return Eigen::VectorXd(S * v); };
+  for (int restart : {5, 40}) {
+    Eigen::VectorXd x;
+    int products = 0;
+    const double residual = SMF::internal::restarted_gmres(product, b, x, 1e-12, 1000, restart, &products);
+    EXPECT_LE(residual, 1e-12) << restart;
+    EXPECT_NEAR((b - S * x).norm() / b.norm(), residual, 1e-14) << restart;
+    EXPECT_LT((x - exact).norm(), 1e-10 * exact.norm()) << restart;
+    EXPECT_GT(products, 1);
+    EXPECT_LT(products, 1000);
+  }
+  // out of budget: the residual says so; a singular operator (S v = 0) does not hang or fail
+  Eigen::VectorXd x;
+  EXPECT_GT(SMF::internal::restarted_gmres(product, b, x, 1e-12, 3), 1e-12);
+  Eigen::VectorXd z;
+  const double singular = SMF::internal::restarted_gmres(
+      [&](const Eigen::VectorXd& v) { return Eigen::VectorXd(0 * v); }, b, z, 1e-12, 50);
+  EXPECT_DOUBLE_EQ(singular, 1.0);
+  EXPECT_TRUE(z.allFinite());
 }
 
 TEST(BadInput, ExtractionRejectsWhatFlowsCannotUse) {

@@ -5,7 +5,6 @@
 #include <CGAL/Surface_mesh_flows/implicit_fairing.h>
 
 #include <string>
-#include <type_traits>
 
 namespace CGAL {
 namespace Cortical_surface_matching {
@@ -27,8 +26,7 @@ struct Flattening_options {
   /// against a warped copy), DK Dice fsaverage5 pial -> HCP 0.893 against 0.885.
   double volume_control = 1e-6;
   /// Relative residual at which the iterative solve of a volume-controlled step stops
-  /// (`Surface_mesh_flows::internal::Default_general_solver`; its own default is 1e-13). 1e-8 of
-  /// a hemisphere's coordinates is a few nanometres, and the solve costs about half as much.
+  /// (`Surface_mesh_flows::Fairing_options::solver_tolerance`).
   double solver_tolerance = 1e-8;
 };
 
@@ -38,31 +36,20 @@ struct Flattening_options {
 ///   (Id - dt L_VP^-1 M^-1 L_d) X' = X          (volume_control < 1)
 /// with M, L_d of the current step (`Surface_mesh_flows::implicit_fairing()`). Connectivity is
 /// kept, so the flattened surface is vertex-for-vertex the input. Positions P x 3 in, P x 3 out.
-/// \param np as `implicit_fairing()`; without `sparse_linear_solver`, volume-controlled steps
-///        are solved by BiCGSTAB to `solver_tolerance`
+/// \param np as `implicit_fairing()`
 /// \throws Surface_mesh_flows::Invalid_input on invalid meshes or options (see `implicit_fairing()`)
 /// \returns the flow's result; on failure the mesh is left untouched.
-/// Cost: `steps` sparse solves of a P x P system (factorized), or of a 3P x 3P one with volume
-/// control (BiCGSTAB).
+/// Cost: `steps` sparse factorizations of a P x P system, with volume control each followed by
+/// a few dozen back-substitutions (GMRES on the normal components).
 template <class TriangleMesh, class NamedParameters = parameters::Default_named_parameters>
 Surface_mesh_flows::Flow_result partially_flatten(TriangleMesh& mesh, const Flattening_options& options = Flattening_options(),
                                                   const NamedParameters& np = parameters::default_values()) {
   if (options.steps < 1)
     throw Surface_mesh_flows::Invalid_input("partial flattening: steps must be >= 1, got " + std::to_string(options.steps));
-  if (!(options.solver_tolerance > 0 && options.solver_tolerance < 1))
-    throw Surface_mesh_flows::Invalid_input("partial flattening: solver_tolerance must be in (0, 1)");
   Surface_mesh_flows::Fairing_options fairing;
   fairing.time_step = options.time_step;
   fairing.volume_control = options.volume_control;
-  namespace SMF = Surface_mesh_flows;
-  using Given = typename SMF::internal::Solver_from_parameters<NamedParameters, internal_np::Param_not_found>::type;
-  // no solver given: the volume-controlled system's iterative one, to solver_tolerance
-  if constexpr (std::is_same<Given, internal_np::Param_not_found>::value) {
-    if (options.volume_control < 1) {
-      const SMF::internal::Default_general_solver solver(options.solver_tolerance);
-      return SMF::implicit_fairing(mesh, fairing, np.number_of_iterations(options.steps).sparse_linear_solver(solver));
-    }
-  }
+  fairing.solver_tolerance = options.solver_tolerance;
   return Surface_mesh_flows::implicit_fairing(mesh, fairing, np.number_of_iterations(options.steps));
 }
 

@@ -27,7 +27,8 @@ struct Flow_options {
   int max_step_reductions = 50;  ///< refusals in a row before the flow reports `stalled`
   /// Implicit steps: refuse (and shorten) a step that increases the energy.
   bool require_energy_decrease = true;
-  /// Matrix-free implicit steps (priors without a sparse matrix): CG tolerance and budget.
+  /// Iterative solves of implicit steps (CG of matrix-free priors, GMRES of priors with a
+  /// `normal_correction`): relative residual and budget of products.
   double cg_tolerance = 1e-12;
   int cg_max_iterations = 500;
   /// Implicit steps of priors with a sparse metric (`metric_matrix`): flags of the vertices held

@@ -28,6 +28,13 @@ using Vector = Eigen::VectorXd;
 /// The message names the problem. The library's one invalid-input type.
 using Invalid_input = Deformable_shape_analysis::Invalid_input;
 
+/// A prior's inverse of the form M^-1 - weight N K N^T (N the unit vertex normals as a 3P x P
+/// block matrix, K = `averaging` sparse P x P): see `Volume_controlled_prior::normal_correction`.
+struct Normal_correction {
+  double weight = 0;
+  Sparse_matrix averaging;
+};
+
 /// Why a flow stopped.
 enum class Flow_status {
   converged_energy,    ///< relative energy change per step fell below the tolerance

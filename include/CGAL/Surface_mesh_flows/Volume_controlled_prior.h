@@ -16,9 +16,12 @@ namespace Surface_mesh_flows {
 ///   L_VP^-1 = lambda Id + (1 - lambda) Pi_VP
 /// so the velocity is L_VP^-1 M^-1 dE/dX. lambda = 1 is the L2 prior; lambda -> 0 makes the
 /// flow locally volume preserving (the text uses 1e-6). Tangential fields pass unchanged.
-/// L_VP^-1 is given explicitly (sparse, non-symmetric, the sparsity of L_d per 3x3 block), so
-/// implicit steps solve (Id + dt L_VP^-1 M^-1 A) X' = X - dt L_VP^-1 M^-1 B with a general
-/// sparse solver. A model of `FlowPrior` with an inverse matrix. O(P) per application.
+/// Equivalently L_VP^-1 M^-1 = M^-1 - (1 - lambda) N K N^T with K_ij = [j in N+(i)] m_j / M_jj
+/// (`normal_correction`), the form in which implicit steps are solved by default: P unknowns,
+/// the normal components of the new gradient, around the factor of the plain step's M + dt A.
+/// L_VP^-1 M^-1 is also given explicitly (`inverse_matrix`: sparse, non-symmetric, the sparsity
+/// of L_d per 3x3 block), for a general sparse solver passed as `sparse_linear_solver`.
+/// A model of `FlowPrior` with an inverse matrix. O(P) per application.
 class Volume_controlled_prior {
 public:
   explicit Volume_controlled_prior(double lambda = 1e-6) : lambda_(lambda) {
@@ -55,6 +58,20 @@ public:
   void apply_inverse(const Discrete_geometry& g, const Vertex_matrix& dE, Vertex_matrix& out) const {
     const Vertex_matrix v = g.mass().cwiseInverse().asDiagonal() * dE;
     out = lambda_ * v + (1 - lambda_) * volume_preserving_part(g, v);
+  }
+
+  /// K of L_VP^-1 M^-1 = M^-1 - weight N K N^T, and weight = 1 - lambda.
+  Normal_correction normal_correction(const Discrete_geometry& g) const {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(static_cast<std::size_t>(g.number_of_vertices()) * 8);
+    const auto& rings = g.one_rings();
+    for (Eigen::Index i = 0; i < g.number_of_vertices(); ++i) {
+      t.emplace_back(i, i, averaging_(i) / g.mass()(i));
+      for (int j : rings[i]) t.emplace_back(i, j, averaging_(j) / g.mass()(j));
+    }
+    Normal_correction correction{1 - lambda_, Sparse_matrix(g.number_of_vertices(), g.number_of_vertices())};
+    correction.averaging.setFromTriplets(t.begin(), t.end());
+    return correction;
   }
 
   /// L_VP^-1 M^-1 as a 3P x 3P sparse matrix on interleaved coordinates (row 3i+c).

@@ -3,6 +3,7 @@
 #define CGAL_SURFACE_MESH_FLOWS_IMPLICIT_EULER_FLOW_H
 
 #include <CGAL/Surface_mesh_flows/internal/Flow_driver.h>
+#include <CGAL/Surface_mesh_flows/internal/Normal_corrected_step.h>
 #include <CGAL/Surface_mesh_flows/internal/Sparse_solver.h>
 
 #include <Eigen/SparseLU>
@@ -76,7 +77,10 @@ inline void fix_vertices(Sparse_matrix& S, Vertex_matrix& rhs, const std::vector
 /// each coordinate), each step solves
 ///   (ML + dt A) X' = ML X - dt B            priors with a sparse metric ML (`metric_matrix`)
 ///   (Id + dt G A) X' = X - dt G B           priors with an explicit sparse G = (ML)^-1
-///                                           (`inverse_matrix`, 3P x 3P interleaved)
+///                                           (`inverse_matrix`, 3P x 3P interleaved); when G
+///                                           = M^-1 - c N K N^T (`normal_correction`) and no
+///                                           solver is given, through P unknowns by GMRES
+///                                           around the factor of M + dt A (to `cg_tolerance`)
 ///   CG on (ML + dt A) X' = ML X - dt B      other priors (matrix-free, needs `apply`)
 /// Implicit steps are stable for large dt; with `require_energy_decrease` (default) a step that
 /// increases the energy is shortened and retried, and the nominal dt is restored afterwards.
@@ -107,6 +111,9 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   double nominal_dt = options.time_step;
   Vertex_matrix X = geometry.positions(), trial, B;
   Sparse_matrix A;
+  using Given_solver = typename internal::Solver_from_parameters<NamedParameters, void>::type;
+  constexpr bool normal_corrected = internal::has_normal_correction<Prior>::value && std::is_void<Given_solver>::value;
+  internal::Normal_corrected_step normal_corrected_step;
   while (result.iterations < driver.max_iterations()) {
     prior.update(geometry);
     if (internal::update_energy(energy, geometry)) E = energy.value(geometry);
@@ -125,8 +132,11 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
     // Everything that does not depend on dt is assembled once per step.
     Sparse_matrix metric, G, GA;
     Vertex_matrix GB;
+    Normal_correction correction;
     if constexpr (internal::has_metric_matrix<Prior>::value) {
       metric = prior.metric_matrix(geometry);
+    } else if constexpr (normal_corrected) {
+      correction = prior.normal_correction(geometry);
     } else if constexpr (internal::has_inverse_matrix<Prior>::value) {
       G = prior.inverse_matrix(geometry);
       std::vector<Eigen::Triplet<double>> t;
@@ -155,6 +165,9 @@ Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
         Sparse_matrix S = metric + dt * A;
         if (fixing) internal::fix_vertices(S, rhs, options.fixed_vertices, X);
         solved = system.factor(S) && system.solve(rhs, trial);
+      } else if constexpr (normal_corrected) {
+        solved = normal_corrected_step.solve(geometry, A, B, dt, correction.weight, correction.averaging,
+                                             options.cg_tolerance, options.cg_max_iterations, trial);
       } else if constexpr (internal::has_inverse_matrix<Prior>::value) {
         using Solver = typename internal::Solver_from_parameters<
             NamedParameters, internal::Default_general_solver>::type;

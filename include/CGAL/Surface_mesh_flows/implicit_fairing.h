@@ -32,6 +32,11 @@ struct Fairing_options {
   /// boundary condition, under which the boundary curve shortens too). Vertices on no face
   /// never move.
   bool keep_boundary = true;
+  /// Volume-controlled steps: the relative residual at which the iterative solve of the normal
+  /// components (`Volume_controlled_prior::normal_correction`) stops. On CGAL's man (17K
+  /// vertices, 10 steps) 1e-6 and 1e-10 put the surface within 9e-7 and 2e-10 of its size from
+  /// a solve to rounding, in 0.45 and 0.85 times its time.
+  double solver_tolerance = 1e-10;
 };
 
 /// Implicit fairing: the implicit flow of the surface area (SPEC 2.4 and 2.6), one of
@@ -61,6 +66,8 @@ Flow_result implicit_fairing(TriangleMesh& mesh, const Fairing_options& options 
     throw Invalid_input("implicit fairing: time_step must be positive");
   if (!(options.volume_control > 0 && options.volume_control <= 1))
     throw Invalid_input("implicit fairing: volume_control must be in (0, 1]");
+  if (!(options.solver_tolerance > 0 && options.solver_tolerance < 1))
+    throw Invalid_input("implicit fairing: solver_tolerance must be in (0, 1)");
   if (!(options.higher_order >= 0) || !std::isfinite(options.higher_order))
     throw Invalid_input("implicit fairing: higher_order must be >= 0");
   const bool volume_controlled = options.volume_control < 1;
@@ -86,6 +93,7 @@ Flow_result implicit_fairing(TriangleMesh& mesh, const Fairing_options& options 
     for (std::size_t v = 0; v < fixed.size(); ++v) fixed[v] = fixed[v] || geometry.is_boundary_vertex()[v];
   if (std::find(fixed.begin(), fixed.end(), true) != fixed.end()) flow.fixed_vertices = std::move(fixed);
   flow.relative_energy_tolerance = 0;  // a fixed number of steps, as fairing is used
+  flow.cg_tolerance = options.solver_tolerance;
   const int steps = parameters::choose_parameter(
       parameters::get_parameter(np, internal_np::number_of_iterations), 1);
   auto flow_np = np.number_of_iterations(steps);

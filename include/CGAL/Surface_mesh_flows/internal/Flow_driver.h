@@ -63,6 +63,12 @@ struct has_inverse_matrix<Prior, std::void_t<decltype(std::declval<const Prior&>
     std::declval<const Discrete_geometry&>()))>> : std::true_type {};
 
 template <class Prior, class = void>
+struct has_normal_correction : std::false_type {};
+template <class Prior>
+struct has_normal_correction<Prior, std::void_t<decltype(std::declval<const Prior&>().normal_correction(
+    std::declval<const Discrete_geometry&>()))>> : std::true_type {};
+
+template <class Prior, class = void>
 struct has_move : std::false_type {};
 template <class Prior>
 struct has_move<Prior, std::void_t<decltype(std::declval<const Prior&>().move(
