@@ -23,6 +23,7 @@
 #include <iostream>
 #include <optional>
 #include <set>
+#include <sys/resource.h>
 #include <sstream>
 
 namespace {
@@ -200,6 +201,7 @@ struct Settings {
   std::vector<int> levels{0};        // Matching_options::levels: 0 by size, 1 single level
   std::vector<int> budgets{0};       // Matching_options::iterations_per_stage; 0 its default
   std::vector<int> refinements{-1};  // Matching_options::refinement_iterations; -1 its default
+  std::vector<int> limits{-1};       // Matching_options::neighbourhood_limit; -1 its default
   std::vector<std::string> inits{"plain"};  // Matching_options::initialization
   bool peer = true;
   SMM::Motion_segmentation_options motion;  // articulated-auto
@@ -250,6 +252,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     for (int levels : settings.levels)
     for (int budget : settings.budgets)
     for (int refinement : settings.refinements)
+    for (int limit : settings.limits)
     for (const std::string& init : settings.inits) {
       if (prior == "articulated" && c.labels.empty()) continue;
       if (prior == "articulated-auto" && init != "spectral") continue;  // its parts come from the spectral start
@@ -260,6 +263,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       options.levels = levels;
       if (budget > 0) options.iterations_per_stage = budget;
       if (refinement >= 0) options.refinement_iterations = refinement;
+      if (limit >= 0) options.neighbourhood_limit = limit;
       options.initialization = matching_choices::initialization_named(init);
       if (c.use_landmarks)
         for (const auto& [a, b] : c.landmarks)
@@ -287,6 +291,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("levels_requested", levels);
       json.field("iterations_per_stage", double(options.iterations_per_stage));
       json.field("refinement_iterations", double(options.refinement_iterations));
+      json.field("neighbourhood_limit", double(options.neighbourhood_limit));
       json.field("init", init);
       if (prior == "articulated-auto" || prior == "articulated-sdf")
         json.field("parts", double(*std::max_element(labels.begin(), labels.end()) + 1));
@@ -332,9 +337,16 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
   }
 }
 
+// The process's peak resident memory so far (the runs grow, so it is the largest run's).
+double peak_resident_megabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_maxrss) / 1024;  // kilobytes on Linux
+}
+
 // Seconds per explicit flow iteration (nearest neighbourhoods, quasi-rigid prior) on remeshed
 // armadillo pose pairs of growing size.
-void run_scaling(Json_writer& json) {
+void run_scaling(Json_writer& json, const std::vector<int>& limits) {
   const Surface_mesh armadillo = command_line::read_mesh(std::string(CGAL_SAMPLE_MESH_DIR) + "/armadillo.off");
   for (double edge : {0.03, 0.015, 0.008, 0.0055, 0.004}) {
     Surface_mesh tmpl = armadillo;
@@ -343,25 +355,33 @@ void run_scaling(Json_writer& json) {
     pose.remesh_edge_length = 1.1 * edge;
     const Surface_mesh target = SMM::make_pose_pair(
         tmpl, {SMM::Joint_bend{{-52, 65, -20}, {0, 0, -1}, 45}, SMM::Joint_bend{{52, 65, -15}, {0, 0, -1}, -45}}, pose).target;
-    SMM::Matching_options options;
-    options.levels = 1;
-    options.stages = {{4, 0.01}};
-    options.iterations_per_stage = 10;
-    options.implicit_iterations = 0;
-    options.all_pairs_limit = 0;
-    options.relative_energy_tolerance = 0;
-    SMF::Quasi_rigid_prior prior;
-    command_line::Stopwatch clock;
-    const SMM::Matching_result result = SMM::match_meshes(tmpl, target, prior, options);
-    const double seconds = clock.seconds();
-    json.begin_record();
-    json.field("template_vertices", double(num_vertices(tmpl)));
-    json.field("target_vertices", double(num_vertices(target)));
-    json.field("iterations", double(result.iterations));
-    json.field("seconds_per_iteration", seconds / std::max(1, result.iterations));
-    json.end_record();
-    std::cerr << "scaling: P + Q = " << num_vertices(tmpl) + num_vertices(target) << ", "
-              << seconds / std::max(1, result.iterations) << " s per iteration\n";
+    for (int limit : limits) {
+      SMM::Matching_options options;
+      options.levels = 1;
+      options.stages = {{4, 0.01}};
+      options.iterations_per_stage = 10;
+      options.implicit_iterations = 0;
+      options.all_pairs_limit = 0;
+      options.relative_energy_tolerance = 0;
+      if (limit >= 0) options.neighbourhood_limit = limit;
+      SMF::Quasi_rigid_prior prior;
+      command_line::Stopwatch clock;
+      const SMM::Matching_result result = SMM::match_meshes(tmpl, target, prior, options);
+      const double seconds = clock.seconds();
+      json.begin_record();
+      json.field("template_vertices", double(num_vertices(tmpl)));
+      json.field("target_vertices", double(num_vertices(target)));
+      json.field("neighbourhood_limit", double(options.neighbourhood_limit));
+      json.field("iterations", double(result.iterations));
+      json.field("seconds_per_iteration", seconds / std::max(1, result.iterations));
+      // the level's own time (energy, neighbourhoods, steps) without reading and preparation
+      json.field("level_seconds_per_iteration", result.levels.front().seconds / std::max(1, result.iterations));
+      json.field("preparation_seconds", result.preparation_seconds);
+      json.field("peak_resident_megabytes", peak_resident_megabytes());
+      json.end_record();
+      std::cerr << "scaling: P + Q = " << num_vertices(tmpl) + num_vertices(target) << ", limit "
+                << options.neighbourhood_limit << ": " << seconds / std::max(1, result.iterations) << " s per iteration\n";
+    }
   }
 }
 
@@ -381,12 +401,13 @@ int main(int argc, char** argv) {
         "bench_matching", "-o RESULTS.json [options]",
         "Matches pose pairs with known correspondence and the bear pair with every prior and\n"
         "distance, and the peer (non-rigid ICP with an ARAP term); writes JSON.",
-        {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all), man-28k, armadillo-strong, man-strong"},
+        {{"cases", "LIST", "hand,hand-cropped,armadillo,man,camel,bear,bear+landmarks (default all), man-28k, armadillo-strong, man-strong; none: the scaling run only"},
          {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1; also articulated-auto (parts from the spectral start's motion), articulated-sdf (parts by CGAL's SDF segmentation)"},
          {"distances", "LIST", "only these distances (default: each case's own)"},
          {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
          {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},
          {"refinements", "LIST", "Matching_options::refinement_iterations values to run (default: its default)"},
+         {"neighbourhood-limits", "LIST", "Matching_options::neighbourhood_limit values to run (default: its default)"},
          {"inits", "LIST", "Matching_options::initialization values to run: plain,spectral (default plain)"},
          {"motion-radius", "R", "articulated-auto: Motion_segmentation_options::neighbourhood_radius"},
          {"motion-tolerance", "T", "articulated-auto: Motion_segmentation_options::tolerance"},
@@ -414,6 +435,10 @@ int main(int argc, char** argv) {
       settings.budgets.clear();
       for (const std::string& b : split(args.get("budgets"))) settings.budgets.push_back(std::stoi(b));
     }
+    if (args.has("neighbourhood-limits")) {
+      settings.limits.clear();
+      for (const std::string& l : split(args.get("neighbourhood-limits"))) settings.limits.push_back(std::stoi(l));
+    }
     if (args.has("refinements")) {
       settings.refinements.clear();
       for (const std::string& r : split(args.get("refinements"))) settings.refinements.push_back(std::stoi(r));
@@ -439,7 +464,7 @@ int main(int argc, char** argv) {
     for (const Case& c : cases) run_case(c, settings, json);
     if (!args.has("no-scaling")) {
       json.begin_array("scaling");
-      run_scaling(json);
+      run_scaling(json, settings.limits);
     }
     std::ofstream out(args.get("o"));
     if (!out) throw command_line::Failure("cannot write " + args.get("o"));

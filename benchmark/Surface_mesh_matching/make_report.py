@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Turns the matching benchmark's JSON into Markdown tables and a plot (PNG, with matplotlib).
 
-Usage: make_report.py PRIORS.json LEVELS.json TABLES.md PLOT.png
+Usage: make_report.py PRIORS.json LEVELS.json TABLES.md PLOT.png [SCALING.json]
 PRIORS.json: every case x prior x distance (levels by size), the peer and the scaling run.
+SCALING.json: a scaling run of its own (with and without the neighbourhood limit), used in place
+of the priors run's.
 LEVELS.json: single level against coarse to fine (articulated prior).
 The plot: seconds of a whole match against template vertices (single level, coarse to fine),
 and seconds per flow iteration against P + Q (the scaling run), log where the data span a
@@ -85,10 +87,23 @@ def levels_table(runs):
 
 
 def scaling_table(scaling):
-    out = ["| P + Q | seconds per iteration | microseconds per iteration and vertex |", "|---:|---:|---:|"]
+    with_limits = any("neighbourhood_limit" in s for s in scaling)
+    if not with_limits:
+        out = ["| P + Q | seconds per iteration | microseconds per iteration and vertex |", "|---:|---:|---:|"]
+    else:
+        out = ["| P + Q | neighbourhood limit | seconds per iteration | microseconds per iteration and vertex | "
+               "the level alone, microseconds | peak memory, MB |", "|---:|---:|---:|---:|---:|---:|"]
     for s in scaling:
         n = s["template_vertices"] + s["target_vertices"]
-        out.append(f'| {n:.0f} | {s["seconds_per_iteration"]:.4f} | {1e6 * s["seconds_per_iteration"] / n:.2f} |')
+        row = f'| {n:.0f} | '
+        if with_limits:
+            limit = s.get("neighbourhood_limit", 0)
+            row += f'{limit:.0f} | ' if limit else 'none | '
+        row += f'{s["seconds_per_iteration"]:.4f} | {1e6 * s["seconds_per_iteration"] / n:.2f} |'
+        if with_limits:
+            row += (f' {1e6 * s["level_seconds_per_iteration"] / n:.2f} | {s["peak_resident_megabytes"]:.0f} |'
+                    if "level_seconds_per_iteration" in s else ' - | - |')
+        out.append(row)
     return "\n".join(out) + "\n"
 
 
@@ -108,10 +123,14 @@ def plot(levels_runs, scaling, path):
                [("single level", "o-", [(s["template_vertices"], s["seconds"]) for s, _ in pairs]),
                 ("coarse to fine", "s-", [(m["template_vertices"], m["seconds"]) for _, m in pairs])])]
     if scaling:
+        limits = sorted({s.get("neighbourhood_limit", 0) for s in scaling})
         panels.append(("one explicit flow iteration (nearest form)", "template + target vertices (P + Q)",
                        "seconds per iteration",
-                       [("quasi-rigid prior, pseudo-Hausdorff", "o-",
-                         [(s["template_vertices"] + s["target_vertices"], s["seconds_per_iteration"]) for s in scaling])]))
+                       [("quasi-rigid prior" + (f", neighbourhood limit {limit:.0f}" if limit else
+                                                ", no neighbourhood limit" if len(limits) > 1 else ", pseudo-Hausdorff"),
+                         "o-" if not limit else "s-",
+                         [(s["template_vertices"] + s["target_vertices"], s["seconds_per_iteration"])
+                          for s in scaling if s.get("neighbourhood_limit", 0) == limit]) for limit in limits]))
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.8), dpi=100, squeeze=False)
     for ax, (title, xlabel, ylabel, series) in zip(axes[0], panels):
         for name, style, points in series:
@@ -131,7 +150,8 @@ def plot(levels_runs, scaling, path):
 def main():
     priors = json.load(open(sys.argv[1]))
     levels = json.load(open(sys.argv[2]))
-    scaling = priors.get("scaling", [])
+    # the scaling run of its own (results/scaling.json) when given, else the priors run's
+    scaling = json.load(open(sys.argv[5]))["scaling"] if len(sys.argv) > 5 else priors.get("scaling", [])
     text = ("## Priors and distances (levels chosen by size)\n\n" + prior_table(priors["runs"]) +
             "\n## Single level against coarse to fine (articulated prior, pseudo-Hausdorff)\n\n" +
             levels_table(levels["runs"]) +

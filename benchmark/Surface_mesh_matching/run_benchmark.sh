@@ -23,6 +23,9 @@ mkdir -p "$here/results" "$root/doc/Surface_mesh_matching"
 "$build/bin/bench_matching" -o "$here/results/automatic_parts.json" \
   --cases armadillo,armadillo-strong,man,man-strong,camel,hand,bear \
   --priors articulated-auto --inits spectral --distances hausdorff --no-peer --no-scaling
+# one explicit iteration against the size, with and without the neighbourhood limit (results/scaling.json)
+"$build/bin/bench_matching" -o "$here/results/scaling.json" --cases none --neighbourhood-limits 0,16
 python3 "$here/make_report.py" "$here/results/priors.json" "$here/results/levels.json" \
-  "$root/doc/Surface_mesh_matching/benchmark_tables.md" "$root/doc/Surface_mesh_matching/time_vs_vertices.png"
+  "$root/doc/Surface_mesh_matching/benchmark_tables.md" "$root/doc/Surface_mesh_matching/time_vs_vertices.png" \
+  "$here/results/scaling.json"
 echo "wrote $here/results/{priors,levels}.json and doc/Surface_mesh_matching/benchmark_tables.md, time_vs_vertices.png"

@@ -5,6 +5,7 @@
 
 #include <CGAL/Polygon_mesh_processing/distance.h>
 
+#include "expect_invalid.h"
 #include "test_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -158,6 +159,36 @@ TEST(PseudoHausdorff, CandidateMarginNeverChangesTheNeighbourhoods) {
     ++compared;
   }
   EXPECT_EQ(compared, 40);
+}
+
+TEST(PseudoHausdorff, TheNeighbourhoodLimitOnlyDropsTheFarthestMembers) {
+  // A template half a radius away from a dense target: its padded neighbourhoods hold dozens of
+  // target points. With a limit L each holds its L nearest; a limit above every size changes
+  // nothing (bit for bit), the matcher's L = 16 keeps the differential's direction (cosine 0.97:
+  // the kept points are the patch around the nearest one, which the dropped ones surround), and
+  // the limited energy is still smooth with its sets fixed.
+  const Discrete_geometry X = perturbed_sphere(2, 0.01, 21, {0.5, 0, 0});
+  const Discrete_geometry Y = perturbed_sphere(4, 0.005, 22);
+  SMM::Distance_options unlimited;
+  unlimited.neighbourhood = SMM::Neighbourhood::nearest;
+  SMM::Distance_options every = unlimited, limited = unlimited;
+  every.neighbourhood_limit = int(Y.number_of_vertices());
+  limited.neighbourhood_limit = 16;
+  const SMM::Pseudo_hausdorff_energy E0(Y, X, unlimited), E_every(Y, X, every), E16(Y, X, limited);
+  Vertex_matrix d0, d_every, d16;
+  E0.differential(X, d0);
+  E_every.differential(X, d_every);
+  E16.differential(X, d16);
+  EXPECT_EQ(E0.value(X), E_every.value(X));
+  EXPECT_EQ((d0 - d_every).cwiseAbs().maxCoeff(), 0.0);
+  const double cosine = d0.cwiseProduct(d16).sum() / (d0.norm() * d16.norm());
+  EXPECT_GT(cosine, 0.95) << cosine;
+  EXPECT_NE(E0.value(X), E16.value(X));  // the limit did act
+  E16.update(X);
+  expect_gradient_matches_central_differences(E16, X, "limited");
+  SMM::Distance_options negative = unlimited;
+  negative.neighbourhood_limit = -1;
+  fixtures::expect_invalid([&] { SMM::Pseudo_hausdorff_energy(Y, X, negative); }, "neighbourhood_limit");
 }
 
 TEST(PseudoHausdorff, NearestNeighbourhoodAgreesWithExactFormOnAlignedShapes) {

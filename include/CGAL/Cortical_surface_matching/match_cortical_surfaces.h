@@ -184,14 +184,8 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
     const SMF::Discrete_geometry reference(result.flattened_template, FS);
     const SMF::Discrete_geometry target(result.flattened_subject, FT);
     const double s = target.bounding_box_diagonal();
-    SMM::Distance_options d;
-    d.neighbourhood = double(VS.rows()) * double(VT.rows()) <= matching.all_pairs_limit ? SMM::Neighbourhood::all_pairs
-                                                                                        : SMM::Neighbourhood::nearest;
-    d.padding = matching.padding;
-    d.curvature_weight = matching.curvature_weight;
-    d.alpha = matching.stages.back().alpha;
-    d.epsilon = matching.stages.back().epsilon;
-    const SMM::Pseudo_hausdorff_energy distance(target, reference, d);
+    const SMM::Pseudo_hausdorff_energy distance(
+        target, reference, SMM::internal::distance_options(matching, VS.rows(), VT.rows(), matching.stages.back()));
     const SMM::internal::Level_constraints constraints{matching.landmarks, matching.curves, matching.curve_epsilon * s};
     constraints.with_energy(matching, s, [&](const auto& constraint_energy) {
       const SMF::Energy_sum<SMM::Pseudo_hausdorff_energy, std::decay_t<decltype(constraint_energy)>> energy(distance, constraint_energy);

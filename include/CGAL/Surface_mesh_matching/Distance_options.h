@@ -29,6 +29,15 @@ struct Distance_options {
   /// move beyond m. It trades the searches (most of the cost of a step) for longer lists to
   /// filter, and never changes the neighbourhoods.
   double neighbourhood_margin = 0.5;
+  /// At most this many points in a nearest neighbourhood: its nearest ones (0: no limit). A
+  /// vertex at distance d from the other surface has about 4 d^2 / h^2 points within (1 + delta)
+  /// d (h the spacing), so without a limit the cost of a step on a far limb grows with the
+  /// square of the resolution. The dropped points are the farthest; near the surface (d below
+  /// the spacing) a neighbourhood holds a few points and none is dropped, far from it the kept
+  /// ones are the patch around the nearest point, which the dropped ones surround, so the pull
+  /// keeps its direction. With a limit the candidates are the `limit` nearest points at the
+  /// last search, which the margin keeps until a move beyond m.
+  int neighbourhood_limit = 0;
   /// gamma >= 0 of the curvature-enhanced distance (SPEC 3.2):
   /// d_ij = |x_i - y_j|^2 [1 + gamma (K_G(x_i) - K_G(y_j))^2] + eps^2, with the Gaussian
   /// curvatures made dimensionless by the squared target diagonal. 0 disables it.

@@ -80,6 +80,12 @@ struct Matching_options {
   /// the ground truth than with nearest neighbourhoods, in 4 times the time.
   double all_pairs_limit = 2.5e5;
   double padding = 0.5;            ///< delta of the nearest neighbourhoods
+  /// At most this many points in a nearest neighbourhood (`Distance_options::neighbourhood_limit`;
+  /// 0: no limit). 16 by measurement: the default match ended where it did without a limit on
+  /// the armadillo, man-strong, camel, hand and bear pairs (correspondence RMS within 0.08% of
+  /// the diagonal, the same Hausdorff distances), while one explicit iteration on the 117K-vertex
+  /// armadillo pair with two limbs 45 degrees off took 0.39 s instead of 0.87 s.
+  int neighbourhood_limit = 16;
   double curvature_weight = 0;     ///< gamma of the curvature-enhanced distance (0 = off)
   /// Explicit steps per stage at most (on the coarsest level). On the armadillo, man (17K and
   /// 28K) and camel pose pairs, 100 ended closer to the ground truth than 300 coarse to fine
@@ -199,18 +205,23 @@ namespace internal {
 // Calls `f(distance)` with the distance of `options` from a template level (masses frozen at
 // `reference`) to `target`, with the parameters of `stage`: all pairs while the level is small,
 // nearest neighbourhoods beyond.
-template <class F>
-auto with_distance(const Matching_options& options, const SMF::Discrete_geometry& target,
-                   const SMF::Discrete_geometry& reference, const Matching_stage& stage, F&& f) {
+// The distance settings of `stage` for a template of P and a target of Q vertices.
+inline Distance_options distance_options(const Matching_options& options, Eigen::Index P, Eigen::Index Q,
+                                         const Matching_stage& stage) {
   Distance_options d;
-  d.neighbourhood = double(reference.number_of_vertices()) * double(target.number_of_vertices()) <=
-                            options.all_pairs_limit
-                        ? Neighbourhood::all_pairs
-                        : Neighbourhood::nearest;
+  d.neighbourhood = double(P) * double(Q) <= options.all_pairs_limit ? Neighbourhood::all_pairs : Neighbourhood::nearest;
   d.padding = options.padding;
+  d.neighbourhood_limit = options.neighbourhood_limit;
   d.curvature_weight = options.curvature_weight;
   d.alpha = stage.alpha;
   d.epsilon = stage.epsilon;
+  return d;
+}
+
+template <class F>
+auto with_distance(const Matching_options& options, const SMF::Discrete_geometry& target,
+                   const SMF::Discrete_geometry& reference, const Matching_stage& stage, F&& f) {
+  const Distance_options d = distance_options(options, reference.number_of_vertices(), target.number_of_vertices(), stage);
   switch (options.distance) {
     case Matching_distance::pseudo_hausdorff: return f(Pseudo_hausdorff_energy(target, reference, d));
     case Matching_distance::pseudo_l2: return f(Pseudo_L2_energy(target, reference, d, L2_sides::symmetric));

@@ -111,6 +111,8 @@ public:
       throw Surface_mesh_flows::Invalid_input("distance: padding must be in (0, 1]");
     if (!(options.neighbourhood_margin >= 0) || !std::isfinite(options.neighbourhood_margin))
       throw Surface_mesh_flows::Invalid_input("distance: neighbourhood_margin must be >= 0");
+    if (options.neighbourhood_limit < 0)
+      throw Surface_mesh_flows::Invalid_input("distance: neighbourhood_limit must be >= 0 (0: no limit)");
     if (!(options.curvature_weight >= 0) || !(options.curvature_smoothing >= 0 && options.curvature_smoothing <= 1))
       throw Surface_mesh_flows::Invalid_input("distance: curvature weight >= 0, smoothing in [0, 1]");
     // Plain products stay within double range while eps^(4 alpha) does; beyond, logarithms.
@@ -283,18 +285,26 @@ private:
   // neighbourhood N(q) = { p : |q - p| <= (1 + delta) min |q - p'| } lies among them (the
   // nearest point is at most d_b + m away, a member at most (1 + delta)(d_b + m), and was at
   // most m nearer to the old position). Sorted, so the lists filtered from them are the ones a
-  // fresh search gives, in one order.
+  // fresh search gives, in one order. With a neighbourhood limit L, the L nearest within that
+  // radius: a k-nearest search, whose cost does not grow with the distance.
   void gather_candidates(const Vertex_matrix& queries, const Indexed_points& points,
                          const std::vector<std::size_t>& which,
                          std::vector<std::vector<int>>& candidates) const {
     const double slack = (2 + options_.padding) * margin_;
+    const int limit = options_.neighbourhood_limit;
     parallel_for(which.size(), [&](std::size_t k) {
       const std::size_t q = which[k];
       const Point query(queries(q, 0), queries(q, 1), queries(q, 2));
-      Nearest nearest(*points.tree, query, 1, 0, true, points.tree->traits().point_property_map());
+      Nearest nearest(*points.tree, query, limit > 0 ? unsigned(limit) : 1u, 0, true,
+                      points.tree->traits().point_property_map());
       const double radius = (1 + options_.padding) * std::sqrt(nearest.begin()->second) + slack + 1e-12;
       std::vector<std::size_t> ids;
-      points.tree->search(std::back_inserter(ids), Sphere(query, radius, 0, points.tree->traits()));
+      if (limit > 0) {
+        for (const auto& [id, squared_distance] : nearest)
+          if (std::sqrt(squared_distance) <= radius) ids.push_back(id);
+      } else {
+        points.tree->search(std::back_inserter(ids), Sphere(query, radius, 0, points.tree->traits()));
+      }
       candidates[q].assign(ids.begin(), ids.end());
       if (candidates[q].empty()) candidates[q].push_back(int(nearest.begin()->first));
       std::sort(candidates[q].begin(), candidates[q].end());
