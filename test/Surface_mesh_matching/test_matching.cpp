@@ -32,6 +32,13 @@ fixtures::Matrices ellipsoid(int levels) {
   return m;
 }
 
+// A shape of revolution about z (semi-axes 1, 1, 0.6): a turn about z does not change it.
+fixtures::Matrices spheroid(int levels) {
+  fixtures::Matrices m = fixtures::icosphere(levels);
+  m.V.col(2) *= 0.6;
+  return m;
+}
+
 double rms(const Vertex_matrix& a, const Vertex_matrix& b) {
   return std::sqrt((a - b).rowwise().squaredNorm().mean());
 }
@@ -93,11 +100,6 @@ TEST(MatchMeshes, EveryStageDecreasesTheEnergyAndTheVisitorSeesEachStep) {
 TEST(MatchMeshes, LandmarksResolveWhatTheDistanceCannotSee) {
   // A shape of revolution about z turned by 90 degrees about z: the distance cannot tell the
   // turn (the surfaces coincide), the landmarks can.
-  auto spheroid = [](int levels) {
-    fixtures::Matrices m = fixtures::icosphere(levels);
-    m.V.col(2) *= 0.6;
-    return m;
-  };
   const fixtures::Matrices rest = spheroid(2);
   fixtures::Matrices moved = spheroid(3);
   const Eigen::Matrix3d R = fixtures::rotation(90, {0, 0, 1});
@@ -125,11 +127,6 @@ TEST(MatchMeshes, CurvesActOnTheCoarseLevelToo) {
   // The spheroid turned by 90 degrees about z again, now with a curve: a band of template
   // vertices along a meridian, whose target is that band turned. The finer level takes no step,
   // so whatever brings the band to its curve happened on the coarse level.
-  auto spheroid = [](int levels) {
-    fixtures::Matrices m = fixtures::icosphere(levels);
-    m.V.col(2) *= 0.6;
-    return m;
-  };
   const fixtures::Matrices rest = spheroid(4);
   fixtures::Matrices moved = spheroid(4);
   const Eigen::Matrix3d R = fixtures::rotation(90, {0, 0, 1});
