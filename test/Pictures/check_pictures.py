@@ -22,15 +22,16 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 MATCHING = os.path.join(ROOT, "benchmark", "Surface_mesh_matching")
 ISO = os.path.join(ROOT, "benchmark", "Isosurface_compression")
-# (report, JSON inputs, committed table, plot)
+# (report, JSON inputs, committed table, plot, JSON inputs after the plot)
 REPORTS = [
     (os.path.join(MATCHING, "make_report.py"),
      [os.path.join(MATCHING, "results", "priors.json"), os.path.join(MATCHING, "results", "levels.json")],
-     os.path.join(ROOT, "doc", "Surface_mesh_matching", "benchmark_tables.md"), "time_vs_vertices.png"),
+     os.path.join(ROOT, "doc", "Surface_mesh_matching", "benchmark_tables.md"), "time_vs_vertices.png",
+     [os.path.join(MATCHING, "results", "scaling.json")]),
     (os.path.join(ISO, "make_report.py"), [os.path.join(ISO, "results", "results.json")],
-     os.path.join(ROOT, "doc", "Isosurface_compression", "benchmark_table.md"), "rate_distortion.png"),
+     os.path.join(ROOT, "doc", "Isosurface_compression", "benchmark_table.md"), "rate_distortion.png", []),
     (os.path.join(ISO, "make_report.py"), [os.path.join(ISO, "results", "sequences.json")],
-     os.path.join(ROOT, "doc", "Isosurface_compression", "time_varying_table.md"), "time_varying_rate_distortion.png"),
+     os.path.join(ROOT, "doc", "Isosurface_compression", "time_varying_table.md"), "time_varying_rate_distortion.png", []),
 ]
 
 
@@ -64,9 +65,9 @@ def main():
         have_matplotlib = False
     failures = []
     with tempfile.TemporaryDirectory(prefix="benchmark_plots.") as work:
-        for report, inputs, committed, plot in REPORTS:
+        for report, inputs, committed, plot, later_inputs in REPORTS:
             table, picture = os.path.join(work, os.path.basename(committed)), os.path.join(work, plot)
-            done = subprocess.run([sys.executable, report, *inputs, table, picture],
+            done = subprocess.run([sys.executable, report, *inputs, table, picture, *later_inputs],
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
             name = os.path.relpath(report, ROOT) + " -> " + plot
             if done.returncode != 0:
