@@ -216,6 +216,7 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   if (!job.prior.labels.empty())
     report.field("parts", double(std::set<int>(job.prior.labels.begin(), job.prior.labels.end()).size()));
   report.field("distance", job.distance);
+  report.field("neighbourhood_limit", double(job.options.neighbourhood_limit));
   report.field("status", SMF::to_string(result.status));
   report.field("iterations", double(result.iterations));
   std::ostringstream levels;
@@ -311,6 +312,8 @@ int main(int argc, char** argv) {
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
          {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
+         {"neighbourhood-limit", "N", "at most N points in each nearest neighbourhood of the distance, its nearest\n"
+                                      "                              ones (default 16; 0: no limit, slower on far limbs of fine meshes)"},
          {"prealign", "", "align centroids and areas before matching"},
          {"init", "NAME", "spectral (default) or plain: spectral puts the template on a functional-map\n"
                           "                              correspondence (simplified copies of both meshes), flows it there under the\n"
@@ -348,6 +351,9 @@ int main(int argc, char** argv) {
     if (levels < 0) throw Bad_input("match_meshes: --levels must be >= 0 (0 chooses by size)");
     job.options.levels = int(levels);
     job.options.landmark_weight = args.get_double("landmark-weight", job.options.landmark_weight);
+    const long limit = args.get_int("neighbourhood-limit", job.options.neighbourhood_limit);
+    if (limit < 0 || limit > 1000000) throw Bad_input("match_meshes: --neighbourhood-limit must be in [0, 1000000] (0: no limit)");
+    job.options.neighbourhood_limit = int(limit);
     const long iterations = args.get_int("iterations", job.options.iterations_per_stage);
     if (iterations < 1) throw Bad_input("match_meshes: --iterations must be positive");
     job.options.iterations_per_stage = int(iterations);

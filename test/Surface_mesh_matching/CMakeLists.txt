@@ -41,6 +41,10 @@ add_tool_test(match_meshes_volumetric_open_template match_meshes 1 "use a surfac
               ${good} ${good} -o ${out} --prior volumetric)
 add_tool_test(match_meshes_levels_out_of_reach match_meshes 1 "levels" ${good} ${good} -o ${out} --levels 3)
 add_tool_test(match_meshes_negative_levels match_meshes 1 "must be >= 0" ${good} ${good} -o ${out} --levels -1)
+add_tool_test(match_meshes_negative_neighbourhood_limit match_meshes 1 "neighbourhood-limit must be in" ${good} ${good}
+              -o ${out} --neighbourhood-limit -1)
+add_tool_test(match_meshes_neighbourhood_limit_reported match_meshes 0 "neighbourhood_limit.: 4" ${good} ${good}
+              -o ${out} --neighbourhood-limit 4 --quiet)
 add_tool_test(match_meshes_missing_landmarks match_meshes 1 "cannot open" ${good} ${good} -o ${out}
               --landmarks ${bad}/missing.txt)
 add_tool_test(match_meshes_malformed_labels match_meshes 1 "integer" ${good} ${good} -o ${out}
