@@ -90,7 +90,7 @@ inline void fix_vertices(Sparse_matrix& S, Vertex_matrix& rhs, const std::vector
 /// \tparam Prior a model of `FlowPrior` with `metric_matrix()`, `inverse_matrix()` or `apply()`
 /// \param np `number_of_iterations` (1000), `visitor`, `do_self_intersection_tests` (false),
 ///        `sparse_linear_solver`: CGAL solver traits for the sparse system (default
-///        SimplicialLDLT for the symmetric metric form, SparseLU for the inverse form)
+///        `Sparse_cholesky` for the symmetric metric form, Jacobi-BiCGSTAB for the inverse form)
 template <class Energy, class Prior, class NamedParameters = parameters::Default_named_parameters>
 Flow_result implicit_euler_flow(Discrete_geometry& geometry, const Energy& energy, Prior& prior,
                                 const Flow_options& options = Flow_options(),

@@ -49,18 +49,14 @@ public:
     const Vector rhs = normal_part(A * X0 + B);
     Vector y = Vector::Zero(rhs.size());
     const double residual = restarted_gmres(
-        [&](const Vector& v) { return Vector(v - normal_part(A * correction(v))); }, rhs, y, tolerance, max_products,
-        40, &products_);
+        [&](const Vector& v) { return Vector(v - normal_part(A * correction(v))); }, rhs, y, tolerance, max_products);
     if (!(residual <= std::max(tolerance, accepted_residual))) return false;
     X_new = X0 + correction(y);
     return X_new.allFinite();
   }
-  /// Products of the reduced operator used by the last `solve`.
-  int products() const { return products_; }
 
 private:
   Sparse_cholesky cholesky_;  // the analysis is reused while A's pattern stays
-  int products_ = 0;
 };
 
 }  // namespace internal

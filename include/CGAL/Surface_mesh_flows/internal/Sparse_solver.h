@@ -18,12 +18,14 @@ namespace CGAL {
 namespace Surface_mesh_flows {
 namespace internal {
 
-/// The default solver for the symmetric positive-definite systems of the package (SimplicialLDLT,
-/// or CHOLMOD's supernodal LLT on large systems; the pattern analyzed once per mesh).
+/// The default solver for the symmetric positive-definite systems of the package (`Sparse_cholesky`:
+/// SimplicialLDLT with the better of Eigen's and CHOLMOD's orderings; the pattern analyzed once per mesh).
 using Default_symmetric_solver = CGAL::Eigen_solver_traits<Sparse_cholesky>;
-/// The default solver for the non-symmetric systems (volume-controlled prior): identity plus a
-/// step-scaled Laplacian-like term, diagonally dominant for the steps fairing uses, so
-/// Jacobi-preconditioned BiCGSTAB is far cheaper than a sparse LU or an ILUT factorization.
+/// The default solver for the explicit non-symmetric systems (Id + dt G A) of priors with an
+/// `inverse_matrix()` and no `normal_correction()` (the volume-controlled prior has one, and is
+/// solved on its normal components instead): identity plus a step-scaled Laplacian-like term,
+/// diagonally dominant for fairing steps, so Jacobi-preconditioned BiCGSTAB is far cheaper than
+/// a sparse LU or an ILUT factorization.
 /// The iteration starts from the right-hand side, the solution of the identity part (for a
 /// fairing step the new positions are close to the old ones, which are the right-hand side up
 /// to a step-scaled term). A model of CGAL's `SparseLinearAlgebraWithFactorTraits_d`, written
