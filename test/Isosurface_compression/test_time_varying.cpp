@@ -386,6 +386,35 @@ TEST(TimeVarying, AShapeMovingRigidlyCostsLessThanFrameByFrame) {
   EXPECT_EQ(mp.frames[0].section_bytes(), ff.frames[0].section_bytes());
 }
 
+// 64-bit FNV-1a of a stream: a fingerprint that pins its bytes.
+std::uint64_t fnv1a(const std::vector<std::uint8_t>& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (std::uint8_t b : bytes) h = (h ^ b) * 1099511628211ull;
+  return h;
+}
+
+TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
+  // The bytes of these streams (I- and P-frames, the default options and a variant with fixed
+  // blocks, the predictive search, normal-only vertex prediction and static P-frame
+  // connectivity) were recorded before the codec's headers were split. A refactoring must
+  // keep them; change the constants only together with a stream_version bump (Stream.h).
+  const auto seq = isocodec::generate_sequence("merging", 33, 4);
+  ic::Encoder_options o;
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
+  ASSERT_EQ(s.frames[1].type, ic::Frame_type::predicted);
+  EXPECT_EQ(s.bytes.size(), 2212u);
+  EXPECT_EQ(fnv1a(s.bytes), 0xbc2a62768a36561bull);
+  o.normal_step = 1.0 / 16;
+  o.motion.min_block_size = o.motion.block_size;
+  o.motion.hierarchical_search = false;
+  o.tangential_prediction = false;
+  o.predicted_sign_contexts = false;
+  const auto variant = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
+  ASSERT_EQ(variant.frames[3].type, ic::Frame_type::predicted);
+  EXPECT_EQ(variant.bytes.size(), 1681u);
+  EXPECT_EQ(fnv1a(variant.bytes), 0xc7be072b2cffa3a9ull);
+}
+
 TEST(TimeVarying, DecodingFromAnIFrameEqualsTheFullDecode) {
   const auto seq = isocodec::generate_sequence("splitting", 49, 7);
   const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, mode(ic::Coding_mode::motion_prediction, 3));
