@@ -594,8 +594,8 @@ int main(int argc, char** argv) {
       const ic::Signed_field field(vol, d.isovalue, d.inside);
       const ic::Encoded_frame f = ic::encode_frame(field, d.isovalue, {});
       const ic::Sign_octree tree(f.signs);
-      ic::Connectivity_streams unused;
-      const std::vector<ic::Cell_key> cells = ic::encode_connectivity(f.signs, tree, unused);
+      ic::internal::Connectivity_streams unused;
+      const std::vector<ic::Cell_key> cells = ic::internal::encode_connectivity(f.signs, tree, unused);
       ic::Triangle_soup ref = ic::internal::contour_cells(f.signs, cells, 1, f.exact_positions);
       ic::to_world(ref, vol.spacing);
       const Reference r(ref);

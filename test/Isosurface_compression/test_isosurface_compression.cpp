@@ -4,12 +4,12 @@
 #include "Analytic_volumes.h"
 #include "Volume_io.h"
 
-#include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/Codec.h>
-#include <CGAL/Isosurface_compression/Connectivity_coder.h>
 #include <CGAL/Isosurface_compression/Sign_octree.h>
 #include <CGAL/Isosurface_compression/Stream.h>
 #include <CGAL/Isosurface_compression/dual_contouring.h>
+#include <CGAL/Isosurface_compression/internal/Binary_arithmetic_coder.h>
+#include <CGAL/Isosurface_compression/internal/Connectivity_coder.h>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -57,11 +57,11 @@ double entropy_bits(std::size_t zeros, std::size_t ones) {
 // consumed exactly the encoded bytes; returns the byte count.
 std::size_t round_trip(const std::vector<bool>& bits, const std::vector<unsigned>& ctx,
                        unsigned contexts) {
-  std::vector<ic::Adaptive_bit_model> enc_models(contexts), dec_models(contexts);
-  ic::Range_encoder enc;
+  std::vector<ic::internal::Adaptive_bit_model> enc_models(contexts), dec_models(contexts);
+  ic::internal::Range_encoder enc;
   for (std::size_t i = 0; i < bits.size(); ++i) enc.encode(bits[i], enc_models[ctx[i]]);
   const std::vector<std::uint8_t> bytes = enc.finish();
-  ic::Range_decoder dec(bytes.data(), bytes.size());
+  ic::internal::Range_decoder dec(bytes.data(), bytes.size());
   for (std::size_t i = 0; i < bits.size(); ++i) {
     const bool b = dec.decode(dec_models[ctx[i]]);
     if (b != bits[i]) {
@@ -140,14 +140,6 @@ ic::Encoded_frame encode(const ic::Scalar_grid& v, double iso, ic::Inside inside
   return ic::encode_frame(ic::Signed_field(v, iso, inside), iso, o);
 }
 
-ic::Stream_header header_of(const ic::Scalar_grid& v, int exponent, ic::Inside inside) {
-  ic::Stream_header h;
-  h.exponent = exponent;
-  h.inside = inside;
-  for (int k = 0; k < 3; ++k) h.dims[k] = std::uint32_t(v.dims[k]);
-  return h;
-}
-
 // ---------------------------------------------------------------- arithmetic coder
 
 TEST(ArithmeticCoder, RandomBitsEveryContextCountRoundTripNearEntropy) {
@@ -191,24 +183,24 @@ TEST(ArithmeticCoder, SkewedStreamsCostTheirEntropy) {
 }
 
 TEST(ArithmeticCoder, EmptyStreamAndTruncation) {
-  ic::Range_encoder enc;
+  ic::internal::Range_encoder enc;
   const auto empty = enc.finish();
   EXPECT_EQ(empty.size(), 5u);
-  ic::Range_decoder ok(empty.data(), empty.size());
+  ic::internal::Range_decoder ok(empty.data(), empty.size());
   EXPECT_EQ(ok.bytes_read(), 5u);
 
   std::mt19937 rng(3);
   std::vector<bool> bits(5000);
   for (std::size_t i = 0; i < bits.size(); ++i) bits[i] = rng() & 1;
-  ic::Adaptive_bit_model m;
-  ic::Range_encoder e;
+  ic::internal::Adaptive_bit_model m;
+  ic::internal::Range_encoder e;
   for (bool b : bits) e.encode(b, m);
   const auto bytes = e.finish();
   for (std::size_t cut : {std::size_t(0), std::size_t(3), bytes.size() / 2, bytes.size() - 1}) {
     EXPECT_THROW(
         {
-          ic::Range_decoder d(bytes.data(), cut);
-          ic::Adaptive_bit_model md;
+          ic::internal::Range_decoder d(bytes.data(), cut);
+          ic::internal::Adaptive_bit_model md;
           for (std::size_t i = 0; i < bits.size(); ++i) d.decode(md);
         },
         ic::Corrupt_stream)
@@ -238,13 +230,13 @@ TEST(ArithmeticCoder, IntegersRoundTrip) {
     if (v >= (1 << 24)) v = (1 << 24) - 1;
     values.push_back(rng() & 1 ? -v : v);
   }
-  ic::Bit_encoder enc;
-  ic::Integer_models me;
-  for (auto v : values) EXPECT_EQ(ic::code_integer(enc, v, me), v);
+  ic::internal::Bit_encoder enc;
+  ic::internal::Integer_models me;
+  for (auto v : values) EXPECT_EQ(ic::internal::code_integer(enc, v, me), v);
   const auto bytes = enc.coder.finish();
-  ic::Bit_decoder dec{ic::Range_decoder(bytes.data(), bytes.size())};
-  ic::Integer_models md;
-  for (auto v : values) ASSERT_EQ(ic::code_integer(dec, 0, md), v);
+  ic::internal::Bit_decoder dec{ic::internal::Range_decoder(bytes.data(), bytes.size())};
+  ic::internal::Integer_models md;
+  for (auto v : values) ASSERT_EQ(ic::internal::code_integer(dec, 0, md), v);
 }
 
 // ---------------------------------------------------------------- sign grid and octree
@@ -360,9 +352,9 @@ TEST(DualContouring, AnySignGridGivesAClosedManifold) {
 
 void expect_connectivity_round_trip(const ic::Sign_grid& g) {
   const ic::Sign_octree tree(g);
-  ic::Connectivity_streams streams;
-  const auto cells = ic::encode_connectivity(g, tree, streams);
-  const ic::Decoded_connectivity d = ic::decode_connectivity(streams, g.exponent(), g.exponent());
+  ic::internal::Connectivity_streams streams;
+  const auto cells = ic::internal::encode_connectivity(g, tree, streams);
+  const ic::internal::Decoded_connectivity d = ic::internal::decode_connectivity(streams, g.exponent(), g.exponent());
   EXPECT_TRUE(d.signs == g) << "decoded sign grid differs";
   EXPECT_EQ(d.cells, cells);
   auto sorted = cells;
@@ -406,7 +398,7 @@ TEST(GeometryCoder, DecodedVerticesWithinTheQuantizationBound) {
       o.normal_step = step;
       o.tangential_factor = factor;
       const ic::Encoded_frame f = encode(s.volume, 0, ic::Inside::below, o);
-      const ic::Stream_header h = header_of(s.volume, f.signs.exponent(), ic::Inside::below);
+      const ic::Stream_header h = ic::stream_header(s.volume, ic::Inside::below);
       const ic::Decoded_frame d = ic::decode_frame(h, f.record);
       ASSERT_EQ(d.mesh.points, f.decoded_positions) << "decoder and encoder disagree";
       // The decoded triangles are exactly those of the uncompressed surface.
@@ -471,12 +463,12 @@ TEST(GeometryCoder, ClosedLoopBringsDecodedVerticesCloserToTheTangentPlanes) {
   ic::internal::Vec3 centre{{0, 0, 0}};
   for (const auto& p : f.exact_positions)
     for (int k = 0; k < 3; ++k) centre[k] += p[k] / double(f.exact_positions.size());
-  const ic::Quantization q{1.0 / 32, 8.0 / 32};
+  const ic::internal::Quantization q{1.0 / 32, 8.0 / 32};
   auto mean_plane_distance = [&](const std::vector<ic::internal::Vec3>* closed_loop, std::size_t& bytes) {
     std::vector<ic::internal::Vec3> positions = f.exact_positions;
-    ic::Bit_encoder coder;
+    ic::internal::Bit_encoder coder;
     ic::internal::code_geometry(coder, coder, f.signs, f.cells, ic::internal::Vertex_neighbourhoods(f.signs, f.cells),
-                                q, ic::Lloyd_quantizer(), ic::internal::No_prediction(), positions, nullptr,
+                                q, ic::internal::Lloyd_quantizer(), ic::internal::No_prediction(), positions, nullptr,
                                 closed_loop);
     bytes = coder.coder.finish().size();
     double sum = 0;
@@ -502,9 +494,9 @@ TEST(GeometryCoder, ClosedLoopBringsDecodedVerticesCloserToTheTangentPlanes) {
   o.tangential_factor = 8;
   const ic::Encoded_frame g = encode(v, 0, ic::Inside::below, o);
   std::vector<ic::internal::Vec3> positions = f.exact_positions;
-  ic::Bit_encoder coder;
+  ic::internal::Bit_encoder coder;
   ic::internal::code_geometry(coder, coder, f.signs, f.cells, ic::internal::Vertex_neighbourhoods(f.signs, f.cells), q,
-                              ic::Lloyd_quantizer(), ic::internal::No_prediction(), positions, nullptr, &normals);
+                              ic::internal::Lloyd_quantizer(), ic::internal::No_prediction(), positions, nullptr, &normals);
   EXPECT_EQ(g.decoded_positions, positions);
 }
 
@@ -597,7 +589,7 @@ TEST(ProgressiveDecoding, EveryLevelIsValidAndApproachesTheFinalSurface) {
   for (const Shape& s : analytic_shapes()) {
     SCOPED_TRACE(s.name);
     const ic::Encoded_frame f = encode(s.volume, 0, ic::Inside::below);
-    const ic::Stream_header h = header_of(s.volume, f.signs.exponent(), ic::Inside::below);
+    const ic::Stream_header h = ic::stream_header(s.volume, ic::Inside::below);
     const Mesh final_mesh = to_mesh(ic::decode_frame(h, f.record).mesh);
     double previous = std::numeric_limits<double>::infinity();
     for (int level = 0; level <= h.exponent; ++level) {
@@ -901,7 +893,7 @@ TEST(RealVolumes, ConnectivityRoundTripBitExactAndGeometryBounded) {
         }
         const ic::Encoded_frame f = ic::encode_frame(field, iso, {});
         const ic::Decoded_frame d =
-            ic::decode_frame(header_of(v, f.signs.exponent(), ic::Inside::above), f.record);
+            ic::decode_frame(ic::stream_header(v, ic::Inside::above), f.record);
         EXPECT_TRUE(d.connectivity.signs == f.signs);
         ASSERT_EQ(d.mesh.points.size(), f.exact_positions.size());
         // Half a step per frame axis, plus the closed-loop correction along the normal.

@@ -6,10 +6,10 @@
 #include "Generated_sequences.h"
 
 #include <CGAL/Isosurface_compression/Codec.h>
-#include <CGAL/Isosurface_compression/Lloyd_quantizer.h>
-#include <CGAL/Isosurface_compression/Motion_coder.h>
-#include <CGAL/Isosurface_compression/Motion_estimation.h>
-#include <CGAL/Isosurface_compression/Squared_distance_approximant.h>
+#include <CGAL/Isosurface_compression/internal/Lloyd_quantizer.h>
+#include <CGAL/Isosurface_compression/internal/Motion_coder.h>
+#include <CGAL/Isosurface_compression/internal/Motion_estimation.h>
+#include <CGAL/Isosurface_compression/internal/Squared_distance_approximant.h>
 
 #include <gtest/gtest.h>
 
@@ -102,7 +102,7 @@ std::vector<std::uint8_t> with_checksum(std::vector<std::uint8_t> bytes) {
 
 TEST(SquaredDistanceApproximant, MatchesTheExactSquaredDistanceNearTheSurface) {
   const Exact_surface s = exact_surface(sphere_at(33, {{16.2, 15.9, 16.1}}, 9), 0, ic::Inside::below);
-  ic::Squared_distance_approximant d2(s.soup);
+  ic::internal::Squared_distance_approximant d2(s.soup);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int i = 0; i < 200; ++i) {
@@ -110,7 +110,7 @@ TEST(SquaredDistanceApproximant, MatchesTheExactSquaredDistanceNearTheSurface) {
     const auto& p = s.points[std::size_t(i) * 7 % s.points.size()];
     const Eigen::Vector3d y(p[0] + 1 + u(rng), p[1] + 1 + u(rng), p[2] + 1 + u(rng));
     const double exact = d2.squared_distance(y);
-    const ic::Quadratic_model m = d2.model(y);
+    const ic::internal::Quadratic_model m = d2.model(y);
     EXPECT_NEAR(m.value, exact, 0.05 + 0.05 * exact);
     // The gradient of d^2 = 2 d n has length 2 sqrt(d^2).
     EXPECT_NEAR(m.gradient.norm(), 2 * std::sqrt(exact), 0.25);
@@ -125,7 +125,7 @@ TEST(MotionEstimation, RecoversASubVoxelTranslation) {
   const Exact_surface before = exact_surface(sphere_at(n, c, 12), 0, ic::Inside::below);
   const Exact_surface after =
       exact_surface(sphere_at(n, {{c[0] + moved[0], c[1] + moved[1], c[2] + moved[2]}}, 12), 0, ic::Inside::below);
-  ic::Squared_distance_approximant d2(before.soup);
+  ic::internal::Squared_distance_approximant d2(before.soup);
   for (unsigned block : {16u, 64u}) {
     SCOPED_TRACE("block size " + std::to_string(block));
     std::vector<ic::Cell_key> blocks;
@@ -137,7 +137,7 @@ TEST(MotionEstimation, RecoversASubVoxelTranslation) {
     for (ic::Cell_key b : blocks) ++members[b];
     ic::Motion_options o;
     o.block_size = o.min_block_size = block;
-    const auto motion = ic::estimate_block_motion(after.points, blocks, d2, o);
+    const auto motion = ic::internal::estimate_block_motion(after.points, blocks, d2, o);
     std::size_t checked = 0;
     for (const auto& [key, m] : motion) {
       if (members[key] < 100) continue;  // a small corner of the sphere does not fix T
@@ -153,11 +153,11 @@ TEST(MotionEstimation, FastMotionIsFoundByTheIntegerSearch) {
   const std::size_t n = 49;
   const Exact_surface before = exact_surface(sphere_at(n, {{20.3, 24.1, 23.7}}, 7), 0, ic::Inside::below);
   const Exact_surface after = exact_surface(sphere_at(n, {{23.1, 22.4, 24.9}}, 7), 0, ic::Inside::below);
-  ic::Squared_distance_approximant d2(before.soup);
+  ic::internal::Squared_distance_approximant d2(before.soup);
   const std::vector<ic::Cell_key> one_block(after.points.size(), 0);
   ic::Motion_options o;
   o.block_size = o.min_block_size = 64;
-  const auto motion = ic::estimate_block_motion(after.points, one_block, d2, o);
+  const auto motion = ic::internal::estimate_block_motion(after.points, one_block, d2, o);
   ASSERT_EQ(motion.size(), 1u);
   EXPECT_TRUE(motion.begin()->second.has_motion);
   EXPECT_LT((motion.begin()->second.translation + Eigen::Vector3d(2.8, -1.7, 1.2)).norm(), 0.05);
@@ -169,7 +169,7 @@ TEST(MotionEstimation, MotionOfSeventeenVoxelsIsFoundByTheHierarchicalSearchOnly
   const std::size_t n = 65;
   const Exact_surface before = exact_surface(sphere_at(n, {{16.3, 34.1, 20.7}}, 7), 0, ic::Inside::below);
   const Exact_surface after = exact_surface(sphere_at(n, {{33.5, 28.5, 29.8}}, 7), 0, ic::Inside::below);
-  ic::Squared_distance_approximant d2(before.soup);
+  ic::internal::Squared_distance_approximant d2(before.soup);
   const std::vector<ic::Cell_key> one_block(after.points.size(), 0);
   ic::Motion_options o;
   o.block_size = o.min_block_size = 64;
@@ -177,7 +177,7 @@ TEST(MotionEstimation, MotionOfSeventeenVoxelsIsFoundByTheHierarchicalSearchOnly
   for (bool hierarchical : {true, false}) {
     SCOPED_TRACE(hierarchical);
     o.hierarchical_search = hierarchical;
-    const auto motion = ic::estimate_block_motion(after.points, one_block, d2, o);
+    const auto motion = ic::internal::estimate_block_motion(after.points, one_block, d2, o);
     ASSERT_EQ(motion.size(), 1u);
     const double error = (motion.begin()->second.translation + moved).norm();
     if (hierarchical) {
@@ -197,12 +197,12 @@ TEST(LloydQuantizer, LevelsAreTheCentroidsAndStayInTheirIntervals) {
   std::normal_distribution<double> g(0, 1.5);
   std::vector<double> e;
   for (int i = 0; i < 20000; ++i) e.push_back(g(rng));
-  const ic::Lloyd_quantizer q = ic::Lloyd_quantizer::fit(e);
-  for (long k = 1; k <= ic::Lloyd_quantizer::levels; ++k) {
+  const ic::internal::Lloyd_quantizer q = ic::internal::Lloyd_quantizer::fit(e);
+  for (long k = 1; k <= ic::internal::Lloyd_quantizer::levels; ++k) {
     double sum = 0;
     std::size_t count = 0;
     for (double x : e)
-      if (ic::Lloyd_quantizer::index(x) == k) {
+      if (ic::internal::Lloyd_quantizer::index(x) == k) {
         sum += x;
         ++count;
       }
@@ -211,7 +211,7 @@ TEST(LloydQuantizer, LevelsAreTheCentroidsAndStayInTheirIntervals) {
     EXPECT_LT(q.reconstruct(k), double(k)) << "a peaked distribution's centroid lies inside";
     EXPECT_NEAR(q.reconstruct(-k), -q.reconstruct(k), 1e-12);
   }
-  for (double x : e) EXPECT_LT(std::abs(x - q.reconstruct(ic::Lloyd_quantizer::index(x))), 1.0);
+  for (double x : e) EXPECT_LT(std::abs(x - q.reconstruct(ic::internal::Lloyd_quantizer::index(x))), 1.0);
   EXPECT_EQ(q.reconstruct(0), 0.0);
   EXPECT_EQ(q.reconstruct(9), 9.0);
 }
@@ -229,9 +229,9 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
           if (rng() % 3 == 0) blocks.push_back(ic::cell_key(x, y, z));
     // A leaf per unit: the coarsest level at which a random per-node coin says "leaf".
     std::map<std::array<std::uint32_t, 4>, bool> leaf_here;
-    std::map<std::array<std::uint32_t, 4>, ic::Quantized_motion> leaf_motion;
+    std::map<std::array<std::uint32_t, 4>, ic::internal::Quantized_motion> leaf_motion;
     std::uniform_int_distribution<std::int32_t> c(-300, 300);
-    std::vector<ic::Quantized_motion> motion(blocks.size());
+    std::vector<ic::internal::Quantized_motion> motion(blocks.size());
     std::vector<std::uint8_t> levels(blocks.size());
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       const auto u = ic::cell_origin(blocks[i]);
@@ -247,10 +247,10 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
       motion[i] = it->second;
       levels[i] = std::uint8_t(level);
     }
-    const auto bytes = ic::encode_motion(blocks, split_levels, motion, levels, 1000);
-    EXPECT_EQ(ic::decode_motion(bytes, blocks, split_levels, 1000), motion);
+    const auto bytes = ic::internal::encode_motion(blocks, split_levels, motion, levels, 1000);
+    EXPECT_EQ(ic::internal::decode_motion(bytes, blocks, split_levels, 1000), motion);
     if (!blocks.empty() && std::any_of(motion.begin(), motion.end(), [](const auto& m) { return m && (*m)[0] > 100; }))
-      EXPECT_THROW(ic::decode_motion(bytes, blocks, split_levels, 100), ic::Corrupt_stream);
+      EXPECT_THROW(ic::internal::decode_motion(bytes, blocks, split_levels, 100), ic::Corrupt_stream);
   }
 }
 
@@ -266,7 +266,7 @@ TEST(MotionCoder, SplittingPaysForBlocksMovingDifferently) {
   };
   const Exact_surface before = exact_surface(slab(0, 0), 0, ic::Inside::below);
   const Exact_surface after = exact_surface(slab(0.6, -0.6), 0, ic::Inside::below);
-  ic::Squared_distance_approximant d2(before.soup);
+  ic::internal::Squared_distance_approximant d2(before.soup);
   std::vector<ic::Cell_key> units;
   std::vector<ic::internal::Vec3> points;
   ic::internal::for_each_cell_vertex(after.signs, after.cells, 1,
@@ -281,7 +281,7 @@ TEST(MotionCoder, SplittingPaysForBlocksMovingDifferently) {
                                        points.push_back(after.points[i]);
                                      });
   ic::Motion_options o;  // 16^3 macroblocks split down to 4^3
-  const auto motion = ic::estimate_block_motion(points, units, d2, o);
+  const auto motion = ic::internal::estimate_block_motion(points, units, d2, o);
   for (const auto& [key, m] : motion) {
     const auto u = ic::cell_origin(key);
     SCOPED_TRACE(std::to_string(u[0]) + " " + std::to_string(u[1]) + " " + std::to_string(u[2]));
@@ -413,6 +413,20 @@ TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   ASSERT_EQ(variant.frames[3].type, ic::Frame_type::predicted);
   EXPECT_EQ(variant.bytes.size(), 1681u);
   EXPECT_EQ(fnv1a(variant.bytes), 0xc7be072b2cffa3a9ull);
+}
+
+TEST(TimeVarying, TheStaticDecoderDecodesIFramesAsDecodeFrameAndRefusesPFrames) {
+  const auto seq = isocodec::generate_sequence("merging", 33, 2);
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, ic::Encoder_options());
+  const ic::Stream_contents c = ic::read_stream(s.bytes.data(), s.bytes.size());
+  ASSERT_EQ(c.frames[1].type, ic::Frame_type::predicted);
+  for (int level : {-1, 3}) {
+    const ic::Decoded_frame a = ic::decode_static_frame(c.header, c.frames[0], level);
+    const ic::Decoded_frame b = ic::decode_frame(c.header, c.frames[0], level);
+    EXPECT_EQ(a.mesh.points, b.mesh.points);
+    EXPECT_EQ(a.mesh.triangles, b.mesh.triangles);
+  }
+  EXPECT_THROW(ic::decode_static_frame(c.header, c.frames[1]), ic::Invalid_input);
 }
 
 TEST(TimeVarying, DecodingFromAnIFrameEqualsTheFullDecode) {

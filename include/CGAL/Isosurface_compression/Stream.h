@@ -11,6 +11,10 @@
 //             P-frame: connectivity points, leaf bits, prediction parameters, motion
 //             vectors, predicted geometry, unpredicted geometry, triangulation flips)
 //   trailer  u32 CRC-32 (zlib) of every byte before it
+//   P-frame prediction parameters (internal::Prediction_parameters writes and reads them):
+//            u8 connectivity coding  u8 vertex prediction  u8 unit block size
+//            u8 macroblock size  f64 motion step  f64 ellipsoid radii normal, tangential
+//            4 x i8 Lloyd offsets (internal/Lloyd_quantizer.h)
 // A frame type names its sections, so frame types are added without changing the layout.
 // Version 2 added P-frames and codes the tangential residual components before the normal
 // one. Version 3 codes the residuals in frames whose normal is averaged over the
@@ -20,18 +24,20 @@
 // 0 = static). Version 4 adds the P-frame's vertex prediction (u8, second in its
 // prediction parameters: 1 = tangential and normal components, 0 = normal only). Version 5 codes the motion of variable-size blocks: the prediction
 // parameters' block size is the smallest block, followed by the macroblock size (u8), and the
-// motion section holds each macroblock's octree split flags (Motion_coder.h). Streams of other
+// motion section holds each macroblock's octree split flags (internal/Motion_coder.h). Streams of other
 // versions are refused with a message naming both versions. Every read is bounds-checked; sizes are validated before any allocation that depends
 // on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 
+#include <CGAL/Isosurface_compression/Encoder_options.h>
 #include <CGAL/Isosurface_compression/Errors.h>
-#include <CGAL/Isosurface_compression/Geometry_coder.h>
 #include <CGAL/Isosurface_compression/Sign_grid.h>
+#include <CGAL/Isosurface_compression/internal/Lloyd_quantizer.h>
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -65,6 +71,16 @@ struct Stream_contents {
   Stream_header header;
   std::vector<Frame_record> frames;
 };
+
+/// The header of a stream of frames of volumes with the dimensions and spacing of `volume`.
+inline Stream_header stream_header(const Scalar_grid& volume, Inside inside) {
+  Stream_header h;
+  h.exponent = grid_exponent_for(volume.dims);
+  h.inside = inside;
+  for (int k = 0; k < 3; ++k) h.dims[k] = std::uint32_t(volume.dims[k]);
+  h.spacing = volume.spacing;
+  return h;
+}
 
 namespace internal {
 
@@ -122,6 +138,7 @@ inline std::size_t section_count_of(Frame_type t) { return t == Frame_type::intr
 
 }  // namespace internal
 
+/// The bytes of a stream.
 inline std::vector<std::uint8_t> write_stream(const Stream_contents& s) {
   internal::Byte_writer w;
   for (char c : std::string("ISOC")) w.put(std::uint8_t(c));
@@ -202,6 +219,76 @@ inline Stream_contents read_stream(const std::uint8_t* data, std::size_t size) {
   if (r.remaining() != 0) throw Corrupt_stream("trailing bytes after the last frame");
   return s;
 }
+
+namespace internal {
+
+/// The parameters a P-frame's decoder needs besides the steps (its third section).
+struct Prediction_parameters {
+  bool predicted_sign_contexts = true;
+  bool tangential_prediction = true;
+  unsigned block_size = 4;        // the unit (smallest) block
+  unsigned macroblock_size = 16;  // block_size * 2^split_levels()
+  double motion_step = 1.0 / 64;
+  Likelihood_ellipsoid ellipsoid;
+  Lloyd_quantizer lloyd;
+
+  Prediction_parameters() = default;
+  /// The encoder's choices (the Lloyd levels are fitted per frame).
+  explicit Prediction_parameters(const Encoder_options& o)
+      : predicted_sign_contexts(o.predicted_sign_contexts), tangential_prediction(o.tangential_prediction),
+        block_size(o.motion.min_block_size), macroblock_size(o.motion.block_size), motion_step(o.motion_step),
+        ellipsoid(o.ellipsoid) {}
+
+  std::vector<std::uint8_t> bytes() const {
+    Byte_writer w;
+    w.put(std::uint8_t(predicted_sign_contexts));
+    w.put(std::uint8_t(tangential_prediction));
+    w.put(std::uint8_t(block_size));
+    w.put(std::uint8_t(macroblock_size));
+    w.put(motion_step);
+    w.put(ellipsoid.normal_radius);
+    w.put(ellipsoid.tangential_radius);
+    for (std::int8_t o : lloyd.offsets()) w.put(o);
+    return std::move(w.bytes);
+  }
+  static Prediction_parameters read(const std::vector<std::uint8_t>& b) {
+    Byte_reader r(b.data(), b.size());
+    Prediction_parameters p;
+    const auto contexts = r.get<std::uint8_t>("the connectivity coding");
+    p.predicted_sign_contexts = contexts == 1;
+    const auto tangential = r.get<std::uint8_t>("the vertex prediction");
+    p.tangential_prediction = tangential == 1;
+    p.block_size = r.get<std::uint8_t>("the block size");
+    p.macroblock_size = r.get<std::uint8_t>("the macroblock size");
+    p.motion_step = r.get<double>("the motion step");
+    p.ellipsoid.normal_radius = r.get<double>("an ellipsoid radius");
+    p.ellipsoid.tangential_radius = r.get<double>("an ellipsoid radius");
+    std::array<std::int8_t, Lloyd_quantizer::levels> offsets;
+    for (auto& o : offsets) o = r.get<std::int8_t>("the Lloyd levels");
+    p.lloyd = Lloyd_quantizer(offsets);
+    const unsigned ratio = p.block_size ? p.macroblock_size / p.block_size : 0;
+    if (r.remaining() != 0 || contexts > 1 || tangential > 1 || p.block_size < 2 || p.block_size > 128 ||
+        p.macroblock_size > 128 || ratio == 0 || p.macroblock_size % p.block_size != 0 || (ratio & (ratio - 1)) != 0 ||
+        !(p.motion_step >= min_quantization_step && p.motion_step <= 1) ||
+        !(p.ellipsoid.normal_radius > 0 && p.ellipsoid.normal_radius <= 4) ||
+        !(p.ellipsoid.tangential_radius > 0 && p.ellipsoid.tangential_radius <= 4) ||
+        std::any_of(offsets.begin(), offsets.end(), [](std::int8_t o) { return o == -128; }))
+      throw Corrupt_stream("bad prediction parameters");
+    return p;
+  }
+  /// Octree levels between a macroblock and a unit block.
+  unsigned split_levels() const {
+    unsigned l = 0;
+    while ((block_size << l) < macroblock_size) ++l;
+    return l;
+  }
+  /// Largest motion vector component, in motion steps (twice the grid).
+  std::int32_t motion_limit(int exponent) const {
+    return std::int32_t(std::min(1e9, std::ldexp(2.0, exponent) / motion_step));
+  }
+};
+
+}  // namespace internal
 
 }  // namespace Isosurface_compression
 }  // namespace CGAL

@@ -10,8 +10,8 @@
 // uniform grid). Prediction residuals are peaked with few outliers, so their centroids lie
 // well inside the intervals and the reconstruction error falls below the uniform one. Every
 // reconstruction lies in its interval, so |e - level(q)| < 1 step.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_LLOYD_QUANTIZER_H
-#define CGAL_ISOSURFACE_COMPRESSION_LLOYD_QUANTIZER_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_LLOYD_QUANTIZER_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_LLOYD_QUANTIZER_H
 
 #include <algorithm>
 #include <array>
@@ -22,6 +22,7 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
+namespace internal {
 
 class Lloyd_quantizer {
 public:
@@ -67,6 +68,7 @@ private:
   std::array<std::int8_t, levels> offsets_;
 };
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

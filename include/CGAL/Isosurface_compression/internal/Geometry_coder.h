@@ -38,14 +38,13 @@
 // |d02^2 - d13^2| / (d02^2 + d13^2) (log2 buckets); they cost about 0.3 bit per vertex at
 // the default steps, less at finer ones. This needs the decoder to reproduce the encoder's reconstructed doubles exactly,
 // which IEEE-754 arithmetic does (no -ffast-math, no differing FMA contraction).
-#ifndef CGAL_ISOSURFACE_COMPRESSION_GEOMETRY_CODER_H
-#define CGAL_ISOSURFACE_COMPRESSION_GEOMETRY_CODER_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_GEOMETRY_CODER_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_GEOMETRY_CODER_H
 
-#include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/Errors.h>
-#include <CGAL/Isosurface_compression/Lloyd_quantizer.h>
-#include <CGAL/Isosurface_compression/Vertex_prediction.h>
+#include <CGAL/Isosurface_compression/internal/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/internal/Contouring.h>
+#include <CGAL/Isosurface_compression/internal/Lloyd_quantizer.h>
 
 #include <algorithm>
 #include <array>
@@ -57,6 +56,7 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
+namespace internal {
 
 /// Quantization steps in lattice units (1 = one voxel). The tangential step is 4 normal steps
 /// by default (Encoder_options::tangential_factor, chosen by the benchmark: see the manual).
@@ -65,10 +65,15 @@ struct Quantization {
   double tangential_step = 1.0 / 8;
 };
 
-/// Smallest step the codec accepts (keeps every quantized residual below 2^24).
-constexpr double min_quantization_step = 1e-6;
-
-namespace internal {
+/// A vertex prediction (a P-frame's, Vertex_prediction.h): the previous vertex x2 it rests
+/// on, the block's motion T and the predicted position x1 in the new frame, whose tangential
+/// components the residuals are relative to (none: the tangential components are coded
+/// statically, as in the text).
+struct Vertex_prediction {
+  std::uint32_t previous_vertex;
+  Vec3 motion;
+  std::optional<Vec3> position;
+};
 
 /// The predictor of static coding: no vertex is predicted.
 struct No_prediction {
@@ -332,10 +337,6 @@ struct Diagonal_split {
   }
 };
 
-}  // namespace internal
-
-namespace internal {
-
 /// An encoder's vertex lies in its cell up to its reconstruction error (half a tangential
 /// step per tangent axis; along the normal half a normal step, a full one for predicted
 /// vertices, plus the closed-loop correction of at most max_closed_loop_correction
@@ -350,15 +351,13 @@ inline void check_inside_grid(const std::vector<Vec3>& positions, const Sign_gri
         throw Corrupt_stream("a decoded vertex lies outside the grid (corrupted geometry)");
 }
 
-}  // namespace internal
-
 /// The diagonal choices of the exact surface, in quad order.
 inline std::vector<bool> exact_diagonals(const Sign_grid& g, const std::vector<Cell_key>& cells,
                                          const std::vector<std::array<double, 3>>& exact) {
   std::vector<bool> choices;
-  internal::contour_cells(g, cells, 1, exact,
-                          [&](const std::vector<internal::Vec3>& P, const std::array<std::uint32_t, 4>& q) {
-                            choices.push_back(internal::shorter_diagonal_02(P, q));
+  contour_cells(g, cells, 1, exact,
+                          [&](const std::vector<Vec3>& P, const std::array<std::uint32_t, 4>& q) {
+                            choices.push_back(shorter_diagonal_02(P, q));
                             return choices.back();
                           });
   return choices;
@@ -370,12 +369,10 @@ inline std::vector<std::uint8_t> encode_diagonals(const Sign_grid& g,
                                                   const std::vector<std::array<double, 3>>& decoded,
                                                   const std::vector<bool>& exact) {
   Bit_encoder coder;
-  internal::Diagonal_split<Bit_encoder> split{coder, &exact};
-  internal::contour_cells(g, cells, 1, decoded, split);
+  Diagonal_split<Bit_encoder> split{coder, &exact};
+  contour_cells(g, cells, 1, decoded, split);
   return coder.coder.finish();
 }
-
-namespace internal {
 
 /// encode_geometry() with the frame's neighbourhoods built by the caller.
 inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g, const std::vector<Cell_key>& cells,
@@ -398,17 +395,15 @@ inline std::vector<Vec3> decode_geometry(const std::vector<std::uint8_t>& bytes,
   return positions;
 }
 
-}  // namespace internal
-
 /// Codes the vertices of the crossed grid cells `cells` (stream order), closed-loop with the
-/// exact surface's normals `exact_normals` (internal::surface_normals() of the exact
+/// exact surface's normals `exact_normals` (surface_normals() of the exact
 /// positions); `positions`, the exact ones, are replaced by what the decoder will reconstruct.
 inline std::vector<std::uint8_t> encode_geometry(const Sign_grid& g,
                                                  const std::vector<Cell_key>& cells,
                                                  const Quantization& q,
                                                  const std::vector<std::array<double, 3>>& exact_normals,
                                                  std::vector<std::array<double, 3>>& positions) {
-  return internal::encode_geometry(g, cells, internal::Vertex_neighbourhoods(g, cells), q, exact_normals, positions);
+  return encode_geometry(g, cells, Vertex_neighbourhoods(g, cells), q, exact_normals, positions);
 }
 
 /// Decodes the vertices of the crossed grid cells `cells` (stream order).
@@ -416,9 +411,10 @@ inline std::vector<std::array<double, 3>> decode_geometry(const std::vector<std:
                                                           const Sign_grid& g,
                                                           const std::vector<Cell_key>& cells,
                                                           const Quantization& q) {
-  return internal::decode_geometry(bytes, g, cells, internal::Vertex_neighbourhoods(g, cells), q);
+  return decode_geometry(bytes, g, cells, Vertex_neighbourhoods(g, cells), q);
 }
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

@@ -2,8 +2,8 @@
 // Motion-compensated vertex prediction (the text's section 2.4.3), shared by encoder and
 // decoder: both run it on the previous decoded frame, so it must use nothing else.
 //
-// The previous frame is kept as a Reference_surface: its decoded vertices, their normals
-// (area-weighted triangle normals) and a table from grid cells to their vertices. For a
+// The previous frame is kept as a Reference_surface (Reference_surface.h): its decoded
+// vertices, their normals and a table from grid cells to their vertices. For a
 // vertex of patch p in the new crossed cell with lowest corner o, in a block with motion T
 // (p + T lies on the previous surface):
 // 1. Candidates: the previous vertices of the cells within one cell of the translated cell
@@ -33,10 +33,13 @@
 //    curvature * distance^2 / 2); on a translated sphere of radius 12 voxels the residual
 //    RMS is 0.63, 0.56 and 0.63 normal steps (1/32) for a lift of 0, 1/2 and 1.
 // Cost: 27 cell look-ups in a two-level table and O(candidates + one ring) work per vertex.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_VERTEX_PREDICTION_H
-#define CGAL_ISOSURFACE_COMPRESSION_VERTEX_PREDICTION_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_VERTEX_PREDICTION_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_VERTEX_PREDICTION_H
 
+#include <CGAL/Isosurface_compression/Encoder_options.h>
+#include <CGAL/Isosurface_compression/Reference_surface.h>
 #include <CGAL/Isosurface_compression/internal/Contouring.h>
+#include <CGAL/Isosurface_compression/internal/Geometry_coder.h>
 
 #include <algorithm>
 #include <array>
@@ -49,84 +52,7 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
-
-/// Radii of the likelihood ellipsoid in voxels (the expected normal and tangential errors).
-struct Likelihood_ellipsoid {
-  double normal_radius = 0.5;
-  double tangential_radius = 1.0;
-};
-
-/// A vertex prediction: the previous vertex x2 it rests on, the block's motion T and the
-/// predicted position x1 in the new frame, whose tangential components the geometry coder
-/// uses (none: the tangential components are coded statically, as in the text).
-struct Vertex_prediction {
-  std::uint32_t previous_vertex;
-  internal::Vec3 motion;
-  std::optional<internal::Vec3> position;
-};
-
 namespace internal {
-
-inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-inline Vec3 minus(const Vec3& a, const Vec3& b) { return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}}; }
-inline Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
-}
-
-}  // namespace internal
-
-/// The previous decoded frame as prediction needs it (lattice units): its signs, vertices.
-class Reference_surface {
-public:
-  Reference_surface() = default;
-  /// `cells`: the crossed grid cells of `signs` in stream order; `surface`: the decoded
-  /// mesh, one point per (cell, patch) in that order.
-  Reference_surface(const Sign_grid& signs, const std::vector<Cell_key>& cells, Triangle_soup surface)
-      : Reference_surface(signs, internal::Cell_vertices(signs, cells), std::move(surface)) {}
-  /// The same from the Cell_vertices of those cells (built by the frame's decoder).
-  Reference_surface(Sign_grid signs, internal::Cell_vertices cells, Triangle_soup surface)
-      : signs_(std::move(signs)), surface_(std::move(surface)), cells_(std::move(cells)) {
-    using internal::Vec3;
-    normals_.assign(surface_.points.size(), Vec3{{0, 0, 0}});
-    for (const auto& t : surface_.triangles) {
-      const Vec3 a = internal::minus(surface_.points[t[1]], surface_.points[t[0]]);
-      const Vec3 b = internal::minus(surface_.points[t[2]], surface_.points[t[0]]);
-      const Vec3 n = internal::cross(a, b);
-      for (std::uint32_t v : t)
-        for (int k = 0; k < 3; ++k) normals_[v][k] += n[k];
-    }
-    for (Vec3& n : normals_) {
-      const double l = std::sqrt(internal::dot(n, n));
-      if (l > 0)
-        for (double& x : n) x /= l;
-    }
-    ring_start_.assign(surface_.points.size() + 1, 0);
-    for (const auto& t : surface_.triangles)
-      for (std::uint32_t v : t) ++ring_start_[v + 1];
-    for (std::size_t i = 1; i < ring_start_.size(); ++i) ring_start_[i] += ring_start_[i - 1];
-    ring_.resize(ring_start_.back());
-    std::vector<std::uint32_t> fill(ring_start_.begin(), ring_start_.end() - 1);
-    for (std::uint32_t f = 0; f < surface_.triangles.size(); ++f)
-      for (std::uint32_t v : surface_.triangles[f]) ring_[fill[v]++] = f;
-  }
-
-  const Sign_grid& signs() const { return signs_; }
-  const Triangle_soup& surface() const { return surface_; }
-  const std::vector<internal::Vec3>& normals() const { return normals_; }
-  const internal::Cell_vertex_table& table() const { return cells_.table(); }
-  /// Calls visit(triangle) for the triangles incident to vertex v.
-  template <class Visit>
-  void for_each_incident_triangle(std::uint32_t v, Visit&& visit) const {
-    for (std::uint32_t i = ring_start_[v]; i < ring_start_[v + 1]; ++i) visit(surface_.triangles[ring_[i]]);
-  }
-
-private:
-  Sign_grid signs_;
-  Triangle_soup surface_;
-  std::vector<internal::Vec3> normals_;
-  std::vector<std::uint32_t> ring_start_, ring_;
-  internal::Cell_vertices cells_;
-};
 
 /// Predicts vertices of the new frame from a reference surface and a block's motion.
 class Vertex_predictor {
@@ -143,13 +69,12 @@ public:
   /// The prediction of patch `patch` of the cell at `o` with configuration `config`, in a
   /// block moved by `T`; none where the previous surface does not explain the cell.
   std::optional<Vertex_prediction> predict(const std::array<std::uint32_t, 3>& o, unsigned config,
-                                         unsigned patch, const internal::Vec3& T) {
-    using internal::Vec3;
+                                         unsigned patch, const Vec3& T) {
     const auto& P = reference_.surface().points;
     const auto& N = reference_.normals();
     std::size_t count = 0;  // at most 4 vertices in each of the 27 cells
     const std::array<std::int64_t, 3> shift{
-        {internal::round_to_integer(T[0]), internal::round_to_integer(T[1]), internal::round_to_integer(T[2])}};
+        {round_to_integer(T[0]), round_to_integer(T[1]), round_to_integer(T[2])}};
     reference_.table().for_each_vertex_around<true>({{o[0] + shift[0], o[1] + shift[1], o[2] + shift[2]}},
                                                     [&](std::uint32_t v) {
                                                       candidates_[count] = v;
@@ -162,19 +87,19 @@ public:
       std::size_t nearest = 0;
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t j = 0; j < count; ++j) {
-        const double d = internal::squared_distance(y, points_[j]);
+        const double d = squared_distance(y, points_[j]);
         if (d < best) std::tie(best, nearest) = std::make_pair(d, j);
       }
-      distance[c] = internal::dot(N[candidates_[nearest]], internal::minus(y, points_[nearest]));
+      distance[c] = dot(N[candidates_[nearest]], minus(y, points_[nearest]));
       const bool inside = (config >> c) & 1u;
       if (inside != (distance[c] < 0) && std::abs(distance[c]) > sign_tolerance) return std::nullopt;
     }
-    const internal::Cell_tables& t = internal::cell_tables();
+    const Cell_tables& t = cell_tables();
     Vec3 x1{{0, 0, 0}};
     int crossings = 0;
     for (unsigned e = 0; e < 12; ++e) {
       if (t.patch_of_edge[config][e] != int(patch)) continue;
-      const auto ends = internal::edge_corners(e);
+      const auto ends = edge_corners(e);
       const double da = distance[ends[0]], db = distance[ends[1]];
       const double s = da == db ? 0.5 : std::clamp(da / (da - db), 0.0, 1.0);
       for (int k = 0; k < 3; ++k) {
@@ -184,43 +109,42 @@ public:
       ++crossings;
     }
     for (double& x : x1) x /= crossings;
-    const internal::Patch_frame& f = t.frames[config][patch];
+    const Patch_frame& f = t.frames[config][patch];
     std::optional<std::uint32_t> x2;
     double best = 1;
     for (std::size_t j = 0; j < count; ++j) {
-      const Vec3 d = internal::minus(points_[j], x1);
-      const double a = internal::dot(d, f.normal) / ellipsoid_.normal_radius;
-      const double b = internal::dot(d, f.tangent1) / ellipsoid_.tangential_radius;
-      const double c = internal::dot(d, f.tangent2) / ellipsoid_.tangential_radius;
+      const Vec3 d = minus(points_[j], x1);
+      const double a = dot(d, f.normal) / ellipsoid_.normal_radius;
+      const double b = dot(d, f.tangent1) / ellipsoid_.tangential_radius;
+      const double c = dot(d, f.tangent2) / ellipsoid_.tangential_radius;
       const double m = a * a + b * b + c * c;
       if (m <= best) std::tie(best, x2) = std::make_pair(m, std::optional<std::uint32_t>(candidates_[j]));
     }
-    if (!x2 || internal::dot(N[*x2], f.normal) < 0.5) return std::nullopt;
+    if (!x2 || dot(N[*x2], f.normal) < 0.5) return std::nullopt;
     return Vertex_prediction{*x2, T, Vec3{{x1[0] - T[0], x1[1] - T[1], x1[2] - T[2]}}};
   }
 
   /// The predicted normal coordinate s of a vertex at b + s n (b: the decoded tangential
   /// position, n: the frame normal).
-  double normal_coordinate(const Vertex_prediction& p, const internal::Vec3& b, const internal::Vec3& n) const {
-    using internal::Vec3;
+  double normal_coordinate(const Vertex_prediction& p, const Vec3& b, const Vec3& n) const {
     const auto& P = reference_.surface().points;
     const Vec3& x2 = P[p.previous_vertex];
     const Vec3& n2 = reference_.normals()[p.previous_vertex];
     const Vec3 origin{{b[0] + p.motion[0], b[1] + p.motion[1], b[2] + p.motion[2]}};
-    const double plane = internal::dot(n2, internal::minus(x2, origin)) / internal::dot(n2, n);
+    const double plane = dot(n2, minus(x2, origin)) / dot(n2, n);
     double best = plane, margin = std::numeric_limits<double>::infinity();
     reference_.for_each_incident_triangle(p.previous_vertex, [&](const std::array<std::uint32_t, 3>& t) {
       // The line origin + s n against triangle t (Moller-Trumbore, barycentric test).
-      const Vec3 e1 = internal::minus(P[t[1]], P[t[0]]), e2 = internal::minus(P[t[2]], P[t[0]]);
-      const Vec3 h = internal::cross(n, e2);
-      const double det = internal::dot(e1, h);
+      const Vec3 e1 = minus(P[t[1]], P[t[0]]), e2 = minus(P[t[2]], P[t[0]]);
+      const Vec3 h = cross(n, e2);
+      const double det = dot(e1, h);
       if (std::abs(det) < 1e-12) return;
-      const Vec3 w = internal::minus(origin, P[t[0]]);
-      const double u = internal::dot(w, h) / det;
-      const Vec3 q = internal::cross(w, e1);
-      const double v = internal::dot(n, q) / det;
+      const Vec3 w = minus(origin, P[t[0]]);
+      const double u = dot(w, h) / det;
+      const Vec3 q = cross(w, e1);
+      const double v = dot(n, q) / det;
       if (u < 0 || v < 0 || u + v > 1) return;
-      double s = internal::dot(e2, q) / det;
+      double s = dot(e2, q) / det;
       // Phong tessellation: the hit moved to the blend of its projections onto the
       // vertices' tangent planes, which follows the surface's curvature.
       const Vec3 hit{{origin[0] + s * n[0], origin[1] + s * n[1], origin[2] + s * n[2]}};
@@ -228,7 +152,7 @@ public:
       double lift = 0;
       for (int i = 0; i < 3; ++i) {
         const Vec3& ni = reference_.normals()[t[i]];
-        lift -= lambda[i] * internal::dot(internal::minus(hit, P[t[i]]), ni) * internal::dot(ni, n);
+        lift -= lambda[i] * dot(minus(hit, P[t[i]]), ni) * dot(ni, n);
       }
       s += 0.5 * lift;
       if (std::abs(s - plane) < margin) std::tie(margin, best) = std::make_pair(std::abs(s - plane), s);
@@ -241,9 +165,10 @@ private:
   Likelihood_ellipsoid ellipsoid_;
   // The candidates of the current query and their positions: at most 4 vertices per cell.
   std::array<std::uint32_t, 27 * 4> candidates_;
-  std::array<internal::Vec3, 27 * 4> points_;
+  std::array<Vec3, 27 * 4> points_;
 };
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

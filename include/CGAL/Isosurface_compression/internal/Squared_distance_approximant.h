@@ -12,8 +12,8 @@
 // Samples and fits are computed on first use and cached, so only the neighbourhood the
 // registration visits is ever evaluated. Exact squared distances come from CGAL's AABB tree.
 // Units: lattice units (voxels) in and out; gradient and Hessian with respect to y.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_SQUARED_DISTANCE_APPROXIMANT_H
-#define CGAL_ISOSURFACE_COMPRESSION_SQUARED_DISTANCE_APPROXIMANT_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_SQUARED_DISTANCE_APPROXIMANT_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_SQUARED_DISTANCE_APPROXIMANT_H
 
 #include <CGAL/Isosurface_compression/internal/Contouring.h>
 
@@ -32,6 +32,7 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
+namespace internal {
 
 /// A local quadratic model of d^2 at a point: value, gradient and Hessian.
 struct Quadratic_model {
@@ -159,6 +160,7 @@ private:
   std::vector<std::unordered_map<std::uint64_t, double>> coarse_;  // per level >= 1
 };
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

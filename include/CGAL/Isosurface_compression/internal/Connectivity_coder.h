@@ -16,27 +16,47 @@
 // below); I-frames and coarser levels use the static contexts alone.
 // Progressive: after levels 0..L-1 every lattice point of spacing 2^(n-L) is known, and the
 // crossed cells of that spacing are the returned list, so dual contouring applies at any L.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_CONNECTIVITY_CODER_H
-#define CGAL_ISOSURFACE_COMPRESSION_CONNECTIVITY_CODER_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_CONNECTIVITY_CODER_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_CONNECTIVITY_CODER_H
 
-#include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/Sign_octree.h>
-#include <CGAL/Isosurface_compression/Sign_prediction.h>
+#include <CGAL/Isosurface_compression/internal/Binary_arithmetic_coder.h>
+#include <CGAL/Isosurface_compression/internal/Cell_tables.h>
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace CGAL {
 namespace Isosurface_compression {
+namespace internal {
+
+/// The two predictions of a lattice point's sign.
+struct Predicted_sign {
+  bool surface;  // by the previous surface's tangent plane at the displaced point
+  bool lattice;  // the previous sign at the lattice point nearest to the displaced point
+};
+
+/// The predicted signs of a P-frame's lattice points, in whose contexts its connectivity is
+/// coded: what the coder asks of Motion_compensated_signs (Sign_prediction.h), an interface
+/// so that static coding does not depend on the time-varying stages.
+class Predicted_signs {
+public:
+  virtual ~Predicted_signs() = default;
+  /// The first octree level whose points are predicted.
+  virtual int first_level() const = 0;
+  /// The motion of the block of the cell at `cell_origin`, in voxels; none: unmoved.
+  virtual std::optional<Vec3> motion_of(const std::array<std::uint32_t, 3>& cell_origin) const = 0;
+  /// The two predicted signs (true = inside) of lattice point q in a block moved by `motion`.
+  virtual Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const std::optional<Vec3>& motion) const = 0;
+};
 
 /// The two arithmetic-coded connectivity streams.
 struct Connectivity_streams {
   std::vector<std::uint8_t> points, leaf_bits;
 };
-
-namespace internal {
 
 // A point of the 3x3x3 sub-grid, coordinates in {0,1,2}, with its context neighbours.
 struct Subgrid_point {
@@ -151,7 +171,7 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
   for (int level = 0; level < levels; ++level) {
     const std::uint32_t half = std::uint32_t(1) << (n - level - 1);
     const bool finest = half == 1;
-    const Motion_compensated_signs* prediction = predictions(level, cells);
+    const Predicted_signs* prediction = predictions(level, cells);
     std::vector<Cell_key> next;
     next.reserve(cells.size() * 4);
     for (Cell_key k : cells) {
@@ -218,17 +238,15 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
   return cells;
 }
 
-}  // namespace internal
-
 /// Codes the octree of `signs` into two streams; returns the crossed grid cells in stream
 /// order (the order of the vertices). With a `prediction` (P-frames), the points and leaf bits
 /// of its first level and finer are coded in the contexts of the predicted signs.
 inline std::vector<Cell_key> encode_connectivity(const Sign_grid& signs, const Sign_octree& tree,
                                                  Connectivity_streams& out,
-                                                 const Motion_compensated_signs* prediction = nullptr) {
+                                                 const Predicted_signs* prediction = nullptr) {
   Sign_grid copy = signs, known(signs.exponent());
   Bit_encoder points, leaves;
-  auto cells = internal::traverse_octree(
+  auto cells = traverse_octree(
       copy, known, tree.depth(), points, leaves,
       [&](int level, Cell_key k) { return !tree.is_heterogeneous(level, k); }, SIZE_MAX,
       [&](int level, const std::vector<Cell_key>&) {
@@ -261,8 +279,8 @@ Decoded_connectivity decode_connectivity(const Connectivity_streams& in, int exp
   Sign_grid known(exponent);
   Bit_decoder points{Range_decoder(in.points.data(), in.points.size())};
   Bit_decoder leaves{Range_decoder(in.leaf_bits.data(), in.leaf_bits.size())};
-  const Motion_compensated_signs* prediction = nullptr;
-  out.cells = internal::traverse_octree(
+  const Predicted_signs* prediction = nullptr;
+  out.cells = traverse_octree(
       out.signs, known, level, points, leaves, [](int, Cell_key) { return false; }, max_cells,
       [&](int l, const std::vector<Cell_key>& cells) {
         if (l == first_predicted_level) prediction = predict(cells);
@@ -277,6 +295,7 @@ inline Decoded_connectivity decode_connectivity(const Connectivity_streams& in, 
                              [](const std::vector<Cell_key>&) { return nullptr; });
 }
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

@@ -30,12 +30,13 @@
 // prediction from the previous decoded frame and the decoded motion only, with the same
 // floating-point operations, so they agree bit for bit.
 // Cost: 8 cell look-ups and a nearest-vertex search per predicted point.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_SIGN_PREDICTION_H
-#define CGAL_ISOSURFACE_COMPRESSION_SIGN_PREDICTION_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_SIGN_PREDICTION_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_SIGN_PREDICTION_H
 
-#include <CGAL/Isosurface_compression/Motion_coder.h>
-#include <CGAL/Isosurface_compression/Motion_estimation.h>
-#include <CGAL/Isosurface_compression/Vertex_prediction.h>
+#include <CGAL/Isosurface_compression/Reference_surface.h>
+#include <CGAL/Isosurface_compression/internal/Connectivity_coder.h>
+#include <CGAL/Isosurface_compression/internal/Motion_coder.h>
+#include <CGAL/Isosurface_compression/internal/Motion_estimation.h>
 
 #include <algorithm>
 #include <array>
@@ -47,15 +48,10 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
-
-/// The two predictions of a lattice point's sign.
-struct Predicted_sign {
-  bool surface;  // by the previous surface's tangent plane at the displaced point
-  bool lattice;  // the previous sign at the lattice point nearest to the displaced point
-};
+namespace internal {
 
 /// The predicted signs of a P-frame's lattice points.
-class Motion_compensated_signs {
+class Motion_compensated_signs : public Predicted_signs {
 public:
   /// `blocks` (sorted keys) and their decoded `motion`, in units of `motion_step`.
   Motion_compensated_signs(const Reference_surface& reference, unsigned block_size, double motion_step,
@@ -70,12 +66,12 @@ public:
     return std::max(0, exponent - log_edge);
   }
 
-  int first_level() const { return first_level(reference_.signs().exponent(), block_size_); }
+  int first_level() const override { return first_level(reference_.signs().exponent(), block_size_); }
 
   /// The blocks of the cells of level first_level() (sorted keys).
   static std::vector<Cell_key> blocks_of_cells(const std::vector<Cell_key>& cells, unsigned block_size) {
     std::vector<Cell_key> blocks;
-    for (Cell_key k : cells) blocks.push_back(internal::block_of(cell_origin(k), block_size));
+    for (Cell_key k : cells) blocks.push_back(block_of(cell_origin(k), block_size));
     std::sort(blocks.begin(), blocks.end());
     blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
     return blocks;
@@ -83,28 +79,28 @@ public:
 
   /// The motion of the block of the cell at `cell_origin`, in voxels; none for a no-motion
   /// block.
-  std::optional<internal::Vec3> motion_of(const std::array<std::uint32_t, 3>& cell_origin) const {
-    const Cell_key b = internal::block_of(cell_origin, block_size_);
+  std::optional<Vec3> motion_of(const std::array<std::uint32_t, 3>& cell_origin) const override {
+    const Cell_key b = block_of(cell_origin, block_size_);
     const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), b);
     if (it == blocks_.end() || *it != b) return std::nullopt;
     const Quantized_motion& m = motion_[std::size_t(it - blocks_.begin())];
     if (!m) return std::nullopt;
-    return internal::Vec3{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
+    return Vec3{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
   }
 
   /// The two predicted signs (true = inside) of lattice point q in a block moved by
   /// `motion` (none: unmoved).
-  Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const std::optional<internal::Vec3>& motion) const {
+  Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const std::optional<Vec3>& motion) const override {
     const Sign_grid& previous = reference_.signs();
     if (!motion) {
       const bool s = previous.get(q[0], q[1], q[2]);
       return {s, s};
     }
-    const internal::Vec3& T = *motion;
-    const internal::Vec3 y{{q[0] + T[0], q[1] + T[1], q[2] + T[2]}};
+    const Vec3& T = *motion;
+    const Vec3 y{{q[0] + T[0], q[1] + T[1], q[2] + T[2]}};
     // The lattice point nearest y (|y| is far below 2^52: the motion is bounded by the grid).
     const std::array<std::int64_t, 3> c{
-        {internal::round_to_integer(y[0]), internal::round_to_integer(y[1]), internal::round_to_integer(y[2])}};
+        {round_to_integer(y[0]), round_to_integer(y[1]), round_to_integer(y[2])}};
     const std::int64_t last = std::int64_t(previous.size()) - 1;
     auto lattice = [&](std::int64_t x) { return std::uint32_t(std::clamp<std::int64_t>(x, 0, last)); };
     const bool at_lattice = previous.get(lattice(c[0]), lattice(c[1]), lattice(c[2]));
@@ -112,11 +108,11 @@ public:
     std::uint32_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
     reference_.table().for_each_vertex_in_box<2>({{c[0] - 1, c[1] - 1, c[2] - 1}}, [&](std::uint32_t v) {
-      const double d = internal::squared_distance(y, P[v]);
+      const double d = squared_distance(y, P[v]);
       if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
     });
     if (best == std::numeric_limits<double>::infinity()) return {at_lattice, at_lattice};
-    return {internal::dot(reference_.normals()[nearest], internal::minus(y, P[nearest])) < 0, at_lattice};
+    return {dot(reference_.normals()[nearest], minus(y, P[nearest])) < 0, at_lattice};
   }
 
 private:
@@ -127,6 +123,7 @@ private:
   std::vector<Quantized_motion> motion_;
 };
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

@@ -11,8 +11,8 @@
 // -log2 p_b + O(2^-16) bits, so a stream costs its empirical adaptive entropy plus 5 bytes.
 // The decoder reads exactly the bytes the encoder wrote; reading past the end of its buffer
 // throws Corrupt_stream.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_BINARY_ARITHMETIC_CODER_H
-#define CGAL_ISOSURFACE_COMPRESSION_BINARY_ARITHMETIC_CODER_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_BINARY_ARITHMETIC_CODER_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_BINARY_ARITHMETIC_CODER_H
 
 #include <CGAL/Isosurface_compression/Errors.h>
 
@@ -23,6 +23,7 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
+namespace internal {
 
 /// One coding context: an adaptive estimate of the probability of a 0 bit.
 class Adaptive_bit_model {
@@ -167,6 +168,7 @@ std::int32_t code_integer(Coder& coder, std::int32_t v, Integer_models& m) {
   return 0;
 }
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

@@ -45,10 +45,11 @@
 // Sign convention: p + T lies on the previous surface, so a shape that moved by m gives
 // T = -m. Complexity: per block, O(iterations * |P_j|) approximant look-ups, each lazily
 // fitting at most once.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_MOTION_ESTIMATION_H
-#define CGAL_ISOSURFACE_COMPRESSION_MOTION_ESTIMATION_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_ESTIMATION_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_ESTIMATION_H
 
-#include <CGAL/Isosurface_compression/Squared_distance_approximant.h>
+#include <CGAL/Isosurface_compression/Encoder_options.h>
+#include <CGAL/Isosurface_compression/internal/Squared_distance_approximant.h>
 
 #include <Eigen/Dense>
 
@@ -61,24 +62,7 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
-
-struct Motion_options {
-  /// Macroblock edge in voxels.
-  unsigned block_size = 16;
-  /// Smallest block of a macroblock's octree split, in voxels (block_size / 2^k; block_size:
-  /// fixed-size blocks).
-  unsigned min_block_size = 4;
-  /// Range of the integer search, in voxels per axis (at most 64).
-  int search_radius = 32;
-  /// Coarse-to-fine search over downsampled distances where the predictive search fails.
-  bool hierarchical_search = true;
-  /// Vertices of a block used by the integer search.
-  std::size_t search_samples = 32;
-  /// Gauss-Newton iterations at most.
-  int max_iterations = 20;
-  /// RMS registration error (voxels) above which a block gets no motion vector.
-  double max_registration_error = 0.25;
-};
+namespace internal {
 
 /// The estimated motion of one block.
 struct Block_motion {
@@ -93,8 +77,6 @@ struct Motion_rate {
   double normal_step = 1.0 / 32;
   double motion_step = 1.0 / 64;
 };
-
-namespace internal {
 
 constexpr double registration_truncation = 1.0;  // voxel^2
 
@@ -238,8 +220,6 @@ private:
   std::vector<Eigen::Vector3d> points_;
 };
 
-}  // namespace internal
-
 /// Estimates the motion of every unit block (edge options.min_block_size) holding points, with
 /// the octree split of the macroblocks. `points` are the new frame's vertices (lattice units),
 /// `units[i]` the unit block key of point i; `previous` approximates the squared distance to
@@ -247,7 +227,7 @@ private:
 /// previous frame (candidates of the search). Returns the motions by unit block key (the units
 /// of one leaf share it; Block_motion::size is the leaf's edge).
 inline std::map<Cell_key, Block_motion> estimate_block_motion(
-    const std::vector<internal::Vec3>& points, const std::vector<Cell_key>& units,
+    const std::vector<Vec3>& points, const std::vector<Cell_key>& units,
     Squared_distance_approximant& previous, const Motion_options& options,
     const std::map<Cell_key, Block_motion>* previous_field = nullptr, const Motion_rate& rate = {}) {
   std::map<Cell_key, std::vector<std::uint32_t>> members;
@@ -285,7 +265,7 @@ inline std::map<Cell_key, Block_motion> estimate_block_motion(
                    const Eigen::Vector3d* parent) -> Choice {
     std::vector<std::uint32_t> node_points;
     for (Cell_key u : list) node_points.insert(node_points.end(), members[u].begin(), members[u].end());
-    internal::Block_registration r(previous, points, node_points, options);
+    Block_registration r(previous, points, node_points, options);
     std::vector<Eigen::Vector3d> candidates = neighbours(o);
     Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // what the motion coder predicts from
     if (parent) {
@@ -308,7 +288,7 @@ inline std::map<Cell_key, Block_motion> estimate_block_motion(
     m.size = b << level;
     m.translation = r.gauss_newton(r.integer_search(candidates));
     m.rms_error = r.rms_error(m.translation);
-    const double static_bits = 1 + internal::Block_registration::static_vertex_bits * double(r.size());
+    const double static_bits = 1 + Block_registration::static_vertex_bits * double(r.size());
     double predicted_bits = 1 + r.residual_bits(m.translation, rate.normal_step);
     for (int a = 0; a < 3; ++a)
       predicted_bits += 1 + 2 * std::log2(1 + std::abs(m.translation[a] - predicted[a]) / rate.motion_step);
@@ -350,6 +330,7 @@ inline std::map<Cell_key, Block_motion> estimate_block_motion(
   return out;
 }
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 

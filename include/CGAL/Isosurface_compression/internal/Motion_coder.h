@@ -15,10 +15,10 @@
 // code_integer() in a context set per component and number of neighbours with motion. With
 // L = 0 (B = b) there are no split flags: one vector per fixed-size block. Depth-first order
 // codes the -x, -y, -z neighbours of a leaf's origin before the leaf.
-#ifndef CGAL_ISOSURFACE_COMPRESSION_MOTION_CODER_H
-#define CGAL_ISOSURFACE_COMPRESSION_MOTION_CODER_H
+#ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_CODER_H
+#define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_CODER_H
 
-#include <CGAL/Isosurface_compression/Binary_arithmetic_coder.h>
+#include <CGAL/Isosurface_compression/internal/Binary_arithmetic_coder.h>
 #include <CGAL/Isosurface_compression/Sign_octree.h>
 
 #include <algorithm>
@@ -30,11 +30,10 @@
 
 namespace CGAL {
 namespace Isosurface_compression {
+namespace internal {
 
 /// A quantized motion vector (units: the motion step); none for a no-motion block.
 using Quantized_motion = std::optional<std::array<std::int32_t, 3>>;
-
-namespace internal {
 
 /// Codes (encoder) or decodes (decoder) `motion[i]` and `leaf_level[i]` (its leaf's edge is
 /// 2^leaf_level[i] unit blocks) of the unit block `units[i]` (sorted keys), in macroblocks of
@@ -130,15 +129,13 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
   }
 }
 
-}  // namespace internal
-
 /// The motion section of the unit blocks `units` (sorted keys) in macroblocks of
 /// 2^split_levels units, each unit's leaf edge 2^leaf_level units.
 inline std::vector<std::uint8_t> encode_motion(const std::vector<Cell_key>& units, unsigned split_levels,
                                                std::vector<Quantized_motion> motion,
                                                std::vector<std::uint8_t> leaf_level, std::int32_t limit) {
   Bit_encoder coder;
-  internal::code_motion(coder, units, split_levels, motion, leaf_level, limit);
+  code_motion(coder, units, split_levels, motion, leaf_level, limit);
   return coder.coder.finish();
 }
 
@@ -148,10 +145,11 @@ inline std::vector<Quantized_motion> decode_motion(const std::vector<std::uint8_
   std::vector<Quantized_motion> motion(units.size());
   std::vector<std::uint8_t> leaf_level(units.size(), 0);
   Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
-  internal::code_motion(coder, units, split_levels, motion, leaf_level, limit);
+  code_motion(coder, units, split_levels, motion, leaf_level, limit);
   return motion;
 }
 
+}  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
 
