@@ -7,3 +7,12 @@ endif()
 if(TARGET isocodec_openvdb)
   target_link_libraries(isocodec PRIVATE isocodec_openvdb)
 endif()
+
+# The manual's example programs, run as tests.
+foreach(example static_coding_example time_varying_example)
+  add_package_executable(${example} ${example}.cpp)
+  target_link_libraries(${example} PRIVATE ZLIB::ZLIB)
+  if(BUILD_TESTING)
+    add_test(NAME Isosurface_compression.${example} COMMAND ${example})
+  endif()
+endforeach()
