@@ -6,6 +6,8 @@
 
 #include <unsupported/Eigen/KroneckerProduct>
 
+#include <cmath>
+
 #include "test_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -156,6 +158,26 @@ TEST(Operators, CachedQuantitiesAreInvalidatedWhenPositionsChange) {
   EXPECT_NEAR((g.mean_curvature_normal() - fresh.mean_curvature_normal()).norm(), 0, 1e-12);
 }
 
+
+// After set_positions the Laplacian is refilled in the first assembly's pattern: it must be
+// the fresh assembly's matrix bit for bit, pattern and values, for positions that change every
+// cotangent (an irregular perturbation, not a scaling).
+TEST(Operators, RefilledLaplacianEqualsAFreshAssemblyExactly) {
+  Discrete_geometry g = sphere_geometry(3, 1.0);
+  const SMF::Sparse_matrix before = g.cotangent_laplacian();
+  Vertex_matrix X = g.positions();
+  for (Eigen::Index i = 0; i < X.rows(); ++i) X.row(i) *= 1 + 0.2 * std::sin(7.0 * i);
+  g.set_positions(X);
+  const SMF::Sparse_matrix& refilled = g.cotangent_laplacian();
+  const SMF::Sparse_matrix fresh = SMF::cotangent_laplacian(X, g.faces());
+  ASSERT_EQ(refilled.nonZeros(), fresh.nonZeros());
+  for (Eigen::Index c = 0; c <= fresh.outerSize(); ++c) ASSERT_EQ(refilled.outerIndexPtr()[c], fresh.outerIndexPtr()[c]);
+  for (Eigen::Index k = 0; k < fresh.nonZeros(); ++k) {
+    ASSERT_EQ(refilled.innerIndexPtr()[k], fresh.innerIndexPtr()[k]);
+    ASSERT_EQ(refilled.valuePtr()[k], fresh.valuePtr()[k]) << "entry " << k;
+  }
+  EXPECT_GT((refilled - before).norm(), 0.1 * before.norm());  // the values were refilled
+}
 TEST(Operators, OneRingsAndEdgesMatchEuler) {
   Discrete_geometry g = sphere_geometry(2, 1.0);
   const Eigen::Index V = g.number_of_vertices(), F = g.faces().rows();

@@ -76,8 +76,17 @@ public:
     return *mass_;
   }
   const Sparse_matrix& cotangent_laplacian() const {
-    if (!laplacian_) laplacian_ = Surface_mesh_flows::cotangent_laplacian(X_, F_);
-    return *laplacian_;
+    if (!laplacian_current_) {
+      // the faces never change: later positions refill the first assembly's pattern
+      if (laplacian_slots_) {
+        laplacian_slots_->fill(X_, F_, laplacian_);
+      } else {
+        laplacian_ = Surface_mesh_flows::cotangent_laplacian(X_, F_);
+        laplacian_slots_.emplace(laplacian_, F_);
+      }
+      laplacian_current_ = true;
+    }
+    return laplacian_;
   }
   const Vertex_matrix& vertex_normals() const {
     if (!normals_) normals_ = Surface_mesh_flows::vertex_normals(X_, F_);
@@ -120,7 +129,7 @@ public:
 private:
   void invalidate() {
     mass_.reset();
-    laplacian_.reset();
+    laplacian_current_ = false;
     normals_.reset();
     defect_.reset();
     mean_curvature_normal_.reset();
@@ -161,7 +170,9 @@ private:
   bool has_boundary_ = false;
 
   mutable std::optional<Vector> mass_;
-  mutable std::optional<Sparse_matrix> laplacian_;
+  mutable Sparse_matrix laplacian_;
+  mutable bool laplacian_current_ = false;
+  mutable std::optional<internal::Cotangent_laplacian_slots> laplacian_slots_;
   mutable std::optional<Vertex_matrix> normals_;
   mutable std::optional<Vector> defect_;
   mutable std::optional<Vertex_matrix> mean_curvature_normal_;
