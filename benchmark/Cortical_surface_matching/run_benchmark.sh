@@ -7,6 +7,7 @@
 # and, with matplotlib, the pictures in doc/Cortical_surface_matching/.
 # Runs one matching at a time. RUNS="E1 E2 geometry speed" selects groups, E1_AMPLITUDES="2 5 8"
 # the warps of E1; APPEND=1 adds them to an earlier run's CORTEX_WORK (the report then covers both).
+# MATCH_CORTEX_FLAGS are added to every run (to compare settings against the defaults).
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -40,8 +41,9 @@ run() {
   name=$1 kind=$2 tgeo=$3 sgeo=$4 tlab=$5 slab=$6 held_out=$7 note=$8
   shift 9
   load=$(cut -d' ' -f1 /proc/loadavg)
-  echo "== $name (load $load): match_cortex $*"
-  if "$tool" "$@" -o "$work/$name.off" --report "$work/$name.json" --quiet > "$work/$name.log" 2>&1; then
+  echo "== $name (load $load): match_cortex $* ${MATCH_CORTEX_FLAGS:-}"
+  # shellcheck disable=SC2086
+  if "$tool" "$@" ${MATCH_CORTEX_FLAGS:-} -o "$work/$name.off" --report "$work/$name.json" --quiet > "$work/$name.log" 2>&1; then
     grep -v '^ ' "$work/$name.log" | grep -i warn | head -5
   else
     echo "   failed (exit $?), see $work/$name.log"; tail -3 "$work/$name.log"

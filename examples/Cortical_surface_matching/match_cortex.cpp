@@ -220,6 +220,7 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
                       {"iterations", l.iterations}, {"seconds", l.seconds}});
   report["matching_stages"] = {{"hierarchies_seconds", match.matching.preparation_seconds},
                                {"levels", levels},
+                               {"correspondence_seconds", match.matching.correspondence_seconds},
                                {"refinement_iterations", match.refinement.iterations + match.implicit_refinement.iterations}};
   const CSM::Surface_distances before = CSM::surface_distances(S.V, S.F, T.V, T.F);
   const CSM::Surface_distances after = CSM::surface_distances(match.mapped, S.F, T.V, T.F);
@@ -237,7 +238,7 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
     report["dice_before"] = dice_json(CSM::dice_scores(S.labels, CSM::transfer_labels(unregistered, T.labels)));
     report["dice_after"] = dice_json(CSM::dice_scores(S.labels, CSM::transfer_labels(match.on_subject, T.labels)));
     report["dice_subject_after"] =
-        dice_json(CSM::dice_scores(T.labels, CSM::transfer_labels_by_nearest_point(match.mapped, S.labels, T.V)));
+        dice_json(CSM::dice_scores(T.labels, CSM::transfer_labels_to_subject(match.mapped, S.F, S.labels, T.V)));
   }
   if (!settings.curves.empty()) {
     double b = 0, a = 0;
@@ -312,6 +313,9 @@ Settings settings_of(const Arguments& args) {
   const long refinement = args.get_int("refinement-iterations", o.refinement_iterations);
   if (refinement < 0) throw Bad_input("match_cortex: --refinement-iterations must be >= 0");
   o.refinement_iterations = int(refinement);
+  const long level_iterations = args.get_int("level-iterations", o.matching.refinement_iterations);
+  if (level_iterations < 0) throw Bad_input("match_cortex: --level-iterations must be >= 0");
+  o.matching.refinement_iterations = int(level_iterations);
   o.refactorization_tolerance = args.get_double("refactorization-tolerance", o.refactorization_tolerance);
   if (!(o.refactorization_tolerance >= 0)) throw Bad_input("match_cortex: --refactorization-tolerance must be >= 0");
   settings.self_intersection_tests = args.has("self-intersection-tests");
@@ -367,11 +371,14 @@ int main(int argc, char** argv) {
          {"volume-control", "L", "lambda of the volume-controlled flattening, (0, 1] (default 1e-6; 1: plain fairing, for open surfaces)"},
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 100)"},
+         {"level-iterations", "N", "explicit rigid + H1 steps on each finer level of the match (default " +
+                                       std::to_string(CSM::Cortical_matching_options().matching.refinement_iterations) + ")"},
          {"refinement-iterations", "N", "explicit H1 steps on the full surfaces after the match (default 30)"},
          {"refactorization-tolerance", "R", "keep the priors' factored metric while it changes by at most R (default 0.05; 0: every step)"},
          {"self-intersection-tests", "", "refuse flow steps that make the flattened template self-intersect"},
          {"report", "FILE", "write the JSON report there too"},
-         {"transfer", "FILE", "write the subject's labels carried to the template (.annot, .gii, else text)"}});
+         {"transfer", "FILE", "write the subject's labels carried to the template (.annot, .gii, else text)"},
+         {"transfer-to-subject", "FILE", "write the template's labels carried to the subject, each subject vertex read on the mapped template (.annot, .gii, else text)"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
       args.print_help(std::cout);
@@ -387,6 +394,8 @@ int main(int argc, char** argv) {
       throw Bad_input("match_cortex: give curves either as files or by --curves-from-labels, not both");
     if (args.has("transfer") && !args.has("subject-labels"))
       throw Bad_input("match_cortex: --transfer needs --subject-labels");
+    if (args.has("transfer-to-subject") && !args.has("template-labels"))
+      throw Bad_input("match_cortex: --transfer-to-subject needs --template-labels");
     auto first_vertices = [&](const std::string& flag) {
       const long n = args.get_int(flag, 0);
       if (n < 0) throw Bad_input("match_cortex: --" + flag + " must be >= 0");
@@ -408,6 +417,8 @@ int main(int argc, char** argv) {
     const Json report = run(S, T, settings, match);
     write_output(args.get("o"), match.mapped, S.F);
     if (args.has("transfer")) write_labels(args.get("transfer"), CSM::transfer_labels(match.on_subject, T.labels), T);
+    if (args.has("transfer-to-subject"))
+      write_labels(args.get("transfer-to-subject"), CSM::transfer_labels_to_subject(match.mapped, S.F, S.labels, T.V), S);
     const std::string text = report.dump(2) + "\n";
     if (args.has("report")) {
       std::ofstream out(args.get("report"));

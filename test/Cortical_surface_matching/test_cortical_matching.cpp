@@ -179,6 +179,8 @@ TEST(Field_transfer, identity_on_identical_surfaces) {
   SMF::Vector field = s.positions.col(0);
   EXPECT_LT((CSM::transfer_scalars(located, field) - field).norm(), 1e-9);
   EXPECT_EQ(CSM::transfer_labels_by_nearest_point(s.positions, s.labels, s.positions), s.labels);
+  EXPECT_EQ(CSM::transfer_labels_to_subject(s.positions, s.faces, s.labels, s.positions), s.labels);
+  EXPECT_THROW(CSM::transfer_labels_to_subject(s.positions, s.faces, {1, 2}, s.positions), SMF::Invalid_input);
 }
 
 TEST(Field_transfer, majority_and_nearest_corner_on_a_face) {
@@ -268,6 +270,9 @@ TEST(Cortical_matching, recovers_a_known_warp) {
   const CSM::Dice_scores inverse =
       CSM::dice_scores(p.folded.labels, CSM::transfer_labels_by_nearest_point(m.mapped, p.folded.labels, p.target));
   EXPECT_GT(inverse.mean, 0.95);
+  const CSM::Dice_scores located =
+      CSM::dice_scores(p.folded.labels, CSM::transfer_labels_to_subject(m.mapped, p.folded.faces, p.folded.labels, p.target));
+  EXPECT_GT(located.mean, 0.95);
 }
 
 TEST(Cortical_matching, a_curve_constraint_brings_its_curves_closer) {

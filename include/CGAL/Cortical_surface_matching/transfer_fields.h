@@ -85,7 +85,24 @@ inline Surface_mesh_flows::Vector transfer_scalars(const std::vector<Surface_poi
   return out;
 }
 
-/// The inverse direction (template labels S -> subject T): each query point (a subject vertex)
+/// The inverse direction through the map (template labels S -> subject T): each subject vertex
+/// is located on the template mapped onto T (S's faces at the `mapped` positions, closest point,
+/// `locate_points()`) and reads `template_labels` there with `rule`, as `transfer_labels()` reads
+/// T's labels at the template's points. A subject vertex that no mapped triangle covers (the map
+/// need not be onto) takes the closest mapped triangle's label. Cost O((F + q) log F).
+/// \throws Surface_mesh_flows::Invalid_input if the label count is not the template's vertex count
+inline std::vector<int> transfer_labels_to_subject(const Surface_mesh_flows::Vertex_matrix& mapped,
+                                                   const Surface_mesh_flows::Face_matrix& template_faces,
+                                                   const std::vector<int>& template_labels,
+                                                   const Surface_mesh_flows::Vertex_matrix& subject_vertices,
+                                                   Label_rule rule = Label_rule::majority) {
+  if (template_labels.size() != std::size_t(mapped.rows()))
+    throw Surface_mesh_flows::Invalid_input("transfer_labels_to_subject: " + std::to_string(template_labels.size()) +
+                                            " labels for " + std::to_string(mapped.rows()) + " template vertices");
+  return transfer_labels(locate_points(subject_vertices, mapped, template_faces), template_labels, rule);
+}
+
+/// The inverse direction by nearest point (template labels S -> subject T): each query point (a subject vertex)
 /// takes the label of the nearest of the `mapped` points (the template vertices mapped onto the
 /// subject), found with a kd-tree (CGAL Spatial_searching). `labels` has one label per mapped
 /// point. Cost O((n + q) log n).
