@@ -28,7 +28,7 @@ namespace {
 const char* synopsis =
     "extract VOLUME --isovalue A -o MESH\n"
     "       isocodec encode VOLUME... [--isovalue A | --isovalues A1,A2,...] [--step D | --bits B]"
-    " [--mode ff|mp] [--gop N] [--block-size B] [--min-block-size b] [--search hierarchical|predictive]"
+    " [--mode ff|mp] [--gop N] [--b-frames N] [--block-size B] [--min-block-size b] [--search hierarchical|predictive]"
     " [--search-radius R] [--vertex-prediction full|normal] -o STREAM [--report R.json]\n"
     "       isocodec decode STREAM -o PATTERN [--level L]\n"
     "       isocodec info STREAM\n"
@@ -43,12 +43,18 @@ const char* description =
     "--raw-type. Several volumes, a 4-D volume or a list of isovalues make a sequence of\n"
     "frames: with --mode mp (the default) a frame is predicted from the previous one by\n"
     "block motion (a P-frame) where that is smaller than coding it statically (an I-frame,\n"
-    "as every frame with --mode ff); --gop N forces an I-frame every N frames, where\n"
+    "as every frame with --mode ff); --b-frames N codes N frames between two such reference\n"
+    "frames as B-frames, predicted from the reference frames before and after them (coded\n"
+    "after both, decoded in display order); --gop N forces an I-frame every N frames, where\n"
     "decoding may start. MESH and\n"
     "PATTERN: .off, .obj, .ply or .stl; PATTERN may hold one %d-style field (e.g.\n"
     "frame_%03d.off) replaced by the frame number. Coordinates: voxel index times spacing.\n"
     "Steps are in voxels. demo: encodes a generated time-varying sequence both ways, decodes\n"
     "it and prints the gain of motion prediction over frame-by-frame coding.";
+
+const char* type_letter(ic::Frame_type t) {
+  return t == ic::Frame_type::intra ? "I" : t == ic::Frame_type::predicted ? "P" : "B";
+}
 
 std::vector<double> parse_list(const Arguments& a, const std::string& s, const std::string& what) {
   std::vector<double> out;
@@ -205,6 +211,10 @@ ic::Encoder_options encoder_options(const Arguments& a) {
   const long gop = a.get_int("gop", 0);
   if (gop < 0) throw Bad_input("isocodec: --gop must be >= 0");
   o.gop = std::size_t(gop);
+  const long b_frames = a.get_int("b-frames", long(o.b_frames));
+  if (b_frames < 0 || b_frames > long(ic::max_b_frames))
+    throw Bad_input("isocodec: --b-frames must be in 0.." + std::to_string(ic::max_b_frames));
+  o.b_frames = std::size_t(b_frames);
   const long block = a.get_int("block-size", long(o.motion.block_size));
   if (block < 2 || block > 128) throw Bad_input("isocodec: --block-size must be in 2..128");
   o.motion.block_size = unsigned(block);
@@ -232,7 +242,7 @@ ic::Encoder_options encoder_options(const Arguments& a) {
 
 struct Totals {
   std::size_t vertices = 0, connectivity = 0, geometry = 0, motion = 0, predicted_geometry = 0,
-              p_frames = 0, blocks = 0, predicted_blocks = 0, predicted_vertices = 0;
+              p_frames = 0, b_frames = 0, blocks = 0, predicted_blocks = 0, predicted_vertices = 0;
   explicit Totals(const std::vector<ic::Frame_statistics>& frames) {
     for (const auto& fr : frames) {
       vertices += fr.vertices;
@@ -241,6 +251,7 @@ struct Totals {
       motion += fr.motion_section_bytes();
       predicted_geometry += fr.predicted_geometry_bytes;
       p_frames += fr.type == ic::Frame_type::predicted;
+      b_frames += fr.type == ic::Frame_type::bidirectional;
       blocks += fr.blocks;
       predicted_blocks += fr.predicted_blocks;
       predicted_vertices += fr.predicted_vertices;
@@ -271,16 +282,17 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
   const Totals t(s.frames);
   const double v = double(t.vertices);
   const double bpv = 8.0 * double(s.bytes.size()) / v;
-  std::cerr << "isocodec: " << s.frames.size() << " frames (" << s.frames.size() - t.p_frames << " I, "
-            << t.p_frames << " P), " << t.vertices << " vertices, " << s.bytes.size() << " bytes ("
+  std::cerr << "isocodec: " << s.frames.size() << " frames (" << s.frames.size() - t.p_frames - t.b_frames
+            << " I, " << t.p_frames << " P, " << t.b_frames << " B), " << t.vertices << " vertices, " << s.bytes.size() << " bytes ("
             << std::setprecision(4) << bpv << " bits/vertex: connectivity " << 8.0 * double(t.connectivity) / v
             << ", geometry " << 8.0 * double(t.geometry) / v << ", motion " << 8.0 * double(t.motion) / v << ")\n";
   if (a.has("report")) {
     std::ofstream r(a.get("report"));
     r << std::setprecision(10) << "{\n  \"mode\": \"" << (o.mode == ic::Coding_mode::frame_by_frame ? "ff" : "mp")
-      << "\",\n  \"gop\": " << o.gop << ",\n  \"block_size\": " << o.motion.block_size << ",\n  \"min_block_size\": " << o.motion.min_block_size
+      << "\",\n  \"gop\": " << o.gop << ",\n  \"b_frame_option\": " << o.b_frames << ",\n  \"block_size\": " << o.motion.block_size << ",\n  \"min_block_size\": " << o.motion.min_block_size
       << ",\n  \"vertex_prediction\": \"" << (o.tangential_prediction ? "full" : "normal") << "\""
       << ",\n  \"frames\": " << s.frames.size() << ",\n  \"p_frames\": " << t.p_frames
+      << ",\n  \"b_frames\": " << t.b_frames
       << ",\n  \"vertices\": " << t.vertices << ",\n  \"stream_bytes\": " << s.bytes.size()
       << ",\n  \"connectivity_bytes\": " << t.connectivity << ",\n  \"geometry_bytes\": " << t.geometry
       << ",\n  \"motion_bytes\": " << t.motion << ",\n  \"bits_per_vertex\": " << bpv
@@ -292,17 +304,19 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
       << decode_seconds << ",\n  \"per_frame\": [";
     for (std::size_t i = 0; i < s.frames.size(); ++i) {
       const auto& fr = s.frames[i];
-      r << (i ? "," : "") << "\n    {\"type\": \"" << (fr.type == ic::Frame_type::predicted ? "P" : "I")
-        << "\", \"isovalue\": " << f.frames[i].isovalue
-        << ", \"vertices\": " << fr.vertices << ", \"triangles\": " << meshes[i].triangles.size()
+      r << (i ? "," : "") << "\n    {\"type\": \"" << type_letter(fr.type)
+        << "\", \"display_index\": " << fr.display_index << ", \"isovalue\": " << f.frames[fr.display_index].isovalue
+        << ", \"vertices\": " << fr.vertices << ", \"triangles\": " << meshes[fr.display_index].triangles.size()
         << ", \"point_bytes\": " << fr.point_bytes << ", \"leaf_bytes\": " << fr.leaf_bytes
         << ", \"motion_bytes\": " << fr.motion_section_bytes()
         << ", \"predicted_geometry_bytes\": " << fr.predicted_geometry_bytes
         << ", \"unpredicted_geometry_bytes\": " << fr.geometry_bytes
         << ", \"triangulation_bytes\": " << fr.diagonal_bytes << ", \"blocks\": " << fr.blocks
-        << ", \"predicted_blocks\": " << fr.predicted_blocks
+        << ", \"predicted_blocks\": " << fr.predicted_blocks << ", \"backward_blocks\": " << fr.backward_blocks
+        << ", \"bidirectional_blocks\": " << fr.bidirectional_blocks
         << ", \"predicted_vertices\": " << fr.predicted_vertices
-        << ", \"i_coding_bytes\": " << fr.intra_bytes << ", \"p_coding_bytes\": " << fr.predicted_bytes
+        << ", \"bidirectional_vertices\": " << fr.bidirectional_vertices
+        << ", \"i_coding_bytes\": " << fr.intra_bytes << ", \"predicted_coding_bytes\": " << fr.predicted_bytes
         << ", \"normal_step\": " << fr.normal_step << ", \"tangential_step\": " << fr.tangential_step << "}";
     }
     r << "\n  ]\n}\n";
@@ -329,17 +343,23 @@ int decode(const Arguments& a, const std::vector<std::string>& files) {
     throw Bad_input("isocodec: --level must be in 0.." + std::to_string(s.header.exponent));
   command_line::Progress_bar bar("decoding", a.has("quiet"));
   ic::Sequence_decoder decoder(s.header);
-  for (std::size_t i = 0; i < s.frames.size(); ++i) {
-    ic::Decoded_frame d;
-    try {
-      d = decoder.decode(s.frames[i], level);
-    } catch (const ic::Corrupt_stream& e) {
-      throw Bad_input("isocodec: " + files[0] + ": frame " + std::to_string(i) + ": " + e.what());
+  const std::vector<std::size_t> display = ic::display_indices(s.frames);
+  std::size_t written = 0;  // frames are written in display order
+  auto write = [&](std::vector<ic::Decoded_frame> frames) {
+    for (ic::Decoded_frame& d : frames) {
+      ic::to_world(d.mesh, s.header.spacing);
+      write_mesh(d.mesh, file_name(pattern, written++, s.frames.size()));
     }
-    ic::to_world(d.mesh, s.header.spacing);
-    write_mesh(d.mesh, file_name(pattern, i, s.frames.size()));
+  };
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    try {
+      write(decoder.decode_in_display_order(s.frames[i], level));
+    } catch (const ic::Corrupt_stream& e) {
+      throw Bad_input("isocodec: " + files[0] + ": frame " + std::to_string(display[i]) + ": " + e.what());
+    }
     bar.update(double(i + 1) / double(s.frames.size()), "frame " + std::to_string(i + 1));
   }
+  write(decoder.flush());
   return 0;
 }
 
@@ -351,16 +371,18 @@ int info(const std::vector<std::string>& files) {
             << "), volume " << h.dims[0] << "x" << h.dims[1] << "x" << h.dims[2] << ", spacing "
             << h.spacing[0] << " " << h.spacing[1] << " " << h.spacing[2] << ", inside "
             << (h.inside == ic::Inside::above ? "above" : "below") << " the isovalue\n"
-            << "frames: " << s.frames.size() << "\n";
+            << "frames: " << s.frames.size() << " (coding order)\n";
+  const std::vector<std::size_t> display = ic::display_indices(s.frames);
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     const auto& f = s.frames[i];
-    const bool p = f.type == ic::Frame_type::predicted;
+    const bool p = f.type != ic::Frame_type::intra;
     const std::size_t conn = f.sections[0].size() + f.sections[1].size();
     const double v = std::max<double>(1, f.vertex_count);
     const std::size_t flips = f.sections.back().size();
     std::size_t geometry = flips;
     for (std::size_t k = p ? 4 : 2; k + 1 < f.sections.size(); ++k) geometry += f.sections[k].size();
-    std::cout << "frame " << i << ": " << (p ? "P-frame" : "I-frame") << ", isovalue " << f.isovalue << ", "
+    std::cout << "frame " << i << ": " << type_letter(f.type) << "-frame" << (f.reference ? "" : " (not a reference)")
+              << ", displayed " << display[i] << ", isovalue " << f.isovalue << ", "
               << f.vertex_count << " vertices, connectivity " << conn << " B (" << std::setprecision(4)
               << 8 * conn / v << " bits/vertex)";
     if (p)
@@ -418,7 +440,7 @@ int demo(const Arguments& a) {
   std::cout << "isocodec demo: generated sequence '" << name << "', " << frames << " frames of " << size
             << "^3, " << t.vertices / std::size_t(frames) << " vertices per frame, normal step " << o.normal_step
             << "\n  frame by frame:    " << ff.bytes.size() << " bytes\n  motion prediction: " << mp.bytes.size()
-            << " bytes (" << t.p_frames << " P-frames, " << std::setprecision(3)
+            << " bytes (" << t.p_frames << " P-frames, " << t.b_frames << " B-frames, " << std::setprecision(3)
             << 100.0 * double(t.predicted_vertices) / double(t.vertices) << "% of vertices predicted, motion "
             << 100.0 * double(t.motion) / double(mp.bytes.size()) << "% of the stream)\n  gain: "
             << 100.0 * (1 - double(mp.bytes.size()) / double(ff.bytes.size())) << "%; encoded in " << encode_seconds
@@ -446,6 +468,8 @@ int main(int argc, char** argv) {
                  {"bits", "B", "target bits per vertex (all sections); replaces --step; implies --mode ff"},
                  {"mode", "ff|mp", "frame by frame, or motion prediction (default)"},
                  {"gop", "N", "mp: an I-frame every N frames (default 0: only the first)"},
+                 {"b-frames", "N", "mp: B-frames between two reference frames, predicted from both (default " +
+                                       std::to_string(ic::Encoder_options().b_frames) + ", at most 16)"},
                  {"block-size", "B", "mp: macroblock edge in voxels (default 16)"},
                  {"min-block-size", "b", "mp: smallest block of a macroblock's octree split, B / 2^k voxels "
                                          "(default 4; B: fixed-size blocks)"},

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // Time-varying coding: five frames of a moving sphere encoded with motion prediction (each
-// frame after the first a P-frame where that is smaller than static coding) and decoded in
-// order by a Sequence_decoder, which keeps the previous frame the next P-frame predicts from.
+// frame after the first a P- or B-frame where that is smaller than static coding) and decoded
+// in coding order by a Sequence_decoder, which keeps the reference frames the next P- and
+// B-frames predict from.
 #include <CGAL/Isosurface_compression/Encoder.h>
 #include <CGAL/Isosurface_compression/Sequence_decoder.h>
 
@@ -34,7 +35,8 @@ int main() {
   for (std::size_t i = 0; i < contents.frames.size(); ++i) {
     const ic::Decoded_frame decoded = decoder.decode(contents.frames[i]);
     const ic::Frame_statistics& s = stream.frames[i];
-    std::cout << "frame " << i << ": " << (s.type == ic::Frame_type::predicted ? "P" : "I") << "-frame, "
+    const char* type = s.type == ic::Frame_type::intra ? "I" : s.type == ic::Frame_type::predicted ? "P" : "B";
+    std::cout << "frame " << s.display_index << ": " << type << "-frame, "
               << decoded.mesh.points.size() << " vertices, " << decoded.mesh.triangles.size() << " faces, "
               << s.section_bytes() << " bytes, " << s.predicted_vertices << " vertices predicted\n";
   }

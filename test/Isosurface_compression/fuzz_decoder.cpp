@@ -9,8 +9,10 @@
 // that satisfies the format's invariants; a violation aborts with a message, which libFuzzer
 // reports as a failure:
 // - the container is canonical: re-serializing what was read gives the input bytes back;
-// - frames are decoded in order by a Sequence_decoder (P-frames predicted from the frame
-//   before), which after a refused frame must refuse P-frames until the next I-frame;
+// - frames are decoded in coding order by a Sequence_decoder (P-frames predicted from the
+//   reference frame before, B-frames from the two before), which after a refused reference
+//   frame must refuse P- and B-frames until the next I-frame; in display order, a second
+//   Sequence_decoder outputs each decoded frame once;
 // - a full decode has exactly the declared vertex count, and is deterministic;
 // - every decoded mesh (full or progressive) has finite points inside the grid box (a vertex
 //   lies in its cell up to half a quantization step per axis, at most 0.87 voxel) and
@@ -59,25 +61,35 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const ic::Stream_contents s = ic::read_stream(bytes.data(), bytes.size());
     assert_invariant(ic::write_stream(s) == bytes, "re-serializing the stream changes its bytes");
     if (s.header.exponent > 6) return 0;
-    ic::Sequence_decoder decoder(s.header), again(s.header);
+    ic::Sequence_decoder decoder(s.header), again(s.header), displayed(s.header);
     bool resynchronizing = false;
+    std::size_t decoded = 0, shown = 0;
     for (const ic::Frame_record& f : s.frames) {
+      try {
+        shown += displayed.decode_in_display_order(f).size();
+      } catch (const ic::Corrupt_stream&) {
+      }
       try {
         const ic::Decoded_frame progressive = ic::decode_frame(s.header, f, 2);
         assert_valid_mesh(progressive.mesh, s.header.exponent);
         const ic::Decoded_frame full = decoder.decode(f);
-        assert_invariant(!resynchronizing || f.type == ic::Frame_type::intra, "a P-frame decoded after a refused frame");
-        resynchronizing = false;
+        ++decoded;
+        assert_invariant(!resynchronizing || f.type == ic::Frame_type::intra,
+                         "a P- or B-frame decoded after a refused reference frame");
+        if (f.reference) resynchronizing = false;
         assert_valid_mesh(full.mesh, s.header.exponent);
         assert_invariant(full.mesh.points.size() == f.vertex_count, "the vertex count differs from the declared one");
         const ic::Decoded_frame repeated = again.decode(f);
         assert_invariant(repeated.mesh.points == full.mesh.points && repeated.mesh.triangles == full.mesh.triangles,
                "decoding the same frame twice differs");
       } catch (const ic::Corrupt_stream&) {
+        if (!f.reference) continue;  // a non-reference frame changes no decoder state
         resynchronizing = true;
         again = ic::Sequence_decoder(s.header);
       }
     }
+    shown += displayed.flush().size();
+    assert_invariant(shown == decoded, "the display-order decoder outputs another number of frames");
   } catch (const ic::Corrupt_stream&) {
   } catch (const ic::Invalid_input&) {
   }

@@ -24,8 +24,10 @@ foreach(step 0.5 0.05 0.005)
   math(EXPR i "${i} + 1")
 endforeach()
 # Time-varying streams with P-frames, from the generated sequences: variable blocks (split
-# flags; the deforming metaballs split the most), and fixed 8^3 blocks.
-foreach(seed "merging" "splitting" "deforming-8" "merging;--block-size;8;--min-block-size;8")
+# flags; the deforming metaballs split the most), and fixed 8^3 blocks; with B-frames (one
+# between two P-frames' references, and between two forced I-frames).
+foreach(seed "merging" "splitting" "deforming-8" "merging;--block-size;8;--min-block-size;8"
+        "merging;--b-frames;1" "deforming-8;--b-frames;1;--gop;2" "splitting;--b-frames;2")
   set(flags ${seed})
   list(POP_FRONT flags sequence)
   execute_process(COMMAND ${TOOL} demo --sequence ${sequence} --size 41 --frames 3 ${flags}

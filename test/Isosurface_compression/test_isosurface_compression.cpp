@@ -657,18 +657,20 @@ TEST(Stream, CorruptionsAreRejected) {
 }
 
 TEST(Stream, OlderVersionsAreRefusedWithTheirVersion) {
-  // A valid stream relabelled as version 4 (fixed-size motion blocks): refused, and the
-  // message names both versions.
-  auto bytes = small_stream();
-  const std::uint16_t old = 4;
-  std::memcpy(bytes.data() + 4, &old, 2);
-  fix_checksum(bytes);
-  try {
-    ic::read_stream(bytes.data(), bytes.size());
-    ADD_FAILURE() << "a version 4 stream was accepted";
-  } catch (const ic::Corrupt_stream& e) {
-    EXPECT_NE(std::string(e.what()).find("unsupported stream version 4"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("reads version 5"), std::string::npos) << e.what();
+  // A valid stream relabelled as version 4 (fixed-size motion blocks) or 5 (no B-frames):
+  // refused, and the message names both versions.
+  for (const std::uint16_t old : {4, 5}) {
+    auto bytes = small_stream();
+    std::memcpy(bytes.data() + 4, &old, 2);
+    fix_checksum(bytes);
+    try {
+      ic::read_stream(bytes.data(), bytes.size());
+      ADD_FAILURE() << "a version " << old << " stream was accepted";
+    } catch (const ic::Corrupt_stream& e) {
+      EXPECT_NE(std::string(e.what()).find("unsupported stream version " + std::to_string(old)), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("reads version 6"), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -218,10 +218,11 @@ TEST(LloydQuantizer, LevelsAreTheCentroidsAndStayInTheirIntervals) {
 
 TEST(MotionCoder, RandomFieldsRoundTrip) {
   // Random unit blocks, random octree partitions of their macroblocks (0, 1 and 2 split
-  // levels), one random vector (or none) per leaf: the decoder recovers every unit's motion.
+  // levels), one random vector (or none) per leaf and reference (P-frames: one reference;
+  // B-frames: two, all four modes): the decoder recovers every unit's motion.
   std::mt19937 rng(11);
-  for (int trial = 0; trial < 30; ++trial) {
-    const unsigned split_levels = unsigned(trial % 3);
+  for (int trial = 0; trial < 60; ++trial) {
+    const unsigned split_levels = unsigned(trial % 3), references = 1 + unsigned(trial / 30);
     std::vector<ic::Cell_key> blocks;
     for (std::uint32_t z = 0; z < 12; ++z)
       for (std::uint32_t y = 0; y < 12; ++y)
@@ -229,9 +230,9 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
           if (rng() % 3 == 0) blocks.push_back(ic::cell_key(x, y, z));
     // A leaf per unit: the coarsest level at which a random per-node coin says "leaf".
     std::map<std::array<std::uint32_t, 4>, bool> leaf_here;
-    std::map<std::array<std::uint32_t, 4>, ic::internal::Quantized_motion> leaf_motion;
+    std::map<std::array<std::uint32_t, 4>, ic::internal::Block_vectors> leaf_motion;
     std::uniform_int_distribution<std::int32_t> c(-300, 300);
-    std::vector<ic::internal::Quantized_motion> motion(blocks.size());
+    std::vector<ic::internal::Block_vectors> motion(blocks.size());
     std::vector<std::uint8_t> levels(blocks.size());
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       const auto u = ic::cell_origin(blocks[i]);
@@ -243,14 +244,15 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
       }
       const std::array<std::uint32_t, 4> node{{u[0] >> level, u[1] >> level, u[2] >> level, level}};
       auto [it, inserted] = leaf_motion.try_emplace(node);
-      if (inserted && rng() % 4 != 0) it->second = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
+      for (unsigned r = 0; r < references && inserted; ++r)
+        if (rng() % 4 != 0) it->second[r] = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
       motion[i] = it->second;
       levels[i] = std::uint8_t(level);
     }
-    const auto bytes = ic::internal::encode_motion(blocks, split_levels, motion, levels, 1000);
-    EXPECT_EQ(ic::internal::decode_motion(bytes, blocks, split_levels, 1000), motion);
-    if (!blocks.empty() && std::any_of(motion.begin(), motion.end(), [](const auto& m) { return m && (*m)[0] > 100; }))
-      EXPECT_THROW(ic::internal::decode_motion(bytes, blocks, split_levels, 100), ic::Corrupt_stream);
+    const auto bytes = ic::internal::encode_motion(blocks, split_levels, references, motion, levels, 1000);
+    EXPECT_EQ(ic::internal::decode_motion(bytes, blocks, split_levels, references, 1000), motion);
+    if (!blocks.empty() && std::any_of(motion.begin(), motion.end(), [](const auto& m) { return m[0] && (*m[0])[0] > 100; }))
+      EXPECT_THROW(ic::internal::decode_motion(bytes, blocks, split_levels, references, 100), ic::Corrupt_stream);
   }
 }
 
@@ -371,6 +373,149 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
   }
 }
 
+// Decodes a stream from frame `first` (coding order) in display order.
+std::vector<ic::Decoded_frame> decode_displayed(const std::vector<std::uint8_t>& bytes, std::size_t first = 0) {
+  const ic::Stream_contents s = ic::read_stream(bytes.data(), bytes.size());
+  ic::Sequence_decoder d(s.header);
+  std::vector<ic::Decoded_frame> out;
+  for (std::size_t i = first; i < s.frames.size(); ++i)
+    for (ic::Decoded_frame& f : d.decode_in_display_order(s.frames[i])) out.push_back(std::move(f));
+  for (ic::Decoded_frame& f : d.flush()) out.push_back(std::move(f));
+  return out;
+}
+
+TEST(BFrames, RoundTripInDisplayOrderBitExactAndWithinTheBound) {
+  // 1, 2 and 3 B-frames (with and without forced I-frames): each reference frame is coded
+  // before the B-frames displayed before it; decoded in display order, every frame has the
+  // encoder's exact connectivity and triangles and vertices within their quantization bound,
+  // and the B-frames use both references.
+  for (const std::string name : {"merging", "deforming-4"})
+    for (std::size_t b : {1, 2, 3}) {
+      SCOPED_TRACE(name + ", " + std::to_string(b) + " B-frames");
+      const auto seq = isocodec::generate_sequence(name, 65, 7);
+      ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction, b == 2 ? 4 : 0);
+      options.b_frames = b;
+      const ic::Encoded_stream s = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+      const std::vector<std::size_t> order = ic::coding_order(seq.volumes.size(), options);
+      const ic::Stream_contents c = ic::read_stream(s.bytes.data(), s.bytes.size());
+      EXPECT_EQ(ic::display_indices(c.frames), order);
+      std::vector<const ic::Frame_statistics*> shown(seq.volumes.size());
+      std::size_t b_frames = 0, bidirectional = 0;
+      for (std::size_t k = 0; k < s.frames.size(); ++k) {
+        EXPECT_EQ(s.frames[k].display_index, order[k]);
+        EXPECT_EQ(s.frames[k].reference, c.frames[k].reference);
+        EXPECT_EQ(s.frames[k].reference, ic::is_reference_frame(order[k], order.size(), options));
+        shown[order[k]] = &s.frames[k];
+        b_frames += s.frames[k].type == ic::Frame_type::bidirectional;
+        bidirectional += s.frames[k].bidirectional_blocks;
+      }
+      EXPECT_GE(b_frames, 2u);
+      EXPECT_GT(bidirectional, 0u);
+      const auto decoded = decode_displayed(s.bytes);
+      ASSERT_EQ(decoded.size(), seq.volumes.size());
+      for (std::size_t i = 0; i < decoded.size(); ++i) {
+        SCOPED_TRACE("frame " + std::to_string(i));
+        const Exact_surface e = exact_surface(seq.volumes[i], seq.isovalue, seq.inside);
+        ASSERT_TRUE(decoded[i].connectivity.signs == e.signs) << "connectivity is not bit-exact";
+        const ic::Signed_field field(seq.volumes[i], seq.isovalue, seq.inside);
+        const auto& cells = decoded[i].connectivity.cells;
+        EXPECT_EQ(decoded[i].mesh.triangles,
+                  ic::internal::contour_cells(e.signs, cells, 1, ic::qef_positions(field, e.signs, cells)).triangles);
+        const bool predicted = shown[i]->type != ic::Frame_type::intra;
+        const double ns = shown[i]->normal_step, ts = shown[i]->tangential_step;
+        const Component_errors worst = component_errors(field, decoded[i]);
+        EXPECT_LE(worst.normal, (predicted ? 1.0 : 0.5) * ns + ic::internal::max_closed_loop_correction * ts + 1e-9);
+        EXPECT_LE(worst.tangential, 0.5 * ts + 1e-9);
+      }
+    }
+}
+
+TEST(BFrames, DecodingFromAnIFrameSkipsTheBFramesDisplayedBeforeIt) {
+  // gop 4, 2 B-frames, 9 frames: references 0 3 4 6 8 (I-frames 0 4 8), coding order
+  // 0 3 1 2 4 6 5 8 7. Entering at an I-frame gives the full decode's frames from it on.
+  const auto seq = isocodec::generate_sequence("splitting", 49, 9);
+  ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction, 4);
+  options.b_frames = 2;
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+  EXPECT_EQ(ic::coding_order(9, options), (std::vector<std::size_t>{0, 3, 1, 2, 4, 6, 5, 8, 7}));
+  const auto full = decode_displayed(s.bytes);
+  const auto meshes = ic::decode_isosurfaces(s.bytes);
+  ASSERT_EQ(full.size(), 9u);
+  ASSERT_EQ(meshes.size(), 9u);
+  for (const auto& [first, shown] : {std::pair<std::size_t, std::size_t>{4, 4}, {7, 8}}) {
+    ASSERT_EQ(s.frames[first].type, ic::Frame_type::intra);
+    const auto entered = decode_displayed(s.bytes, first);
+    ASSERT_EQ(entered.size(), 9 - shown);
+    for (std::size_t i = 0; i < entered.size(); ++i) {
+      EXPECT_EQ(entered[i].mesh.points, full[shown + i].mesh.points);
+      EXPECT_EQ(entered[i].mesh.triangles, full[shown + i].mesh.triangles);
+    }
+    EXPECT_EQ(ic::decode_isosurfaces(s.bytes, -1, first).size(), 9 - shown);
+  }
+}
+
+TEST(BFrames, CorruptFrameOrdersCutAndMutatedBFramesAreRefused) {
+  // 4 frames, 1 B-frame: coding order 0 2 1 3 (I, P, B, P).
+  const auto seq = isocodec::generate_sequence("merging", 33, 4);
+  ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction);
+  options.b_frames = 1;
+  const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+  const ic::Stream_contents c = ic::read_stream(s.bytes.data(), s.bytes.size());
+  ASSERT_EQ(c.frames[1].type, ic::Frame_type::predicted);
+  ASSERT_EQ(c.frames[2].type, ic::Frame_type::bidirectional);
+  ASSERT_FALSE(c.frames[2].reference);
+  auto refused = [](ic::Stream_contents bad) {
+    const auto bytes = ic::write_stream(bad);
+    EXPECT_THROW(ic::read_stream(bytes.data(), bytes.size()), ic::Corrupt_stream);
+  };
+  ic::Stream_contents bad = c;
+  bad.frames[2].reference = true;  // a B-frame as a reference frame
+  refused(bad);
+  bad = c;
+  bad.frames[1].reference = false;  // a P-frame as a non-reference frame
+  refused(bad);
+  bad = c;
+  std::swap(bad.frames[1], bad.frames[2]);  // a B-frame before the second reference frame
+  refused(bad);
+  // A B-frame needs both references in full; its coarse levels need neither.
+  const int n = c.header.exponent;
+  EXPECT_NO_THROW(ic::decode_frame(c.header, c.frames[2], n - 2));
+  ic::Sequence_decoder d(c.header);
+  const ic::Decoded_frame first = d.decode(c.frames[0]), second = d.decode(c.frames[1]);
+  const ic::Reference_surface previous(first.connectivity.signs, first.connectivity.cells, first.mesh);
+  const ic::Reference_surface next(second.connectivity.signs, second.connectivity.cells, second.mesh);
+  EXPECT_THROW(ic::decode_frame(c.header, c.frames[2], -1, &previous), ic::Corrupt_stream);
+  EXPECT_EQ(ic::decode_frame(c.header, c.frames[2], -1, &previous, &next).mesh.points,
+            d.decode(c.frames[2]).mesh.points);
+  // Cut streams: refused at every length.
+  for (std::size_t cut = 0; cut < s.bytes.size(); cut += 1 + cut / 8) {
+    std::vector<std::uint8_t> b(s.bytes.begin(), s.bytes.begin() + std::ptrdiff_t(cut));
+    if (b.size() >= 8) {
+      const std::uint32_t crc = ic::internal::crc32_of(b.data(), b.size() - 4);
+      std::memcpy(b.data() + b.size() - 4, &crc, 4);
+    }
+    EXPECT_THROW(ic::read_stream(b.data(), b.size()), ic::Corrupt_stream) << cut << " bytes";
+  }
+  // Mutated B-frame sections (motion modes and vectors, residuals): refused or decoded to a
+  // mesh of the declared size; the references are unaffected.
+  const auto last = d.decode(c.frames[3]).mesh.points;
+  std::mt19937 rng(5);
+  for (int it = 0; it < 200; ++it) {
+    bad = c;
+    auto& section = bad.frames[2].sections[it % 2 ? 3 : 4 + it % 3];
+    if (section.empty()) continue;
+    for (int k = 0; k < 1 + int(rng() % 3); ++k) section[rng() % section.size()] ^= std::uint8_t(1u << (rng() % 8));
+    ic::Sequence_decoder m(c.header);
+    m.decode(bad.frames[0]);
+    m.decode(bad.frames[1]);
+    try {
+      EXPECT_EQ(m.decode(bad.frames[2]).mesh.points.size(), bad.frames[2].vertex_count);
+    } catch (const ic::Corrupt_stream&) {
+    }
+    EXPECT_EQ(m.decode(bad.frames[3]).mesh.points, last);
+  }
+}
+
 TEST(TimeVarying, AShapeMovingRigidlyCostsLessThanFrameByFrame) {
   std::vector<ic::Scalar_grid> volumes;
   for (int f = 0; f < 5; ++f) volumes.push_back(sphere_at(49, {{20.1 + 0.7 * f, 22.2 - 0.4 * f, 23.3 + 0.2 * f}}, 10));
@@ -396,14 +541,16 @@ std::uint64_t fnv1a(const std::vector<std::uint8_t>& bytes) {
 TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   // The bytes of these streams (I- and P-frames, the default options and a variant with fixed
   // blocks, the predictive search, normal-only vertex prediction and static P-frame
-  // connectivity) were recorded before the codec's headers were split. A refactoring must
-  // keep them; change the constants only together with a stream_version bump (Stream.h).
+  // connectivity) were recorded before the codec's headers were split (version 5), and again
+  // at version 6 (B-frames), where they differed from version 5 in the version field only. A
+  // refactoring must keep them; change the constants only together with a stream_version
+  // bump (Stream.h).
   const auto seq = isocodec::generate_sequence("merging", 33, 4);
   ic::Encoder_options o;
   const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
   ASSERT_EQ(s.frames[1].type, ic::Frame_type::predicted);
   EXPECT_EQ(s.bytes.size(), 2212u);
-  EXPECT_EQ(fnv1a(s.bytes), 0xbc2a62768a36561bull);
+  EXPECT_EQ(fnv1a(s.bytes), 0x1c75d2c70d4a4b3dull);
   o.normal_step = 1.0 / 16;
   o.motion.min_block_size = o.motion.block_size;
   o.motion.hierarchical_search = false;
@@ -412,7 +559,7 @@ TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   const auto variant = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
   ASSERT_EQ(variant.frames[3].type, ic::Frame_type::predicted);
   EXPECT_EQ(variant.bytes.size(), 1681u);
-  EXPECT_EQ(fnv1a(variant.bytes), 0xc7be072b2cffa3a9ull);
+  EXPECT_EQ(fnv1a(variant.bytes), 0x0c3db548b2d33038ull);
 }
 
 TEST(TimeVarying, TheStaticDecoderDecodesIFramesAsDecodeFrameAndRefusesPFrames) {

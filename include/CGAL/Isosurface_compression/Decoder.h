@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// The isosurface decoder: one frame of a stream, an I-frame (Static_decoder.h) or a P-frame
-// predicted from its previous decoded frame (internal/Predicted_coding.h), up to any octree
-// level. A P-frame's levels coded with predicted signs, and its geometry, need the previous
-// frame; Sequence_decoder.h keeps it while decoding a stream in order.
+// The isosurface decoder: one frame of a stream, an I-frame (Static_decoder.h), a P-frame
+// predicted from the previous decoded reference frame or a B-frame predicted from the previous
+// and the next one (internal/Predicted_coding.h), up to any octree level. Their levels coded
+// with predicted signs, and their geometry, need those frames; Sequence_decoder.h keeps them
+// while decoding a stream.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_DECODER_H
 #define CGAL_ISOSURFACE_COMPRESSION_DECODER_H
 
@@ -11,6 +12,7 @@
 #include <CGAL/Isosurface_compression/Stream.h>
 #include <CGAL/Isosurface_compression/internal/Predicted_coding.h>
 
+#include <array>
 #include <optional>
 
 namespace CGAL {
@@ -21,18 +23,20 @@ namespace internal {
 /// decode_frame(); at full resolution it also hands the frame's Cell_vertices (built once for
 /// the geometry's contouring) to `cells` if given, for the next frame's Reference_surface.
 inline Decoded_frame decode_frame(const Stream_header& header, const Frame_record& record, int level,
-                                  const Reference_surface* previous, std::optional<Cell_vertices>* cells) {
-  return record.type == Frame_type::predicted ? decode_predicted(header, record, level, previous, cells)
-                                              : decode_intra(header, record, level, cells);
+                                  std::array<const Reference_surface*, 2> references,
+                                  std::optional<Cell_vertices>* cells) {
+  return record.type == Frame_type::intra ? decode_intra(header, record, level, cells)
+                                          : decode_predicted(header, record, level, references, cells);
 }
 
 }  // namespace internal
 
 /// Decodes frame `record` of a stream with `header`, up to octree level `level` (-1 = all).
-/// A P-frame decoded in full needs the previous frame's decoded surface, `previous`.
-inline Decoded_frame decode_frame(const Stream_header& header, const Frame_record& record,
-                                  int level = -1, const Reference_surface* previous = nullptr) {
-  return internal::decode_frame(header, record, level, previous, nullptr);
+/// A P-frame decoded in full needs the previous reference frame's decoded surface,
+/// `previous`; a B-frame also the next one's, `next`.
+inline Decoded_frame decode_frame(const Stream_header& header, const Frame_record& record, int level = -1,
+                                  const Reference_surface* previous = nullptr, const Reference_surface* next = nullptr) {
+  return internal::decode_frame(header, record, level, {{previous, next}}, nullptr);
 }
 
 }  // namespace Isosurface_compression

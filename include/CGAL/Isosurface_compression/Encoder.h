@@ -2,10 +2,14 @@
 // The isosurface encoder: a sequence of (volume, isovalue) frames to one stream.
 // Coding_mode::frame_by_frame codes every frame statically (Static_encoder.h).
 // Coding_mode::motion_prediction (the text's sections 2.3-2.4): after the first frame, each
-// frame is also coded as a P-frame predicted from the previous decoded frame
-// (internal/Predicted_coding.h), and the encoder keeps whichever of the two codings is
-// smaller (so a frame the previous one does not explain costs what static coding costs); an
-// I-frame every `gop` frames lets a decoder enter the stream there.
+// reference frame is also coded as a P-frame predicted from the previous decoded reference
+// frame, and each other frame as a B-frame predicted from the decoded reference frames before
+// and after it (internal/Predicted_coding.h); the encoder keeps whichever of that and static
+// coding is smaller (so a frame the references do not explain costs what static coding
+// costs). Frame order: every (b_frames + 1)-th frame, the last and each forced I-frame (an
+// I-frame every `gop` frames, where a decoder can enter the stream) are reference frames;
+// each is coded before the frames displayed between it and the reference frame before
+// (Stream.h), so those are predicted from both.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_ENCODER_H
 #define CGAL_ISOSURFACE_COMPRESSION_ENCODER_H
 
@@ -18,6 +22,7 @@
 #include <CGAL/Isosurface_compression/internal/Predicted_coding.h>
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -38,35 +43,82 @@ struct Encoded_stream {
   std::vector<Frame_statistics> frames;
 };
 
+/// Whether frame i (display order) of `count` is a reference frame under `options`.
+inline bool is_reference_frame(std::size_t i, std::size_t count, const Encoder_options& options) {
+  if (options.mode != Coding_mode::motion_prediction) return true;
+  const bool forced_intra = options.gop > 0 && i % options.gop == 0;
+  return forced_intra || i % (options.b_frames + 1) == 0 || i + 1 == count;
+}
+
+/// The display indices of `count` frames in coding order: each reference frame, then the
+/// frames displayed between the reference frame before and it.
+inline std::vector<std::size_t> coding_order(std::size_t count, const Encoder_options& options) {
+  std::vector<std::size_t> order;
+  std::size_t previous = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (!is_reference_frame(i, count, options)) continue;
+    order.push_back(i);
+    for (std::size_t b = i > 0 ? previous + 1 : i; b < i; ++b) order.push_back(b);
+    previous = i;
+  }
+  return order;
+}
+
 /// Codes a sequence of frames (all volumes of the same dimensions) into one stream.
-/// `visit(i)` is called after frame i (progress reporting).
+/// `visit(i)` is called after frame i (display index; progress reporting), in coding order.
 template <class Visit>
 Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Inside inside,
                                   const Encoder_options& options, Visit&& visit) {
   check_options(options);
   if (frames.empty()) throw Invalid_input("no frame to encode");
   const Scalar_grid& first = *frames.front().volume;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (frames[i].volume->dims != first.dims)
+      throw Invalid_input("frame " + std::to_string(i) + " has other dimensions than frame 0");
   Stream_contents s{stream_header(first, inside), {}};
   Encoded_stream out;
-  std::optional<Reference_surface> reference;
-  std::map<Cell_key, internal::Block_motion> motion_field;  // the last estimated one, search candidates
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const Scalar_grid& v = *frames[i].volume;
-    if (v.dims != first.dims)
-      throw Invalid_input("frame " + std::to_string(i) + " has other dimensions than frame 0");
-    const Signed_field field(v, frames[i].isovalue, inside);
+  // A decoded reference frame and the squared distance to it (not moved: the distance's
+  // search tree points into it).
+  struct Reference {
+    Reference_surface surface;
+    internal::Squared_distance_approximant distance;
+    std::size_t display_index;
+    Reference(const Encoded_frame& f, std::size_t i)
+        : surface(f.signs, f.cells, f.decoded_surface()), distance(surface.surface()), display_index(i) {}
+  };
+  std::unique_ptr<Reference> earlier, latest;  // the two last reference frames coded
+  std::map<Cell_key, internal::Block_motion> motion_field;  // the last P-frame's, search candidates
+  const bool predictive = options.mode == Coding_mode::motion_prediction;
+  for (std::size_t i : coding_order(frames.size(), options)) {
+    const Signed_field field(*frames[i].volume, frames[i].isovalue, inside);
     const internal::Frame_analysis a(field);
     Encoded_frame f = internal::encode_intra(a, frames[i].isovalue, options);
+    const bool reference = is_reference_frame(i, frames.size(), options);
     const bool forced_intra = options.gop > 0 && i % options.gop == 0;
-    if (options.mode == Coding_mode::motion_prediction && !forced_intra && reference) {
-      internal::Squared_distance_approximant previous(reference->surface());
-      Encoded_frame p = internal::encode_predicted(a, frames[i].isovalue, options, *reference, previous, motion_field);
-      const std::size_t intra_bytes = f.statistics.section_bytes(), predicted_bytes = p.statistics.section_bytes();
-      if (predicted_bytes < intra_bytes) f = std::move(p);
+    std::optional<Encoded_frame> p;
+    if (predictive && reference && !forced_intra && latest) {
+      p = internal::encode_predicted(a, frames[i].isovalue, options, {{&latest->surface, nullptr}},
+                                     {internal::Motion_reference{&latest->distance, &motion_field, 1}}, &motion_field);
+    } else if (!reference) {
+      // The B-frame's share of the distance between its references scales the P-frame's field.
+      const double share = double(i - earlier->display_index) / double(latest->display_index - earlier->display_index);
+      p = internal::encode_predicted(a, frames[i].isovalue, options, {{&earlier->surface, &latest->surface}},
+                                     {internal::Motion_reference{&earlier->distance, &motion_field, share},
+                                      internal::Motion_reference{&latest->distance, &motion_field, share - 1}},
+                                     nullptr);
+    }
+    if (p) {
+      const std::size_t intra_bytes = f.statistics.section_bytes(), predicted_bytes = p->statistics.section_bytes();
+      if (predicted_bytes < intra_bytes) f = std::move(*p);
       f.statistics.intra_bytes = intra_bytes;
       f.statistics.predicted_bytes = predicted_bytes;
     }
-    if (options.mode == Coding_mode::motion_prediction) reference.emplace(f.signs, f.cells, f.decoded_surface());
+    f.record.reference = f.statistics.reference = reference;
+    f.statistics.display_index = i;
+    if (predictive && reference) {
+      earlier = std::move(latest);
+      latest = std::make_unique<Reference>(f, i);
+    }
     out.frames.push_back(f.statistics);
     s.frames.push_back(std::move(f.record));
     visit(i);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The options of the isosurface encoder and their check: quantization steps (in voxels, the
 // tangential step = tangential_factor * normal step) or a rate target, the coding mode and,
-// for motion prediction, the block motion search and the likelihood ellipsoid of the vertex
+// for motion prediction, the frame order (GOP, B-frames), the block motion search and the likelihood ellipsoid of the vertex
 // prediction. check_options() refuses what the stream cannot represent or the coder cannot
 // use.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_ENCODER_OPTIONS_H
@@ -17,6 +17,9 @@ namespace Isosurface_compression {
 
 /// Smallest step the codec accepts (keeps every quantized residual below 2^24).
 constexpr double min_quantization_step = 1e-6;
+
+/// Most B-frames between two reference frames.
+constexpr std::size_t max_b_frames = 16;
 
 /// Block motion estimation (internal/Motion_estimation.h).
 struct Motion_options {
@@ -58,6 +61,8 @@ struct Encoder_options {
   Coding_mode mode = Coding_mode::motion_prediction;
   /// Motion prediction: an I-frame every `gop` frames (0: only the first frame is forced).
   std::size_t gop = 0;
+  /// Motion prediction: B-frames between two reference frames (Encoder.h: the frame order).
+  std::size_t b_frames = 0;
   /// Quantization step of the motion vector components, in voxels.
   double motion_step = 1.0 / 64;
   /// P-frames: code the connectivity in the contexts of the motion-compensated predicted
@@ -80,6 +85,7 @@ inline void check_options(const Encoder_options& o) {
     throw Invalid_input("bits per vertex must be a finite number >= 0");
   if (o.bits_per_vertex > 0 && o.mode == Coding_mode::motion_prediction)
     throw Invalid_input("a bits-per-vertex target needs frame-by-frame coding; give a step instead");
+  if (o.b_frames > max_b_frames) throw Invalid_input("at most 16 B-frames between two reference frames");
   if (!(o.motion_step >= min_quantization_step && o.motion_step <= 1))
     throw Invalid_input("motion quantization step must be in [1e-6, 1] voxel");
   if (o.motion.block_size < 2 || o.motion.block_size > 128)

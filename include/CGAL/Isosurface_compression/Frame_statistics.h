@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// What the encoder reports per frame: its type, vertex count, the bytes of every section
-// (connectivity, geometry, triangulation flips, P-frame parameters and motion), the P-frame's
-// blocks and predicted vertices, the bytes of both codings the encoder compared, and the
-// quantization steps.
+// What the encoder reports per frame (in coding order): its type, display index, vertex
+// count, the bytes of every section (connectivity, geometry, triangulation flips, P- and
+// B-frame parameters and motion), the P- and B-frame's blocks by mode and predicted vertices,
+// the bytes of both codings the encoder compared, and the quantization steps.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_FRAME_STATISTICS_H
 #define CGAL_ISOSURFACE_COMPRESSION_FRAME_STATISTICS_H
 
@@ -15,14 +15,21 @@ namespace Isosurface_compression {
 
 struct Frame_statistics {
   Frame_type type = Frame_type::intra;
+  bool reference = true;
+  /// The frame's index in the input sequence (B-frames are coded after the next reference).
+  std::size_t display_index = 0;
   std::size_t vertices = 0;
   /// geometry_bytes: the static (I-frame) or unpredicted (P-frame) vertex residuals.
   std::size_t point_bytes = 0, leaf_bytes = 0, geometry_bytes = 0, diagonal_bytes = 0;
   /// P-frames: prediction parameters and motion vectors, predicted vertex residuals.
   std::size_t parameter_bytes = 0, motion_bytes = 0, predicted_geometry_bytes = 0;
-  /// P-frames: blocks holding vertices, those with a motion vector, predicted vertices.
+  /// P- and B-frames: blocks holding vertices, those with a motion vector, predicted vertices.
   std::size_t blocks = 0, predicted_blocks = 0, predicted_vertices = 0;
-  /// Section bytes of the two codings the encoder compared (0 where not tried).
+  /// B-frames: the predicted blocks with a vector to the next reference only and with both,
+  /// the vertices predicted from both.
+  std::size_t backward_blocks = 0, bidirectional_blocks = 0, bidirectional_vertices = 0;
+  /// Section bytes of the two codings the encoder compared (0 where not tried; a B-frame's
+  /// place compares static coding with B-frame coding).
   std::size_t intra_bytes = 0, predicted_bytes = 0;
   /// P-frames: the connectivity bytes of the static coding (without predicted-sign contexts).
   std::size_t intra_connectivity_bytes = 0;

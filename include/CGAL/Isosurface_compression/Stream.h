@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The stream container of the isosurface codec (all integers little-endian).
 //
-//   header   "ISOC"  u16 version (5)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//   header   "ISOC"  u16 version (6)  u8 grid exponent n  u8 inside (0 above, 1 below)
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
 //   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
-//            previous frame)  f64 isovalue  f64 normal step  f64 tangential step
+//            previous reference frame, 2 = B-frame: predicted from the two last reference
+//            frames; bit 7 set: not a reference frame)  f64 isovalue  f64 normal step  f64 tangential step
 //            u32 vertex count
 //            u8 section count, then per section u32 length, then the sections' bytes
 //            (I-frame: connectivity points, leaf bits, geometry, triangulation flips;
-//             P-frame: connectivity points, leaf bits, prediction parameters, motion
+//             P- and B-frame: connectivity points, leaf bits, prediction parameters, motion
 //             vectors, predicted geometry, unpredicted geometry, triangulation flips)
 //   trailer  u32 CRC-32 (zlib) of every byte before it
 //   P-frame prediction parameters (internal::Prediction_parameters writes and reads them):
@@ -25,7 +26,15 @@
 // prediction parameters: 1 = tangential and normal components, 0 = normal only). Version 5 codes the motion of variable-size blocks: the prediction
 // parameters' block size is the smallest block, followed by the macroblock size (u8), and the
 // motion section holds each macroblock's octree split flags (internal/Motion_coder.h). Streams of other
-// versions are refused with a message naming both versions. Every read is bounds-checked; sizes are validated before any allocation that depends
+// versions are refused with a message naming both versions.
+// Version 6 adds B-frames and the frame order. Reference frames (I and P) are displayed in
+// coding order; the non-reference frames coded after a reference frame R are displayed, in
+// coding order, between the reference frame before R and R (so a decoder holds back one
+// frame, R, until the next reference frame; the stream needs no display index). A B-frame
+// is a non-reference frame predicted from both (its motion section holds two vectors per
+// block, internal/Motion_coder.h); a non-reference I-frame is a B-frame's place coded
+// statically. P-frames are reference frames, B-frames are not, and a non-reference frame
+// needs two reference frames before it. Every read is bounds-checked; sizes are validated before any allocation that depends
 // on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
@@ -48,9 +57,9 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-constexpr std::uint16_t stream_version = 5;
+constexpr std::uint16_t stream_version = 6;
 
-enum class Frame_type : std::uint8_t { intra = 0, predicted = 1 };
+enum class Frame_type : std::uint8_t { intra = 0, predicted = 1, bidirectional = 2 };
 
 struct Stream_header {
   int exponent = 1;
@@ -61,6 +70,8 @@ struct Stream_header {
 
 struct Frame_record {
   Frame_type type = Frame_type::intra;
+  /// A reference frame is what later P- and B-frames predict from (Stream.h: the frame order).
+  bool reference = true;
   double isovalue = 0;
   double normal_step = 0, tangential_step = 0;
   std::uint32_t vertex_count = 0;
@@ -136,6 +147,8 @@ inline std::uint32_t crc32_of(const std::uint8_t* data, std::size_t size) {
 
 inline std::size_t section_count_of(Frame_type t) { return t == Frame_type::intra ? 4 : 7; }
 
+constexpr std::uint8_t non_reference_bit = 0x80;  // of the frame type byte
+
 }  // namespace internal
 
 /// The bytes of a stream.
@@ -149,7 +162,7 @@ inline std::vector<std::uint8_t> write_stream(const Stream_contents& s) {
   for (auto d : s.header.spacing) w.put(d);
   w.put(std::uint32_t(s.frames.size()));
   for (const Frame_record& f : s.frames) {
-    w.put(std::uint8_t(f.type));
+    w.put(std::uint8_t(std::uint8_t(f.type) | (f.reference ? 0 : internal::non_reference_bit)));
     w.put(f.isovalue);
     w.put(f.normal_step);
     w.put(f.tangential_step);
@@ -196,11 +209,20 @@ inline Stream_contents read_stream(const std::uint8_t* data, std::size_t size) {
   constexpr std::size_t min_frame_bytes = 1 + 8 * 3 + 4 + 1;
   if (frames > r.remaining() / min_frame_bytes) throw Corrupt_stream("absurd frame count");
   s.frames.resize(frames);
+  std::size_t references = 0;
   for (Frame_record& f : s.frames) {
-    const auto type = r.get<std::uint8_t>("a frame type");
-    if (type != std::uint8_t(Frame_type::intra) && type != std::uint8_t(Frame_type::predicted))
+    const auto type_byte = r.get<std::uint8_t>("a frame type");
+    const auto type = std::uint8_t(type_byte & ~internal::non_reference_bit);
+    if (type > std::uint8_t(Frame_type::bidirectional))
       throw Corrupt_stream("unknown frame type " + std::to_string(type));
     f.type = Frame_type(type);
+    f.reference = (type_byte & internal::non_reference_bit) == 0;
+    if (f.reference != (f.type != Frame_type::bidirectional) && f.type != Frame_type::intra)
+      throw Corrupt_stream(f.reference ? "a B-frame marked as a reference frame"
+                                       : "a P-frame marked as a non-reference frame");
+    references += f.reference;
+    if (!f.reference && references < 2)
+      throw Corrupt_stream("a non-reference frame before the second reference frame");
     f.isovalue = r.get<double>("an isovalue");
     f.normal_step = r.get<double>("a quantization step");
     f.tangential_step = r.get<double>("a quantization step");
@@ -220,9 +242,25 @@ inline Stream_contents read_stream(const std::uint8_t* data, std::size_t size) {
   return s;
 }
 
+/// The display index of each frame of `frames` (coding order; Stream.h: the frame order).
+inline std::vector<std::size_t> display_indices(const std::vector<Frame_record>& frames) {
+  std::vector<std::size_t> out(frames.size());
+  std::size_t next = 0, held = frames.size();  // the reference frame not displayed yet
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (!frames[i].reference) {
+      out[i] = next++;
+      continue;
+    }
+    if (held < frames.size()) out[held] = next++;
+    held = i;
+  }
+  if (held < frames.size()) out[held] = next;
+  return out;
+}
+
 namespace internal {
 
-/// The parameters a P-frame's decoder needs besides the steps (its third section).
+/// The parameters a P- or B-frame's decoder needs besides the steps (its third section).
 struct Prediction_parameters {
   bool predicted_sign_contexts = true;
   bool tangential_prediction = true;

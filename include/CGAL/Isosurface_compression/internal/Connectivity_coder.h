@@ -39,6 +39,11 @@ struct Predicted_sign {
   bool lattice;  // the previous sign at the lattice point nearest to the displaced point
 };
 
+/// The motion of a block towards a P-frame's reference, or towards a B-frame's previous and
+/// next reference (voxels; none: that reference is not used; neither: the first reference
+/// unmoved).
+using Compensating_motion = std::array<std::optional<Vec3>, 2>;
+
 /// The predicted signs of a P-frame's lattice points, in whose contexts its connectivity is
 /// coded: what the coder asks of Motion_compensated_signs (Sign_prediction.h), an interface
 /// so that static coding does not depend on the time-varying stages.
@@ -47,10 +52,10 @@ public:
   virtual ~Predicted_signs() = default;
   /// The first octree level whose points are predicted.
   virtual int first_level() const = 0;
-  /// The motion of the block of the cell at `cell_origin`, in voxels; none: unmoved.
-  virtual std::optional<Vec3> motion_of(const std::array<std::uint32_t, 3>& cell_origin) const = 0;
+  /// The motion of the block of the cell at `cell_origin`.
+  virtual Compensating_motion motion_of(const std::array<std::uint32_t, 3>& cell_origin) const = 0;
   /// The two predicted signs (true = inside) of lattice point q in a block moved by `motion`.
-  virtual Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const std::optional<Vec3>& motion) const = 0;
+  virtual Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const Compensating_motion& motion) const = 0;
 };
 
 /// The two arithmetic-coded connectivity streams.
@@ -180,7 +185,7 @@ std::vector<Cell_key> traverse_octree(Sign_grid& signs, Sign_grid& known, int le
         return std::array<std::uint32_t, 3>{{o[0] + a[0] * half, o[1] + a[1] * half,
                                              o[2] + a[2] * half}};
       };
-      const std::optional<Vec3> motion = prediction ? prediction->motion_of(o) : std::nullopt;
+      const Compensating_motion motion = prediction ? prediction->motion_of(o) : Compensating_motion{};
       std::array<std::int8_t, 27> predicted;  // of the sub-grid points, -1: not yet computed
       predicted.fill(-1);
       auto predicted_sign = [&](const std::array<unsigned, 3>& a) {

@@ -15,6 +15,11 @@
 // code_integer() in a context set per component and number of neighbours with motion. With
 // L = 0 (B = b) there are no split flags: one vector per fixed-size block. Depth-first order
 // codes the -x, -y, -z neighbours of a leaf's origin before the leaf.
+// A B-frame's leaf codes that for each of its two references in turn (its mode: static,
+// forward, backward or bidirectional), the second reference's motion bit in contexts of its
+// own (and of the first one's bit: 20 contexts), its components predicted from the
+// neighbours' vectors to the same reference in context sets of their own; a P-frame's
+// coding is the first reference's alone.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_CODER_H
 #define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_CODER_H
 
@@ -35,16 +40,21 @@ namespace internal {
 /// A quantized motion vector (units: the motion step); none for a no-motion block.
 using Quantized_motion = std::optional<std::array<std::int32_t, 3>>;
 
+/// A block's motion towards each reference: a P-frame's (the second is none) or a B-frame's
+/// previous and next reference frame. Neither: a static block.
+using Block_vectors = std::array<Quantized_motion, 2>;
+
 /// Codes (encoder) or decodes (decoder) `motion[i]` and `leaf_level[i]` (its leaf's edge is
 /// 2^leaf_level[i] unit blocks) of the unit block `units[i]` (sorted keys), in macroblocks of
-/// 2^split_levels units. The encoder's leaf levels must describe an octree partition whose
-/// leaves have one motion each; they are rewritten to the coded (canonical) ones. Decoded
-/// components beyond `limit` in magnitude throw Corrupt_stream.
+/// 2^split_levels units, with `references` (1: P-frame, 2: B-frame) vectors per block. The
+/// encoder's leaf levels must describe an octree partition whose leaves have one motion each;
+/// they are rewritten to the coded (canonical) ones. Decoded components beyond `limit` in
+/// magnitude throw Corrupt_stream.
 template <class Coder>
-void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned split_levels,
-                 std::vector<Quantized_motion>& motion, std::vector<std::uint8_t>& leaf_level, std::int32_t limit) {
-  std::array<Adaptive_bit_model, 10> flag;
-  std::array<std::array<Integer_models, 4>, 3> component;
+void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned split_levels, unsigned references,
+                 std::vector<Block_vectors>& motion, std::vector<std::uint8_t>& leaf_level, std::int32_t limit) {
+  std::array<std::array<Adaptive_bit_model, 20>, 2> flag;
+  std::array<std::array<std::array<Integer_models, 4>, 3>, 2> component;
   std::vector<std::array<Adaptive_bit_model, 4>> split(split_levels);
   std::vector<bool> coded(units.size(), false);
   auto find = [&](const std::array<std::uint32_t, 3>& u) -> std::ptrdiff_t {
@@ -65,14 +75,17 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
     return out;
   };
   auto code_leaf = [&](const std::array<std::uint32_t, 3>& o, unsigned level, const std::vector<std::size_t>& list) {
-    std::vector<std::array<std::int32_t, 3>> moving;
     const std::vector<std::size_t> present = neighbours_of(o);
-    for (std::size_t i : present)
-      if (motion[i]) moving.push_back(*motion[i]);
-    const unsigned context = unsigned(present.size() * (present.size() + 1) / 2 + moving.size());
-    Quantized_motion value;
-    if (coder.code(motion[list.front()].has_value(), flag[context])) {
-      std::array<std::int32_t, 3> v = motion[list.front()] ? *motion[list.front()] : std::array<std::int32_t, 3>{{0, 0, 0}};
+    Block_vectors value;
+    for (unsigned r = 0; r < references; ++r) {
+      std::vector<std::array<std::int32_t, 3>> moving;
+      for (std::size_t i : present)
+        if (motion[i][r]) moving.push_back(*motion[i][r]);
+      const unsigned context = unsigned(present.size() * (present.size() + 1) / 2 + moving.size() +
+                                        (r > 0 && value[0] ? 10 : 0));
+      const Quantized_motion& m = motion[list.front()][r];
+      if (!coder.code(m.has_value(), flag[r][context])) continue;
+      std::array<std::int32_t, 3> v = m ? *m : std::array<std::int32_t, 3>{{0, 0, 0}};
       for (int a = 0; a < 3; ++a) {
         std::vector<std::int32_t> c;
         for (const auto& n : moving) c.push_back(n[a]);
@@ -80,11 +93,11 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
         const std::int64_t predicted =
             c.empty() ? 0 : c.size() == 2 ? (std::int64_t(c[0]) + c[1]) >> 1 : c[c.size() / 2];
         const std::int64_t decoded =
-            predicted + code_integer(coder, std::int32_t(v[a] - predicted), component[a][moving.size()]);
+            predicted + code_integer(coder, std::int32_t(v[a] - predicted), component[r][a][moving.size()]);
         if (decoded > limit || decoded < -limit) throw Corrupt_stream("a motion vector exceeds the grid");
         v[a] = std::int32_t(decoded);
       }
-      value = v;
+      value[r] = v;
     }
     for (std::size_t i : list) {
       motion[i] = value;
@@ -130,22 +143,22 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
 }
 
 /// The motion section of the unit blocks `units` (sorted keys) in macroblocks of
-/// 2^split_levels units, each unit's leaf edge 2^leaf_level units.
+/// 2^split_levels units, each unit's leaf edge 2^leaf_level units, `references` vectors each.
 inline std::vector<std::uint8_t> encode_motion(const std::vector<Cell_key>& units, unsigned split_levels,
-                                               std::vector<Quantized_motion> motion,
+                                               unsigned references, std::vector<Block_vectors> motion,
                                                std::vector<std::uint8_t> leaf_level, std::int32_t limit) {
   Bit_encoder coder;
-  code_motion(coder, units, split_levels, motion, leaf_level, limit);
+  code_motion(coder, units, split_levels, references, motion, leaf_level, limit);
   return coder.coder.finish();
 }
 
-inline std::vector<Quantized_motion> decode_motion(const std::vector<std::uint8_t>& bytes,
-                                                   const std::vector<Cell_key>& units, unsigned split_levels,
-                                                   std::int32_t limit) {
-  std::vector<Quantized_motion> motion(units.size());
+inline std::vector<Block_vectors> decode_motion(const std::vector<std::uint8_t>& bytes,
+                                                const std::vector<Cell_key>& units, unsigned split_levels,
+                                                unsigned references, std::int32_t limit) {
+  std::vector<Block_vectors> motion(units.size());
   std::vector<std::uint8_t> leaf_level(units.size(), 0);
   Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
-  code_motion(coder, units, split_levels, motion, leaf_level, limit);
+  code_motion(coder, units, split_levels, references, motion, leaf_level, limit);
   return motion;
 }
 

@@ -42,6 +42,13 @@
 // is split where the children's bits plus one split flag are below its own (bottom-up, i.e.
 // the rate-optimal pruning of the tree under the rate model). Distortion does not enter: it is
 // fixed by the quantization steps, so minimizing the rate is the rate-distortion choice.
+// B-frames: each node is registered to both references (the previous and the next reference
+// frame) and takes the cheapest of four modes under the same rate model: static, forward or
+// backward (one vector, bits as above) or bidirectional (both vectors; the prediction is the
+// mean of the two, whose error, for independent errors e_p and e'_p, is sqrt(e_p^2 + e'_p^2) / 2
+// in the residual term); each mode codes one motion bit per reference. The previous P-frame's
+// field, scaled by the B-frame's share of the distance between the references (negated
+// towards the next one), adds search candidates.
 // Sign convention: p + T lies on the previous surface, so a shape that moved by m gives
 // T = -m. Complexity: per block, O(iterations * |P_j|) approximant look-ups, each lazily
 // fitting at most once.
@@ -201,14 +208,12 @@ public:
 
   double rms_error(const Eigen::Vector3d& T) const { return std::sqrt(cost(T, points_.size(), -1)); }
 
-  /// The model bits of the block's vertices predicted with motion T (Motion_estimation.h, 3.).
-  double residual_bits(const Eigen::Vector3d& T, double normal_step) const {
-    double bits = 0;
-    for (const Eigen::Vector3d& p : points_) {
-      const double e = std::sqrt(std::min(registration_truncation, d2_.squared_distance(p + T)));
-      bits += std::min(static_vertex_bits, 1 + 3 * std::log2(1 + e / normal_step));
-    }
-    return bits;
+  /// The distances of the block's vertices moved by T, truncated at 1 voxel.
+  std::vector<double> errors(const Eigen::Vector3d& T) const {
+    std::vector<double> e;
+    for (const Eigen::Vector3d& p : points_)
+      e.push_back(std::sqrt(std::min(registration_truncation, d2_.squared_distance(p + T))));
+    return e;
   }
   std::size_t size() const { return points_.size(); }
 
@@ -220,22 +225,39 @@ private:
   std::vector<Eigen::Vector3d> points_;
 };
 
+/// The model bits of vertices predicted with errors `e` (Motion_estimation.h, 3.).
+inline double residual_bits(const std::vector<double>& e, double normal_step) {
+  double bits = 0;
+  for (double x : e) bits += std::min(Block_registration::static_vertex_bits, 1 + 3 * std::log2(1 + x / normal_step));
+  return bits;
+}
+
+/// A reference frame the motion is estimated against: the squared distance to its decoded
+/// surface and, if given, a motion field whose vectors times `candidate_scale` are search
+/// candidates (the previous P-frame's).
+struct Motion_reference {
+  Squared_distance_approximant* distance = nullptr;
+  const std::map<Cell_key, Block_motion>* candidates = nullptr;
+  double candidate_scale = 1;
+};
+
 /// Estimates the motion of every unit block (edge options.min_block_size) holding points, with
-/// the octree split of the macroblocks. `points` are the new frame's vertices (lattice units),
-/// `units[i]` the unit block key of point i; `previous` approximates the squared distance to
-/// the previous decoded surface; `previous_field`, if given, the motions estimated for the
-/// previous frame (candidates of the search). Returns the motions by unit block key (the units
-/// of one leaf share it; Block_motion::size is the leaf's edge).
-inline std::map<Cell_key, Block_motion> estimate_block_motion(
+/// the octree split of the macroblocks and each leaf's mode, against one reference (a P-frame)
+/// or two (a B-frame's previous and next one). `points` are the new frame's vertices (lattice
+/// units), `units[i]` the unit block key of point i. Returns, per reference, the motions by
+/// unit block key (the units of one leaf share them; Block_motion::size is the leaf's edge,
+/// has_motion whether the leaf's mode uses that reference).
+inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
     const std::vector<Vec3>& points, const std::vector<Cell_key>& units,
-    Squared_distance_approximant& previous, const Motion_options& options,
-    const std::map<Cell_key, Block_motion>* previous_field = nullptr, const Motion_rate& rate = {}) {
+    const std::vector<Motion_reference>& references, const Motion_options& options, const Motion_rate& rate = {}) {
   std::map<Cell_key, std::vector<std::uint32_t>> members;
   for (std::uint32_t i = 0; i < points.size(); ++i) members[units[i]].push_back(i);
-  std::map<Cell_key, Block_motion> out;
+  const std::size_t count = references.size();
+  std::vector<std::map<Cell_key, Block_motion>> out(count);
   const unsigned b = options.min_block_size;
-  if (previous.empty()) {
-    for (const auto& m : members) out[m.first] = Block_motion{false, Eigen::Vector3d::Zero(), 0, b};
+  if (std::all_of(references.begin(), references.end(), [](const Motion_reference& r) { return r.distance->empty(); })) {
+    for (auto& field : out)
+      for (const auto& m : members) field[m.first] = Block_motion{false, Eigen::Vector3d::Zero(), 0, b};
     return out;
   }
   unsigned split_levels = 0;
@@ -245,57 +267,80 @@ inline std::map<Cell_key, Block_motion> estimate_block_motion(
     const auto it = field.find(cell_key(u[0], u[1], u[2]));
     return it != field.end() && it->second.has_motion ? &it->second : nullptr;
   };
-  // The estimated units of the earlier macroblocks -x, -y, -z of unit o.
-  auto neighbours = [&](const Unit& o) {
+  // The estimated vectors towards reference r of the earlier macroblocks -x, -y, -z of unit o.
+  auto neighbours = [&](const Unit& o, std::size_t r) {
     std::vector<Eigen::Vector3d> v;
     for (int a = 0; a < 3; ++a) {
       if (o[a] == 0) continue;
       Unit n = o;
       --n[a];
-      if (const Block_motion* m = motion_at(out, n)) v.push_back(m->translation);
+      if (const Block_motion* m = motion_at(out[r], n)) v.push_back(m->translation);
     }
     return v;
   };
+  using Parents = std::array<const Eigen::Vector3d*, 2>;
   struct Choice {
     double bits = 0;
-    std::vector<std::pair<Cell_key, Block_motion>> units;
+    std::vector<std::pair<Cell_key, std::array<Block_motion, 2>>> units;
   };
   // Node of edge 2^level units at unit origin o holding `list` (unit keys, non-empty).
   auto solve = [&](auto& self, const Unit& o, unsigned level, const std::vector<Cell_key>& list,
-                   const Eigen::Vector3d* parent) -> Choice {
+                   const Parents& parents) -> Choice {
     std::vector<std::uint32_t> node_points;
     for (Cell_key u : list) node_points.insert(node_points.end(), members[u].begin(), members[u].end());
-    Block_registration r(previous, points, node_points, options);
-    std::vector<Eigen::Vector3d> candidates = neighbours(o);
-    Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // what the motion coder predicts from
-    if (parent) {
-      predicted = *parent;
-    } else if (!candidates.empty()) {
-      for (int a = 0; a < 3; ++a) {
-        std::vector<double> c;
-        for (const auto& v : candidates) c.push_back(v[a]);
-        std::sort(c.begin(), c.end());
-        predicted[a] = c.size() == 2 ? 0.5 * (c[0] + c[1]) : c[c.size() / 2];
+    std::array<Block_motion, 2> m;
+    std::array<std::vector<double>, 2> errors;
+    std::array<std::array<double, 3>, 2> motion_bits{};  // per component
+    std::array<bool, 2> usable{{false, false}};
+    for (std::size_t r = 0; r < count; ++r) {
+      m[r].size = b << level;
+      if (references[r].distance->empty()) continue;
+      Block_registration registration(*references[r].distance, points, node_points, options);
+      std::vector<Eigen::Vector3d> candidates = neighbours(o, r);
+      Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // what the motion coder predicts from
+      if (parents[r]) {
+        predicted = *parents[r];
+      } else if (!candidates.empty()) {
+        for (int a = 0; a < 3; ++a) {
+          std::vector<double> c;
+          for (const auto& v : candidates) c.push_back(v[a]);
+          std::sort(c.begin(), c.end());
+          predicted[a] = c.size() == 2 ? 0.5 * (c[0] + c[1]) : c[c.size() / 2];
+        }
       }
+      if (parents[r]) candidates.push_back(*parents[r]);
+      if (references[r].candidates) {
+        const std::uint32_t half = level > 0 ? 1u << (level - 1) : 0;
+        for (const Unit& u : {o, Unit{{o[0] + half, o[1] + half, o[2] + half}}})
+          if (const Block_motion* c = motion_at(*references[r].candidates, u))
+            candidates.push_back(references[r].candidate_scale * c->translation);
+      }
+      m[r].translation = registration.gauss_newton(registration.integer_search(candidates));
+      m[r].rms_error = registration.rms_error(m[r].translation);
+      usable[r] = m[r].rms_error <= options.max_registration_error;
+      errors[r] = registration.errors(m[r].translation);
+      for (int a = 0; a < 3; ++a)
+        motion_bits[r][a] = 1 + 2 * std::log2(1 + std::abs(m[r].translation[a] - predicted[a]) / rate.motion_step);
     }
-    if (parent) candidates.push_back(*parent);
-    if (previous_field) {
-      const std::uint32_t half = level > 0 ? 1u << (level - 1) : 0;
-      for (const Unit& u : {o, Unit{{o[0] + half, o[1] + half, o[2] + half}}})
-        if (const Block_motion* m = motion_at(*previous_field, u)) candidates.push_back(m->translation);
+    // The modes: bit r of `mode` set = predicted from reference r; 0 = static.
+    const double flags = double(count);
+    double best_bits = flags + Block_registration::static_vertex_bits * double(node_points.size());
+    unsigned best_mode = 0;
+    for (unsigned mode = 1; mode < (1u << count); ++mode) {
+      if (((mode & 1) && !usable[0]) || ((mode & 2) && !usable[1])) continue;
+      std::vector<double> e = errors[mode == 2];
+      if (mode == 3)
+        for (std::size_t p = 0; p < e.size(); ++p) e[p] = 0.5 * std::sqrt(e[p] * e[p] + errors[1][p] * errors[1][p]);
+      double bits = flags + residual_bits(e, rate.normal_step);
+      for (std::size_t r = 0; r < count; ++r)
+        if ((mode >> r) & 1u)
+          for (double x : motion_bits[r]) bits += x;
+      if (bits < best_bits) std::tie(best_bits, best_mode) = std::make_pair(bits, mode);
     }
-    Block_motion m;
-    m.size = b << level;
-    m.translation = r.gauss_newton(r.integer_search(candidates));
-    m.rms_error = r.rms_error(m.translation);
-    const double static_bits = 1 + Block_registration::static_vertex_bits * double(r.size());
-    double predicted_bits = 1 + r.residual_bits(m.translation, rate.normal_step);
-    for (int a = 0; a < 3; ++a)
-      predicted_bits += 1 + 2 * std::log2(1 + std::abs(m.translation[a] - predicted[a]) / rate.motion_step);
-    m.has_motion = m.rms_error <= options.max_registration_error && predicted_bits < static_bits;
+    for (std::size_t r = 0; r < count; ++r) m[r].has_motion = (best_mode >> r) & 1u;
     const bool splittable = level > 0 && list.size() > 1;
     Choice leaf;
-    leaf.bits = (m.has_motion ? predicted_bits : static_bits) + (splittable ? 1 : 0);
+    leaf.bits = best_bits + (splittable ? 1 : 0);
     for (Cell_key u : list) leaf.units.emplace_back(u, m);
     if (!splittable) return leaf;
     std::array<std::vector<Cell_key>, 8> children;
@@ -305,13 +350,14 @@ inline std::map<Cell_key, Block_motion> estimate_block_motion(
       for (int a = 0; a < 3; ++a) c |= ((u[a] - o[a]) >> (level - 1) & 1u) << a;
       children[c].push_back(k);
     }
+    const Parents child_parents{{count > 0 ? &m[0].translation : nullptr, count > 1 ? &m[1].translation : nullptr}};
     Choice split;
     split.bits = 1;
     for (unsigned c = 0; c < 8 && split.bits < leaf.bits; ++c) {
       if (children[c].empty()) continue;
       Unit child = o;
       for (int a = 0; a < 3; ++a) child[a] += ((c >> a) & 1u) << (level - 1);
-      Choice ch = self(self, child, level - 1, children[c], &m.translation);
+      Choice ch = self(self, child, level - 1, children[c], child_parents);
       split.bits += ch.bits;
       split.units.insert(split.units.end(), ch.units.begin(), ch.units.end());
     }
@@ -325,9 +371,19 @@ inline std::map<Cell_key, Block_motion> estimate_block_motion(
   for (const auto& [key, list] : macroblocks) {
     Unit o = cell_origin(key);
     for (auto& c : o) c <<= split_levels;
-    for (auto& [unit, motion] : solve(solve, o, split_levels, list, nullptr).units) out[unit] = motion;
+    for (auto& [unit, motion] : solve(solve, o, split_levels, list, Parents{{nullptr, nullptr}}).units)
+      for (std::size_t r = 0; r < count; ++r) out[r][unit] = motion[r];
   }
   return out;
+}
+
+/// The same against one reference, `previous`, with `previous_field` (if given) the previous
+/// frame's motions as search candidates.
+inline std::map<Cell_key, Block_motion> estimate_block_motion(
+    const std::vector<Vec3>& points, const std::vector<Cell_key>& units, Squared_distance_approximant& previous,
+    const Motion_options& options, const std::map<Cell_key, Block_motion>* previous_field = nullptr,
+    const Motion_rate& rate = {}) {
+  return estimate_block_motion(points, units, {Motion_reference{&previous, previous_field, 1}}, options, rate).front();
 }
 
 }  // namespace internal

@@ -29,7 +29,13 @@
 // the finer levels with the predicted signs as contexts. Encoder and decoder compute the
 // prediction from the previous decoded frame and the decoded motion only, with the same
 // floating-point operations, so they agree bit for bit.
-// Cost: 8 cell look-ups and a nearest-vertex search per predicted point.
+// A B-frame's bidirectional block averages the two references' motion-compensated distances
+// (the surface prediction is the sign of the mean; a reference without a vertex near the
+// displaced point counts as +-1/2 voxel by its lattice sign, as far as the search reaches),
+// and the lattice prediction is the two lattice signs where they agree, else the surface one.
+// A forward or backward block is predicted as a P-frame's from its one reference; a static
+// block by the previous reference unmoved.
+// Cost: 8 cell look-ups and a nearest-vertex search per predicted point and reference.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_SIGN_PREDICTION_H
 #define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_SIGN_PREDICTION_H
 
@@ -50,13 +56,15 @@ namespace CGAL {
 namespace Isosurface_compression {
 namespace internal {
 
-/// The predicted signs of a P-frame's lattice points.
+/// The predicted signs of a P- or B-frame's lattice points.
 class Motion_compensated_signs : public Predicted_signs {
 public:
-  /// `blocks` (sorted keys) and their decoded `motion`, in units of `motion_step`.
-  Motion_compensated_signs(const Reference_surface& reference, unsigned block_size, double motion_step,
-                           std::vector<Cell_key> blocks, std::vector<Quantized_motion> motion)
-      : reference_(reference), block_size_(block_size), motion_step_(motion_step), blocks_(std::move(blocks)),
+  /// The references (a P-frame's previous one, or a B-frame's previous and next ones; the
+  /// second null for a P-frame), `blocks` (sorted keys) and their decoded `motion`, in units of
+  /// `motion_step`.
+  Motion_compensated_signs(std::array<const Reference_surface*, 2> references, unsigned block_size,
+                           double motion_step, std::vector<Cell_key> blocks, std::vector<Block_vectors> motion)
+      : references_(references), block_size_(block_size), motion_step_(motion_step), blocks_(std::move(blocks)),
         motion_(std::move(motion)) {}
 
   /// The first octree level whose points are predicted, for a grid of 2^exponent + 1 points.
@@ -66,7 +74,7 @@ public:
     return std::max(0, exponent - log_edge);
   }
 
-  int first_level() const override { return first_level(reference_.signs().exponent(), block_size_); }
+  int first_level() const override { return first_level(references_[0]->signs().exponent(), block_size_); }
 
   /// The blocks of the cells of level first_level() (sorted keys).
   static std::vector<Cell_key> blocks_of_cells(const std::vector<Cell_key>& cells, unsigned block_size) {
@@ -77,26 +85,45 @@ public:
     return blocks;
   }
 
-  /// The motion of the block of the cell at `cell_origin`, in voxels; none for a no-motion
-  /// block.
-  std::optional<Vec3> motion_of(const std::array<std::uint32_t, 3>& cell_origin) const override {
+  /// The motion of the block of the cell at `cell_origin`, in voxels.
+  Compensating_motion motion_of(const std::array<std::uint32_t, 3>& cell_origin) const override {
     const Cell_key b = block_of(cell_origin, block_size_);
     const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), b);
-    if (it == blocks_.end() || *it != b) return std::nullopt;
-    const Quantized_motion& m = motion_[std::size_t(it - blocks_.begin())];
-    if (!m) return std::nullopt;
-    return Vec3{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
+    Compensating_motion out;
+    if (it == blocks_.end() || *it != b) return out;
+    for (int r = 0; r < 2; ++r)
+      if (const Quantized_motion& m = motion_[std::size_t(it - blocks_.begin())][r])
+        out[r] = Vec3{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
+    return out;
   }
 
-  /// The two predicted signs (true = inside) of lattice point q in a block moved by
-  /// `motion` (none: unmoved).
-  Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const std::optional<Vec3>& motion) const override {
-    const Sign_grid& previous = reference_.signs();
-    if (!motion) {
-      const bool s = previous.get(q[0], q[1], q[2]);
+  /// The two predicted signs (true = inside) of lattice point q in a block moved by `motion`.
+  Predicted_sign predict(const std::array<std::uint32_t, 3>& q, const Compensating_motion& motion) const override {
+    if (!motion[0] && !motion[1]) {
+      const bool s = references_[0]->signs().get(q[0], q[1], q[2]);
       return {s, s};
     }
-    const Vec3& T = *motion;
+    if (!motion[0] || !motion[1]) {
+      const int r = motion[0] ? 0 : 1;
+      const Reference_sign s = compensated(*references_[r], q, *motion[r]);
+      return {s.distance < 0, s.lattice};
+    }
+    const Reference_sign a = compensated(*references_[0], q, *motion[0]);
+    const Reference_sign b = compensated(*references_[1], q, *motion[1]);
+    const bool surface = a.distance + b.distance < 0;
+    return {surface, a.lattice == b.lattice ? a.lattice : surface};
+  }
+
+private:
+  struct Reference_sign {
+    double distance;  // motion-compensated, voxels (+-1/2 by the lattice sign far from the surface)
+    bool lattice;
+  };
+
+  /// The prediction of lattice point q from `reference` moved by T.
+  static Reference_sign compensated(const Reference_surface& reference, const std::array<std::uint32_t, 3>& q,
+                                    const Vec3& T) {
+    const Sign_grid& previous = reference.signs();
     const Vec3 y{{q[0] + T[0], q[1] + T[1], q[2] + T[2]}};
     // The lattice point nearest y (|y| is far below 2^52: the motion is bounded by the grid).
     const std::array<std::int64_t, 3> c{
@@ -104,23 +131,22 @@ public:
     const std::int64_t last = std::int64_t(previous.size()) - 1;
     auto lattice = [&](std::int64_t x) { return std::uint32_t(std::clamp<std::int64_t>(x, 0, last)); };
     const bool at_lattice = previous.get(lattice(c[0]), lattice(c[1]), lattice(c[2]));
-    const auto& P = reference_.surface().points;
+    const auto& P = reference.surface().points;
     std::uint32_t nearest = 0;
     double best = std::numeric_limits<double>::infinity();
-    reference_.table().for_each_vertex_in_box<2>({{c[0] - 1, c[1] - 1, c[2] - 1}}, [&](std::uint32_t v) {
+    reference.table().for_each_vertex_in_box<2>({{c[0] - 1, c[1] - 1, c[2] - 1}}, [&](std::uint32_t v) {
       const double d = squared_distance(y, P[v]);
       if (d < best) std::tie(best, nearest) = std::make_pair(d, v);
     });
-    if (best == std::numeric_limits<double>::infinity()) return {at_lattice, at_lattice};
-    return {dot(reference_.normals()[nearest], minus(y, P[nearest])) < 0, at_lattice};
+    if (best == std::numeric_limits<double>::infinity()) return {at_lattice ? -0.5 : 0.5, at_lattice};
+    return {dot(reference.normals()[nearest], minus(y, P[nearest])), at_lattice};
   }
 
-private:
-  const Reference_surface& reference_;
+  std::array<const Reference_surface*, 2> references_;
   unsigned block_size_;
   double motion_step_;
   std::vector<Cell_key> blocks_;
-  std::vector<Quantized_motion> motion_;
+  std::vector<Block_vectors> motion_;
 };
 
 }  // namespace internal
