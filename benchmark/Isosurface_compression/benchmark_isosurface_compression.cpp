@@ -14,7 +14,8 @@
 // Sequences: per normal step, FF and MP streams of the whole sequence; distortion = the RMS
 // over frames of each frame's symmetric RMS distance to its uncompressed surface, relative
 // to the first frame's bounding-box diagonal (the text's figure 2.8 measure); times per frame
-// (decoding: the fastest of three runs).
+// (decoding: the fastest of three runs). With --b-frames, MP with 0, 1, 2 and 3 B-frames at
+// three steps around the median one (bytes at equal distortion: make_report.py).
 #include "Analytic_volumes.h"
 #include "Command_line.h"
 #include "Draco_peer.h"
@@ -281,7 +282,7 @@ struct Sequence {
 
 struct Sequence_point {
   double step = 0;
-  std::size_t bytes = 0, motion_bytes = 0, connectivity_bytes = 0, p_frames = 0, predicted_vertices = 0;
+  std::size_t bytes = 0, motion_bytes = 0, connectivity_bytes = 0, p_frames = 0, b_frames = 0, predicted_vertices = 0;
   std::size_t p_frame_connectivity_bytes = 0, p_frame_bytes = 0;
   double rms = 0, encode_seconds_per_frame = 0, decode_seconds_per_frame = 0;
 };
@@ -333,6 +334,7 @@ Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, c
       p.p_frame_connectivity_bytes += f.connectivity_bytes();
       p.p_frame_bytes += f.section_bytes();
     }
+    p.b_frames += f.type == ic::Frame_type::bidirectional;
     p.predicted_vertices += f.predicted_vertices;
   }
   p.rms = r.rms(decoded);
@@ -362,6 +364,7 @@ void write_sequence_points(std::ostream& os, const char* name, const std::vector
     os << (i ? "," : "") << "\n        {\"" << (std::string(name) == "draco" ? "quantization_bits" : "normal_step")
        << "\": " << p.step << ", \"bytes\": " << p.bytes << ", \"motion_bytes\": " << p.motion_bytes
        << ", \"connectivity_bytes\": " << p.connectivity_bytes << ", \"p_frames\": " << p.p_frames
+       << ", \"b_frames\": " << p.b_frames
        << ", \"predicted_vertices\": " << p.predicted_vertices
        << ", \"p_frame_connectivity_bytes\": " << p.p_frame_connectivity_bytes
        << ", \"p_frame_section_bytes\": " << p.p_frame_bytes << ", \"rms\": " << p.rms
@@ -551,6 +554,37 @@ int run_motion_models(const std::string& shared, const std::string& filter, std:
   return 0;
 }
 
+// MP with 0 .. 3 B-frames between the reference frames, at steps 1/24, 1/32 and 1/48, on the
+// generated and real sequences (`filter`); generated sequences of `frames` frames.
+int run_b_frames(const std::string& shared, const std::string& filter, std::size_t frames, std::ostream& os) {
+  os << std::setprecision(6) << "{\n  \"b_frame_runs\": [";
+  bool first = true;
+  for (const Sequence& s : sequences(shared, false, filter, frames)) {
+    std::cerr << "benchmark: B-frames on " << s.name << "\n";
+    const Sequence_references r(s);
+    const auto& d = s.volumes[0].dims;
+    os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
+       << "\", \"dims\": [" << d[0] << ", " << d[1] << ", " << d[2] << "], \"frames\": " << s.volumes.size()
+       << ", \"vertices\": " << r.vertices;
+    for (std::size_t b = 0; b <= 3; ++b) {
+      ic::Encoder_options o;
+      o.b_frames = b;
+      std::vector<Sequence_point> points;
+      for (double step : {1.0 / 24, 1.0 / 32, 1.0 / 48}) {
+        o.normal_step = step;
+        points.push_back(sequence_point(s, r, o));
+      }
+      os << ",\n";
+      write_sequence_points(os, ("mp_b" + std::to_string(b)).c_str(), points);
+      os.flush();
+    }
+    os << "\n    }";
+    first = false;
+  }
+  os << "\n  ]\n}\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -562,7 +596,8 @@ int main(int argc, char** argv) {
                                {"motion-models", "",
                                 "benchmark the motion models (fixed and variable blocks, predictive and "
                                 "hierarchical search) at step 1/32 on the --sequence selection instead"},
-                               {"frames", "F", "motion models: frames of the generated sequences (default 10)"},
+                               {"b-frames", "", "benchmark MP with 0 .. 3 B-frames instead"},
+                               {"frames", "F", "motion models, B-frames: frames of the generated sequences (default 10)"},
                                {"dataset", "TEXT", "only the static datasets whose name contains TEXT"},
                                {"sequence", "A,B", "only the sequences whose name contains A or B"},
                                {"codec-only", "",
@@ -580,6 +615,9 @@ int main(int argc, char** argv) {
     std::ofstream os(a.get("o"));
     if (a.has("sequences") && a.has("dataset"))
       throw command_line::Bad_input("benchmark: --dataset selects static datasets, not sequences");
+    if (a.has("b-frames"))
+      return run_b_frames(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "129^3"),
+                          std::size_t(a.get_int("frames", 10)), os);
     if (a.has("motion-models"))
       return run_motion_models(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "deforming,Enright"),
                                std::size_t(a.get_int("frames", 10)), os);

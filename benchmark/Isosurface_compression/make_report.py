@@ -2,6 +2,7 @@
 """Turns the benchmark JSON into a Markdown table and a rate/distortion plot (PNG, matplotlib).
 
 Usage: make_report.py RESULTS.json TABLE.md PLOT.png
+       make_report.py B_FRAMES.json TABLE.md
        make_report.py --merge-peers CODEC.json PEERS.json OUT.json
        make_report.py --factor-table PEERS.json RUN.json...
 --merge-peers completes a --codec-only run (CODEC.json) with the Draco and xz points of the
@@ -18,7 +19,9 @@ the median step (1/32) and the MP gain at equal distortion (FF bytes interpolate
 point's RMS), P-frame connectivity coded statically against the predicted-sign contexts
 (MP with static connectivity: a run at 1/32), MP with the normal component of the vertex
 predictions only, as in the text (a run at 1/32), and rate/distortion curves of FF, MP and Draco
-per frame. Without matplotlib (Debian: python3-matplotlib) the tables are written, the plots not."""
+per frame. A --b-frames results file gives, per sequence and B-frame count, the bytes and
+RMS at step 1/32, the bytes at the RMS of 0 B-frames at 1/32 (the curve of steps 1/24, 1/32,
+1/48 interpolated log-log there) against 0 B-frames, and the times. Without matplotlib (Debian: python3-matplotlib) the tables are written, the plots not."""
 import json
 import math
 import os
@@ -116,6 +119,27 @@ def sequence_table(data):
     return "\n".join(lines) + "\n"
 
 
+def b_frame_table(data):
+    lines = [
+        "| sequence | frames | vertices per frame | B-frames | P / B-frames | bytes at 1/32 | RMS at 1/32 | "
+        "bytes at the RMS of 0 B-frames | change | encode s/frame | decode fps |",
+        "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for s in data["b_frame_runs"]:
+        base = min(s["mp_b0"], key=lambda p: abs(p["normal_step"] - 1 / 32))
+        for b in range(4):
+            curve = s[f"mp_b{b}"]
+            m = min(curve, key=lambda p: abs(p["normal_step"] - 1 / 32))
+            equal = interpolate(curve, base["rms"], "rms")
+            change = f"{100 * (equal / base['bytes'] - 1):+.1f}%" if equal else "-"
+            lines.append(
+                f'| {s["name"]} | {s["frames"]} | {s["vertices"] // s["frames"]} | {b} | '
+                f'{m["p_frames"]} / {m["b_frames"]} | {m["bytes"]} | {m["rms"]:.3e} | '
+                f'{f"{equal:.0f}" if equal else "-"} | {change} | {m["encode_seconds_per_frame"]:.2f} | '
+                f'{1 / m["decode_seconds_per_frame"]:.0f} |')
+    return "\n".join(lines) + "\n"
+
+
 def plot(data, path, key="datasets", series=None, x="bits_per_vertex", xlabel="bits per vertex"):
     """Small multiples, one panel per surface: rate (x) against RMS / diagonal (y), log where
     the data of all panels span a decade, one series per coder; without matplotlib, none."""
@@ -202,6 +226,9 @@ def main():
         sys.stdout.write(factor_table(sys.argv[2], sys.argv[3:]))
         return
     data = json.load(open(sys.argv[1]))
+    if "b_frame_runs" in data:
+        open(sys.argv[2], "w").write(b_frame_table(data))
+        return
     if "sequences" in data:
         open(sys.argv[2], "w").write(sequence_table(data))
         plot(data, sys.argv[3], "sequences",
