@@ -119,6 +119,23 @@ def sequence_table(data):
     return "\n".join(lines) + "\n"
 
 
+B_FRAME_PREAMBLE = """# B-frames, measured
+
+Written by `make_report.py` from `benchmark/Isosurface_compression/results/b_frames.json`
+(`benchmark_isosurface_compression --b-frames --frames 9`, run by `run_benchmark.sh`).
+Set-up: the generated sequences at 129^3, 9 frames each, motion prediction with the default
+options and 0, 1, 2 or 3 B-frames between the reference frames (9 frames: references every
+(N + 1)-th frame and the last), each at normal steps 1/24, 1/32 and 1/48. Distortion: per
+frame the symmetric RMS vertex-to-surface distance to the uncompressed dual-contouring
+surface, the RMS over the frames, relative to the first frame's bounding-box diagonal.
+"Bytes at the RMS of 0 B-frames": the B-frame run's bytes interpolated log-log along its three
+steps at the RMS of the 0-B-frame run at step 1/32 (equal distortion); "change" against the
+0-B-frame bytes at 1/32. Times per frame on a 2-core machine shared with other work (encoding
+one run, decoding the fastest of three), so only large differences in them mean anything.
+
+"""
+
+
 def b_frame_table(data):
     lines = [
         "| sequence | frames | vertices per frame | B-frames | P / B-frames | bytes at 1/32 | RMS at 1/32 | "
@@ -131,7 +148,7 @@ def b_frame_table(data):
             curve = s[f"mp_b{b}"]
             m = min(curve, key=lambda p: abs(p["normal_step"] - 1 / 32))
             equal = interpolate(curve, base["rms"], "rms")
-            change = f"{100 * (equal / base['bytes'] - 1):+.1f}%" if equal else "-"
+            change = f"{round(100 * (equal / base['bytes'] - 1), 1) + 0.0:+.1f}%" if equal else "-"  # no -0.0
             lines.append(
                 f'| {s["name"]} | {s["frames"]} | {s["vertices"] // s["frames"]} | {b} | '
                 f'{m["p_frames"]} / {m["b_frames"]} | {m["bytes"]} | {m["rms"]:.3e} | '
@@ -227,7 +244,7 @@ def main():
         return
     data = json.load(open(sys.argv[1]))
     if "b_frame_runs" in data:
-        open(sys.argv[2], "w").write(b_frame_table(data))
+        open(sys.argv[2], "w").write(B_FRAME_PREAMBLE + b_frame_table(data))
         return
     if "sequences" in data:
         open(sys.argv[2], "w").write(sequence_table(data))

@@ -5,15 +5,15 @@
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
 //   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
 //            previous reference frame, 2 = B-frame: predicted from the two last reference
-//            frames; bit 7 set: not a reference frame)  f64 isovalue  f64 normal step  f64 tangential step
-//            u32 vertex count
+//            frames; bit 7 set: not a reference frame)  f64 isovalue  f64 normal step
+//            f64 tangential step  u32 vertex count
 //            u8 section count, then per section u32 length, then the sections' bytes
 //            (I-frame: connectivity points, leaf bits, geometry, triangulation flips;
 //             P- and B-frame: connectivity points, leaf bits, prediction parameters, motion
 //             vectors, predicted geometry, unpredicted geometry, triangulation flips)
 //   trailer  u32 CRC-32 (zlib) of every byte before it
-//   P-frame prediction parameters (internal::Prediction_parameters writes and reads them):
-//            u8 connectivity coding  u8 vertex prediction  u8 unit block size
+//   P- and B-frame prediction parameters (internal::Prediction_parameters writes and reads
+//            them): u8 connectivity coding  u8 vertex prediction  u8 unit block size
 //            u8 macroblock size  f64 motion step  f64 ellipsoid radii normal, tangential
 //            4 x i8 Lloyd offsets (internal/Lloyd_quantizer.h)
 // A frame type names its sections, so frame types are added without changing the layout.
@@ -22,20 +22,22 @@
 // neighbouring cells, with the normal component's contexts from decoded neighbours, and adds
 // the P-frame's connectivity coding (u8, first in its prediction parameters: 1 = in the
 // contexts of the motion-compensated predicted signs, decoded after its motion vectors;
-// 0 = static). Version 4 adds the P-frame's vertex prediction (u8, second in its
-// prediction parameters: 1 = tangential and normal components, 0 = normal only). Version 5 codes the motion of variable-size blocks: the prediction
-// parameters' block size is the smallest block, followed by the macroblock size (u8), and the
-// motion section holds each macroblock's octree split flags (internal/Motion_coder.h). Streams of other
-// versions are refused with a message naming both versions.
-// Version 6 adds B-frames and the frame order. Reference frames (I and P) are displayed in
-// coding order; the non-reference frames coded after a reference frame R are displayed, in
-// coding order, between the reference frame before R and R (so a decoder holds back one
-// frame, R, until the next reference frame; the stream needs no display index). A B-frame
-// is a non-reference frame predicted from both (its motion section holds two vectors per
-// block, internal/Motion_coder.h); a non-reference I-frame is a B-frame's place coded
-// statically. P-frames are reference frames, B-frames are not, and a non-reference frame
-// needs two reference frames before it. Every read is bounds-checked; sizes are validated before any allocation that depends
-// on them.
+// 0 = static). Version 4 adds the P-frame's vertex prediction (u8, second in its prediction
+// parameters: 1 = tangential and normal components, 0 = normal only). Version 5 codes the
+// motion of variable-size blocks: the prediction parameters' block size is the smallest
+// block, followed by the macroblock size (u8), and the motion section holds each
+// macroblock's octree split flags (internal/Motion_coder.h).
+// Version 6 adds B-frames and the frame order (without B-frames a stream is the version-5
+// stream but for its version field). Frames are stored in coding order. Reference frames
+// (I and P) are displayed in coding order; the non-reference frames coded after a reference
+// frame R are displayed, in coding order, between the reference frame before R and R (so a
+// decoder holds back one frame, R, until the next reference frame, and the stream needs no
+// display index). A B-frame is a non-reference frame predicted from both (its motion section
+// holds a vector per reference and block, internal/Motion_coder.h); a non-reference I-frame
+// is a B-frame's place coded statically. P-frames must be reference frames, B-frames must
+// not, and a non-reference frame needs two reference frames before it.
+// Streams of other versions are refused with a message naming both versions. Every read is
+// bounds-checked; sizes are validated before any allocation that depends on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 #define CGAL_ISOSURFACE_COMPRESSION_STREAM_H
 
