@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
-// The previous decoded frame, what a P-frame is predicted from (lattice units): its sign grid,
-// decoded mesh, vertex normals (area-weighted triangle normals: for a triangle (a, b, c),
-// (b - a) x (c - a) added to each corner, then normalized), the triangles around each vertex
-// and a table from grid cells to their vertices (internal/Cell_vertex_table.h).
-// Sequence_decoder keeps one; decode_frame() takes one for a P-frame.
+// A decoded reference frame, what P- and B-frames are predicted from (lattice units): its sign
+// grid, decoded mesh, vertex normals (area-weighted triangle normals: for a triangle
+// (a, b, c), (b - a) x (c - a) added to each corner, then normalized), the triangles around
+// each vertex and a table from grid cells to their vertices (internal/Cell_vertex_table.h).
+// Sequence_decoder keeps two; decode_frame() takes one for a P-frame, two for a B-frame.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_REFERENCE_SURFACE_H
 #define CGAL_ISOSURFACE_COMPRESSION_REFERENCE_SURFACE_H
 

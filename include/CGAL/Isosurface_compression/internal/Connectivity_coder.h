@@ -11,8 +11,8 @@
 // separate stream (context: level and sign): 1 = homogeneous leaf, whose whole box is then
 // known to have that sign (so neighbours never send points on it), 0 = split further.
 // Children whose corners differ are split (or, at edge 1, are the crossed grid cells).
-// In a P-frame, the points and leaf bits of the levels finer than a macroblock also have the
-// motion-compensated predicted signs in their context (Sign_prediction.h, the context sets
+// In a P- or B-frame, the points and leaf bits of the levels finer than a macroblock also have
+// the motion-compensated predicted signs in their context (Sign_prediction.h, the context sets
 // below); I-frames and coarser levels use the static contexts alone.
 // Progressive: after levels 0..L-1 every lattice point of spacing 2^(n-L) is known, and the
 // crossed cells of that spacing are the returned list, so dual contouring applies at any L.
@@ -44,7 +44,7 @@ struct Predicted_sign {
 /// unmoved).
 using Compensating_motion = std::array<std::optional<Vec3>, 2>;
 
-/// The predicted signs of a P-frame's lattice points, in whose contexts its connectivity is
+/// The predicted signs of a P- or B-frame's lattice points, in whose contexts its connectivity is
 /// coded: what the coder asks of Motion_compensated_signs (Sign_prediction.h), an interface
 /// so that static coding does not depend on the time-varying stages.
 class Predicted_signs {
