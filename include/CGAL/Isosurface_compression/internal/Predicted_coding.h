@@ -55,9 +55,12 @@ inline std::vector<Cell_key> vertex_blocks(const Sign_grid& g, const std::vector
 /// The predictor of a P- or B-frame: the motion of the vertex's block, then Vertex_predictor
 /// for each reference the block's mode uses; none in static blocks. A bidirectional block
 /// predicts the mean of the two predictions (position and normal coordinate), or the one that
-/// exists. (Interpolating the motion between neighbouring blocks, as video coders' overlapped
-/// block compensation does, was tried and lost 3-5% on the metaball sequences: neighbouring
-/// blocks often hold different, independently moving blobs.) Counts the predicted vertices.
+/// exists. (Interpolating the motion between neighbouring blocks was tried and lost 3-5% on
+/// the metaball sequences: neighbouring blocks often hold different, independently moving
+/// blobs. Overlapped block compensation, the mean of a vertex's predictions with its block's
+/// and with the neighbouring block's motion in the outermost 1 or 2 cell layers of a block,
+/// lost 0.04-0.11% or 0.7-2.5% on the moving and merging blobs and the 4-voxel metaballs at
+/// 97^3.) Counts the predicted vertices.
 class Block_predictor {
 public:
   /// `references`: a P-frame's previous one (the second null) or a B-frame's two.
