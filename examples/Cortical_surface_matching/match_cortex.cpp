@@ -220,7 +220,6 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
                       {"iterations", l.iterations}, {"seconds", l.seconds}});
   report["matching_stages"] = {{"hierarchies_seconds", match.matching.preparation_seconds},
                                {"levels", levels},
-                               {"correspondence_seconds", match.matching.correspondence_seconds},
                                {"refinement_iterations", match.refinement.iterations + match.implicit_refinement.iterations}};
   const CSM::Surface_distances before = CSM::surface_distances(S.V, S.F, T.V, T.F);
   const CSM::Surface_distances after = CSM::surface_distances(match.mapped, S.F, T.V, T.F);

@@ -74,6 +74,16 @@ TEST(MatchMeshes, RigidPriorRecoversARigidMotionBetweenDifferentSamplings) {
     EXPECT_NEAR(c.barycentric[0] + c.barycentric[1] + c.barycentric[2], 1.0, 1e-9);
     EXPECT_LT((c.point - result.row(Eigen::Index(i))).norm(), 0.02 * diagonal);
   }
+  // Without the result's evaluation the flow ends where it did, with nothing evaluated.
+  fixtures::Mesh unevaluated = fixtures::to_mesh(rest);
+  SMM::Matching_options no_evaluation;
+  no_evaluation.evaluate_result = false;
+  SMF::Quasi_rigid_prior same_prior;
+  const SMM::Matching_result u = SMM::match_meshes(unevaluated, target, same_prior, no_evaluation);
+  EXPECT_EQ(SMF::Discrete_geometry::from_mesh(unevaluated).positions(), result);
+  EXPECT_TRUE(u.correspondence.empty());
+  EXPECT_EQ(u.initial_distance, 0);
+  EXPECT_EQ(u.final_distance, 0);
 }
 
 TEST(MatchMeshes, EveryStageDecreasesTheEnergyAndTheVisitorSeesEachStep) {

@@ -35,6 +35,7 @@ namespace internal {
 inline Surface_mesh_matching::Matching_options cortical_matching_defaults() {
   Surface_mesh_matching::Matching_options o;
   o.iterations_per_stage = 100;
+  o.evaluate_result = false;  // the map is located on the flattened subject below
   return o;
 }
 }  // namespace internal
@@ -48,7 +49,8 @@ struct Cortical_matching_options {
   /// levels, landmarks (targets on T; carried to T' here), the curve terms' `curve_alpha` and
   /// `curve_epsilon` (the curves themselves are `match_cortical_surfaces()`' argument), etc.
   /// See `Matching_options`.
-  /// Defaults of `Matching_options` except `iterations_per_stage` = 100.
+  /// Defaults of `Matching_options` except `iterations_per_stage` = 100 and `evaluate_result` =
+  /// false (the distances and closest points of the match are not needed here).
   Surface_mesh_matching::Matching_options matching = internal::cortical_matching_defaults();
   double rigid_penalty = 1e-3;  ///< lR of the rigid + H1 prior (< 1 favours rigid motion)
   double smoothness = 1e-2;     ///< lambda of the H1 part, relative to the template's area

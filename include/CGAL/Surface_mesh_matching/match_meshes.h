@@ -155,6 +155,11 @@ struct Matching_options {
   /// one whose final distance (last stage's parameters) is lower (SPEC 8's check; reported in
   /// `Matching_result::initialization_used`). Doubles the coarsest level's time.
   bool compare_starts = true;
+  /// Compute `Matching_result::initial_distance`, `final_distance` and `correspondence`. A
+  /// caller that locates the result itself (the cortical matching) sets false and saves two
+  /// full-resolution distance evaluations and the closest-point search (on a 164K-vertex pair,
+  /// a core's work during the hierarchies and 2 s after the flow).
+  bool evaluate_result = true;
 };
 
 /// What happened on one level of the coarse-to-fine matching, coarsest first.
@@ -530,7 +535,9 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   const SMF::Discrete_geometry rest = g;
   const std::vector<int> labels = Prior_on_levels<Prior>::labels(prior);
   const auto [template_levels, target_levels] = internal::matching_hierarchies(
-      g, target_geometry, options, labels, [&] { result.initial_distance = distance_to_target(rest, rest); });
+      g, target_geometry, options, labels, [&] {
+        if (options.evaluate_result) result.initial_distance = distance_to_target(rest, rest);
+      });
   result.preparation_seconds = seconds_since(preparation);
   const std::size_t coarsest = template_levels.coarsest_level();
   SMF::Vertex_matrix X = template_levels.positions(coarsest);
@@ -592,8 +599,9 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   }
   const auto correspondence = std::chrono::steady_clock::now();
   g.set_positions(X);
-  result.final_distance = distance_to_target(g, rest);
   SMF::write_positions(g.positions(), template_mesh, np1);
+  if (!options.evaluate_result) return result;
+  result.final_distance = distance_to_target(g, rest);
 
   // Closest target points, through an AABB tree of the target.
   using Point = typename boost::property_traits<
