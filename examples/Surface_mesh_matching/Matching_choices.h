@@ -30,10 +30,12 @@ namespace SMM = CGAL::Surface_mesh_matching;
 
 inline SMM::Matching_distance distance_named(const std::string& name) {
   if (name == "hausdorff") return SMM::Matching_distance::pseudo_hausdorff;
+  if (name == "hausdorff-one-sided") return SMM::Matching_distance::pseudo_hausdorff_one_sided;
   if (name == "l2") return SMM::Matching_distance::pseudo_l2;
   if (name == "l2-one-sided") return SMM::Matching_distance::pseudo_l2_one_sided;
   if (name == "l2-partial-target") return SMM::Matching_distance::pseudo_l2_partial_target;
-  throw command_line::Bad_input("unknown --distance '" + name + "' (hausdorff, l2, l2-one-sided, l2-partial-target)");
+  throw command_line::Bad_input("unknown --distance '" + name +
+                                "' (hausdorff, hausdorff-one-sided, l2, l2-one-sided, l2-partial-target)");
 }
 
 inline SMM::Matching_initialization initialization_named(const std::string& name) {

@@ -217,6 +217,9 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
     report.field("parts", double(std::set<int>(job.prior.labels.begin(), job.prior.labels.end()).size()));
   report.field("distance", job.distance);
   report.field("neighbourhood_limit", double(job.options.neighbourhood_limit));
+  report.field("curvature_weight", job.options.curvature_weight);
+  report.field("precomputed_grid", job.options.precomputed_grid ? "true" : "false", false);
+  if (job.options.precomputed_grid) report.field("grid_spacing", job.options.grid_spacing);
   report.field("status", SMF::to_string(result.status));
   report.field("iterations", double(result.iterations));
   std::ostringstream levels;
@@ -307,7 +310,18 @@ int main(int argc, char** argv) {
          {"part-tree", "FILE", "'child parent' label lines (default: inferred, root = largest part)"},
          {"tet-quality", "Q", "volumetric: TetGen's radius-edge ratio bound, >= 1 (default 2)"},
          {"tet-max-volume", "F", "volumetric: TetGen's tetrahedron volume bound, a fraction of the enclosed volume (default 0: none)"},
-         {"distance", "NAME", "hausdorff (default), l2, l2-one-sided (partial template), l2-partial-target"},
+         {"distance", "NAME", "hausdorff (default), hausdorff-one-sided (partial template: the soft maximum of\n"
+                              "                              its distance to the target), l2, l2-one-sided (partial template),\n"
+                              "                              l2-partial-target"},
+         {"curvature-weight", "W", "gamma >= 0 of the curvature-enhanced distance: pairs of different Gaussian\n"
+                                   "                              curvature count as farther apart by the factor 1 + W (dK)^2, dK\n"
+                                   "                              the difference of the curvatures times the squared target diagonal\n"
+                                   "                              (default 0: off)"},
+         {"precomputed-grid", "", "with hausdorff-one-sided or l2-one-sided: the flow reads the template's soft\n"
+                                  "                              distances and their gradients off a grid precomputed around each\n"
+                                  "                              level's target (trilinear interpolation); faster steps, a small\n"
+                                  "                              approximation (the report's distances are exact)"},
+         {"grid-spacing", "S", "spacing of that grid in mean edge lengths of the target (default 0.5)"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
          {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
@@ -351,6 +365,14 @@ int main(int argc, char** argv) {
     if (levels < 0) throw Bad_input("match_meshes: --levels must be >= 0 (0 chooses by size)");
     job.options.levels = int(levels);
     job.options.landmark_weight = args.get_double("landmark-weight", job.options.landmark_weight);
+    job.options.curvature_weight = args.get_double("curvature-weight", job.options.curvature_weight);  // finite
+    if (job.options.curvature_weight < 0)
+      throw Bad_input("match_meshes: --curvature-weight must be >= 0 (0: off)");
+    job.options.precomputed_grid = args.has("precomputed-grid");
+    job.options.grid_spacing = args.get_double("grid-spacing", job.options.grid_spacing);
+    if (!(job.options.grid_spacing > 0)) throw Bad_input("match_meshes: --grid-spacing must be positive");
+    if (job.options.precomputed_grid && job.distance != "hausdorff-one-sided" && job.distance != "l2-one-sided")
+      throw Bad_input("match_meshes: --precomputed-grid needs --distance hausdorff-one-sided or l2-one-sided");
     const long limit = args.get_int("neighbourhood-limit", job.options.neighbourhood_limit);
     if (limit < 0 || limit > 1000000) throw Bad_input("match_meshes: --neighbourhood-limit must be in [0, 1000000] (0: no limit)");
     job.options.neighbourhood_limit = int(limit);

@@ -45,6 +45,21 @@ add_tool_test(match_meshes_negative_neighbourhood_limit match_meshes 1 "neighbou
               -o ${out} --neighbourhood-limit -1)
 add_tool_test(match_meshes_neighbourhood_limit_reported match_meshes 0 "neighbourhood_limit.: 4" ${good} ${good}
               -o ${out} --neighbourhood-limit 4 --quiet)
+add_tool_test(match_meshes_negative_curvature_weight match_meshes 1 "--curvature-weight must be >= 0" ${good} ${good}
+              -o ${out} --curvature-weight -0.5)
+add_tool_test(match_meshes_nan_curvature_weight match_meshes 1 "--curvature-weight expects a finite number, got 'nan'"
+              ${good} ${good} -o ${out} --curvature-weight nan)
+add_tool_test(match_meshes_curvature_weight_reported match_meshes 0 "curvature_weight.: 0.5" ${good} ${good}
+              -o ${out} --curvature-weight 0.5 --quiet)
+add_tool_test(match_meshes_curvature_weight_help match_meshes 0 "--curvature-weight W +gamma >= 0" --help)
+add_tool_test(match_meshes_one_sided_hausdorff match_meshes 0 "distance.: .hausdorff-one-sided.*hausdorff_final" ${good} ${good}
+              -o ${out} --distance hausdorff-one-sided --quiet)
+add_tool_test(match_meshes_grid_needs_one_sided match_meshes 1 "--precomputed-grid needs --distance hausdorff-one-sided or l2-one-sided"
+              ${good} ${good} -o ${out} --precomputed-grid)
+add_tool_test(match_meshes_zero_grid_spacing match_meshes 1 "--grid-spacing must be positive" ${good} ${good}
+              -o ${out} --distance l2-one-sided --precomputed-grid --grid-spacing 0)
+add_tool_test(match_meshes_grid_reported match_meshes 0 "precomputed_grid.: true,.*grid_spacing.: 0.25.*hausdorff_final"
+              ${good} ${good} -o ${out} --distance l2-one-sided --precomputed-grid --grid-spacing 0.25 --quiet)
 add_tool_test(match_meshes_missing_landmarks match_meshes 1 "cannot open" ${good} ${good} -o ${out}
               --landmarks ${bad}/missing.txt)
 add_tool_test(match_meshes_malformed_labels match_meshes 1 "integer" ${good} ${good} -o ${out}

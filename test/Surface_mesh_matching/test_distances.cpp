@@ -10,6 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <string>
+
 namespace SMF = CGAL::Surface_mesh_flows;
 namespace SMM = CGAL::Surface_mesh_matching;
 using SMF::Discrete_geometry;
@@ -23,6 +26,29 @@ Discrete_geometry perturbed_sphere(int levels, double noise, unsigned seed,
   m.V += fixtures::random_field(m.V.rows(), noise, seed);
   m.V.rowwise() += shift;
   return Discrete_geometry(m.V, m.F);
+}
+
+// The faces of an icosphere with all their vertices above height z, as a mesh of its own.
+Discrete_geometry upper_cap(int levels, double z) {
+  const fixtures::Matrices full = fixtures::icosphere(levels);
+  std::vector<int> kept(std::size_t(full.V.rows()), -1);
+  std::vector<Eigen::RowVector3i> faces;
+  for (Eigen::Index f = 0; f < full.F.rows(); ++f)
+    if (full.V(full.F(f, 0), 2) > z && full.V(full.F(f, 1), 2) > z && full.V(full.F(f, 2), 2) > z)
+      faces.push_back(full.F.row(f));
+  Vertex_matrix V(0, 3);
+  SMF::Face_matrix F(Eigen::Index(faces.size()), 3);
+  int n = 0;
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      int& k = kept[std::size_t(faces[f](c))];
+      if (k < 0) {
+        V.conservativeResize(++n, 3);
+        V.row(k = n - 1) = full.V.row(faces[f](c));
+      }
+      F(Eigen::Index(f), c) = k;
+    }
+  return Discrete_geometry(V, F);
 }
 
 // Exact Hausdorff distance between the vertex sets (brute force).
@@ -81,9 +107,81 @@ TEST(PseudoL2, DifferentialMatchesFiniteDifferencesBothSides) {
   options.epsilon = 1e-2;
   expect_gradient_matches_central_differences(SMM::Pseudo_L2_energy(Y, X, options), X, "symmetric");
   expect_gradient_matches_central_differences(
-      SMM::Pseudo_L2_energy(Y, X, options, SMM::L2_sides::template_to_target), X, "template to target");
+      SMM::Pseudo_L2_energy(Y, X, options, SMM::Distance_sides::template_to_target), X, "template to target");
   expect_gradient_matches_central_differences(
-      SMM::Pseudo_L2_energy(Y, X, options, SMM::L2_sides::target_to_template), X, "target to template");
+      SMM::Pseudo_L2_energy(Y, X, options, SMM::Distance_sides::target_to_template), X, "target to template");
+}
+
+TEST(PseudoHausdorff, OneSidedDifferentialMatchesFiniteDifferences) {
+  // S = (1/A_X) sum_i M_ii / f_i alone (or the target's sum alone), masses frozen: all pairs,
+  // curvature-enhanced, and nearest neighbourhoods (only the taken side's sets are built).
+  const Discrete_geometry X = perturbed_sphere(2, 0.05, 1, {0.2, 0, 0});
+  const Discrete_geometry Y = perturbed_sphere(2, 0.05, 2);
+  for (double alpha : {2.0, 4.0}) {
+    SMM::Distance_options options;
+    options.alpha = alpha;
+    options.epsilon = 1e-2;
+    for (SMM::Distance_sides sides : {SMM::Distance_sides::template_to_target, SMM::Distance_sides::target_to_template})
+      expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options, sides), X, "one-sided");
+    options.curvature_weight = 0.5;
+    expect_gradient_matches_central_differences(
+        SMM::Pseudo_hausdorff_energy(Y, X, options, SMM::Distance_sides::template_to_target), X, "curvature");
+  }
+  const Discrete_geometry near = perturbed_sphere(2, 0.03, 5, {0.02, 0, 0});
+  const Discrete_geometry dense = perturbed_sphere(3, 0.0, 6);
+  SMM::Distance_options nearest;
+  nearest.neighbourhood = SMM::Neighbourhood::nearest;
+  for (SMM::Distance_sides sides : {SMM::Distance_sides::template_to_target, SMM::Distance_sides::target_to_template}) {
+    expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(dense, near, nearest, sides), near,
+                                                "one-sided nearest");
+    expect_gradient_matches_central_differences(SMM::Pseudo_L2_energy(dense, near, nearest, sides), near,
+                                                "one-sided L2 nearest");
+  }
+}
+
+TEST(PseudoHausdorff, OneSidedIsTheSoftMaximumOfTheTemplatesDistanceToTheTarget) {
+  // Known answers. A template that is part of the target (the upper cap of a sphere) is at
+  // distance ~0 from it one-sided, while the reverse side and the symmetric distance see the
+  // missing part. A copy translated by t lies at one-sided distance ~t: the value approaches
+  // the exact one-sided vertex Hausdorff distance max_i min_j |x_i - y_j| as alpha grows.
+  const Discrete_geometry sphere = perturbed_sphere(3, 0.0, 1), cap = upper_cap(3, 0.3);
+  SMM::Distance_options options;
+  options.neighbourhood = SMM::Neighbourhood::nearest;
+  const double scale = sphere.bounding_box_diagonal();
+  const double from_cap =
+      SMM::Pseudo_hausdorff_energy(sphere, cap, options, SMM::Distance_sides::template_to_target).value(cap);
+  const double to_cap =
+      SMM::Pseudo_hausdorff_energy(sphere, cap, options, SMM::Distance_sides::target_to_template).value(cap);
+  const double both = SMM::Pseudo_hausdorff_energy(sphere, cap, options).value(cap);
+  EXPECT_LT(std::abs(from_cap), 2 * options.epsilon * scale);
+  EXPECT_GT(to_cap, 0.5);  // the lower pole is 1.3 radii from the cap
+  EXPECT_GE(both, to_cap);
+
+  const double t = 0.1;
+  const Discrete_geometry shifted = perturbed_sphere(2, 0.0, 1, {t, 0, 0});
+  const Discrete_geometry target = perturbed_sphere(4, 0.0, 2);
+  auto one_sided_vertex_hausdorff = [&] {
+    double worst = 0;
+    for (Eigen::Index i = 0; i < shifted.number_of_vertices(); ++i)
+      worst = std::max(worst, (target.positions().rowwise() - shifted.positions().row(i)).rowwise().squaredNorm().minCoeff());
+    return std::sqrt(worst);
+  };
+  const double exact = one_sided_vertex_hausdorff();
+  EXPECT_NEAR(exact, t, 0.02 * t);  // the target is dense: the vertex distance is the surface one
+  double previous_error = std::numeric_limits<double>::infinity();
+  for (double alpha : {4.0, 16.0, 64.0, 256.0}) {
+    SMM::Distance_options o;
+    o.alpha = alpha;
+    o.epsilon = 1e-4;
+    o.neighbourhood = SMM::Neighbourhood::nearest;
+    const double value =
+        SMM::Pseudo_hausdorff_energy(target, shifted, o, SMM::Distance_sides::template_to_target).value(shifted);
+    EXPECT_LE(value, SMM::Pseudo_hausdorff_energy(target, shifted, o).value(shifted)) << alpha;  // one of S's sums
+    const double error = std::abs(value - exact);
+    EXPECT_LT(error, previous_error) << alpha;
+    previous_error = error;
+  }
+  EXPECT_LT(previous_error, 0.05 * t);
 }
 
 TEST(PseudoHausdorff, NearestNeighbourhoodDifferentialMatchesFiniteDifferences) {
@@ -270,30 +368,12 @@ TEST(Distances, AreSymmetricAndNearZeroForIdenticalMeshes) {
 TEST(PseudoL2, OneSidedIgnoresWhatTheOtherSideLacks) {
   // The cap is the upper part of the sphere: the side from the cap ~ 0 whichever mesh is the
   // template, the symmetric distance clearly not.
-  fixtures::Matrices full = fixtures::icosphere(3);
-  std::vector<int> keep(full.V.rows(), -1);
-  std::vector<Eigen::RowVector3i> faces;
-  for (Eigen::Index f = 0; f < full.F.rows(); ++f)
-    if (full.V(full.F(f, 0), 2) > 0.3 && full.V(full.F(f, 1), 2) > 0.3 && full.V(full.F(f, 2), 2) > 0.3)
-      faces.push_back(full.F.row(f));
-  Vertex_matrix V(0, 3);
-  SMF::Face_matrix F(Eigen::Index(faces.size()), 3);
-  int n = 0;
-  for (std::size_t f = 0; f < faces.size(); ++f)
-    for (int c = 0; c < 3; ++c) {
-      int& k = keep[faces[f](c)];
-      if (k < 0) {
-        V.conservativeResize(++n, 3);
-        V.row(k = n - 1) = full.V.row(faces[f](c));
-      }
-      F(Eigen::Index(f), c) = k;
-    }
-  const Discrete_geometry cap(V, F), sphere(full.V, full.F);
+  const Discrete_geometry sphere(fixtures::icosphere(3).V, fixtures::icosphere(3).F), cap = upper_cap(3, 0.3);
   SMM::Distance_options options;
   const double partial_template =
-      SMM::Pseudo_L2_energy(sphere, cap, options, SMM::L2_sides::template_to_target).value(cap);
+      SMM::Pseudo_L2_energy(sphere, cap, options, SMM::Distance_sides::template_to_target).value(cap);
   const double partial_target =
-      SMM::Pseudo_L2_energy(cap, sphere, options, SMM::L2_sides::target_to_template).value(sphere);
+      SMM::Pseudo_L2_energy(cap, sphere, options, SMM::Distance_sides::target_to_template).value(sphere);
   const double both = SMM::Pseudo_L2_energy(sphere, cap, options).value(cap);
   for (double one : {partial_template, partial_target}) {
     EXPECT_LT(std::abs(one), 2 * options.epsilon * sphere.bounding_box_diagonal());
@@ -301,9 +381,98 @@ TEST(PseudoL2, OneSidedIgnoresWhatTheOtherSideLacks) {
   }
   // and the missing side is what the symmetric distance adds
   const double from_sphere =
-      SMM::Pseudo_L2_energy(cap, sphere, options, SMM::L2_sides::template_to_target).value(sphere);
+      SMM::Pseudo_L2_energy(cap, sphere, options, SMM::Distance_sides::template_to_target).value(sphere);
   EXPECT_NEAR(SMM::Pseudo_L2_energy(cap, sphere, options).value(sphere), partial_target + from_sphere,
               1e-9 * both);
+}
+
+namespace {
+// Largest differences of the grid form from the exact one at the template's vertices: the
+// value, relative to the exact value, and the differential, relative to its largest row.
+struct Grid_error {
+  double value, differential;
+};
+template <class Energy>
+Grid_error grid_error(const Discrete_geometry& Y, const Discrete_geometry& X, SMM::Distance_options options,
+                      double spacing) {
+  const Energy exact(Y, X, options, SMM::Distance_sides::template_to_target);
+  options.precomputed_grid = true;
+  options.grid_spacing = spacing;
+  const Energy grid(Y, X, options, SMM::Distance_sides::template_to_target);
+  Vertex_matrix d_exact, d_grid;
+  exact.differential(X, d_exact);
+  grid.differential(X, d_grid);
+  return {std::abs(grid.value(X) - exact.value(X)) / std::abs(exact.value(X)),
+          (d_grid - d_exact).rowwise().norm().maxCoeff() / d_exact.rowwise().norm().maxCoeff()};
+}
+}  // namespace
+
+TEST(PrecomputedGrid, InterpolatesTheOneSidedDistancesWithinABoundThatShrinksWithTheSpacing) {
+  // Template vertices at pseudo-random radii in a shell around a 162-vertex sphere of radius ~1
+  // (mean edge length 0.26), all pairs (so that the sampled field is smooth), the grid at 1/2,
+  // 1/4 and 1/8 of the mean edge length. The soft distance has a kink of width ~eps at the
+  // target's vertices, so the bound depends on the distance from the surface:
+  // - off the surface (shells 0.5-0.7 and 1.2-1.4, one to two edge lengths away) the errors fall
+  //   like h^2: the value's by more than 3x per halving, the differential's by more than 2.5x
+  //   (differentiating the interpolated value would give 2x), and at 1/4 edge length they are
+  //   below 5e-3 (value, relative) and 0.1 (largest differential row error over the largest row);
+  // - near it (shell 0.9-1.1) the interpolation smears the kink over a cell: the differential's
+  //   error falls like h only, and stays large within a cell of the surface (below 0.6 at 1/4),
+  //   the value's is below 4e-2 at 1/4.
+  const Discrete_geometry Y = perturbed_sphere(2, 0.02, 31);
+  auto shell = [](double low, double high) {
+    fixtures::Matrices m = fixtures::icosphere(3);
+    for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+      m.V.row(i) *= low + (high - low) * double((i * 7919) % 1000) / 1000;
+    return Discrete_geometry(m.V, m.F);
+  };
+  SMM::Distance_options options;
+  options.epsilon = 1e-2;
+  for (auto [low, high] : {std::pair(0.5, 0.7), std::pair(1.2, 1.4), std::pair(0.9, 1.1)}) {
+    const Discrete_geometry X = shell(low, high);
+    const bool near = low == 0.9;
+    for (int distance = 0; distance < 2; ++distance) {
+      std::vector<Grid_error> e;
+      for (double spacing : {0.5, 0.25, 0.125})
+        e.push_back(distance == 0 ? grid_error<SMM::Pseudo_L2_energy>(Y, X, options, spacing)
+                                  : grid_error<SMM::Pseudo_hausdorff_energy>(Y, X, options, spacing));
+      const std::string where = std::to_string(low) + "-" + std::to_string(high) + (distance == 0 ? " L2" : " Hausdorff");
+      for (std::size_t k = 1; k < e.size(); ++k) {
+        EXPECT_GT(e[k - 1].differential, (near ? 1.5 : 2.5) * e[k].differential) << where << " " << k;
+        if (!near) EXPECT_GT(e[k - 1].value, 3 * e[k].value) << where << " " << k;
+      }
+      EXPECT_LT(e[1].value, near ? 4e-2 : 5e-3) << where;
+      EXPECT_LT(e[1].differential, near ? 0.6 : 0.1) << where;
+    }
+  }
+}
+
+TEST(PrecomputedGrid, LinearizationReproducesTheDifferentialAndFarPointsAreExact) {
+  // A x + B = dE at the state (the implicit step's consistency), and a template far outside the
+  // grid's box is evaluated exactly (nearest form: its neighbourhoods searched afresh, as the
+  // exact form does without fixed sets).
+  const Discrete_geometry Y = perturbed_sphere(2, 0.02, 32);
+  const Discrete_geometry X = perturbed_sphere(2, 0.02, 33, {0.05, 0, 0});
+  SMM::Distance_options options;
+  options.precomputed_grid = true;
+  const SMM::Pseudo_L2_energy grid(Y, X, options, SMM::Distance_sides::template_to_target);
+  EXPECT_GT(grid.correspondence().grid_nodes(), 1000u);
+  SMF::Sparse_matrix A;
+  Vertex_matrix B, dE;
+  grid.linearization(X, A, B);
+  grid.differential(X, dE);
+  EXPECT_LT((A * X.positions() + B - dE).norm(), 1e-12 * dE.norm());
+
+  const Discrete_geometry far = perturbed_sphere(2, 0.02, 33, {5, 0, 0});
+  options.neighbourhood = SMM::Neighbourhood::nearest;
+  const SMM::Pseudo_hausdorff_energy on_grid(Y, far, options, SMM::Distance_sides::template_to_target);
+  options.precomputed_grid = false;
+  const SMM::Pseudo_hausdorff_energy exact(Y, far, options, SMM::Distance_sides::template_to_target);
+  Vertex_matrix a, b;
+  on_grid.differential(far, a);
+  exact.differential(far, b);
+  EXPECT_NEAR(on_grid.value(far), exact.value(far), 1e-12 * exact.value(far));
+  EXPECT_LT((a - b).norm(), 1e-12 * b.norm());
 }
 
 TEST(BadInput, DistanceOptionsAreChecked) {
@@ -323,4 +492,27 @@ TEST(BadInput, DistanceOptionsAreChecked) {
   EXPECT_THROW(make(o), SMF::Invalid_input);
   const SMM::Pseudo_hausdorff_energy energy(Y, Y);
   EXPECT_THROW(energy.value(perturbed_sphere(2, 0, 1)), SMF::Invalid_input);  // wrong vertex count
+  // the precomputed grid: a positive spacing, a bounded size, the template-to-target side only,
+  // no curvature term
+  const auto one_sided = SMM::Distance_sides::template_to_target;
+  for (double spacing : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    o = {};
+    o.precomputed_grid = true;
+    o.grid_spacing = spacing;
+    fixtures::expect_invalid([&] { SMM::Pseudo_L2_energy(Y, Y, o, one_sided); }, "grid_spacing must be positive");
+  }
+  o = {};
+  o.precomputed_grid = true;
+  o.grid_max_nodes = 100;
+  fixtures::expect_invalid([&] { SMM::Pseudo_L2_energy(Y, Y, o, one_sided); }, "more than grid_max_nodes");
+  o = {};
+  o.precomputed_grid = true;
+  o.grid_padding = -0.1;
+  fixtures::expect_invalid([&] { SMM::Pseudo_L2_energy(Y, Y, o, one_sided); }, "grid_padding");
+  o = {};
+  o.precomputed_grid = true;
+  for (auto sides : {SMM::Distance_sides::symmetric, SMM::Distance_sides::target_to_template})
+    fixtures::expect_invalid([&] { SMM::Pseudo_hausdorff_energy(Y, Y, o, sides); }, "template-to-target");
+  o.curvature_weight = 1;
+  fixtures::expect_invalid([&] { SMM::Pseudo_L2_energy(Y, Y, o, one_sided); }, "curvature");
 }

@@ -312,4 +312,60 @@ TEST(BadInput, MatcherRejectsBadLandmarksCurvesAndEmptyStages) {
   EXPECT_THROW(SMM::match_meshes(a, b, prior, levels), SMF::Invalid_input);
   levels.levels = -1;
   EXPECT_THROW(SMM::match_meshes(a, b, prior, levels), SMF::Invalid_input);
+  SMM::Matching_options grid;
+  grid.precomputed_grid = true;  // with the symmetric pseudo-Hausdorff distance
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, grid), SMF::Invalid_input);
+  grid.distance = SMM::Matching_distance::pseudo_l2_one_sided;
+  grid.grid_spacing = 0;
+  EXPECT_THROW(SMM::match_meshes(a, b, prior, grid), SMF::Invalid_input);
+}
+
+TEST(MatchMeshes, PrecomputedGridEndsWhereTheExactOneSidedDistanceDoes) {
+  // A partial template (the ellipsoid's upper part, turned 10 degrees and shifted) onto the
+  // whole ellipsoid, differently sampled, with the one-sided distances: the flows on the grid
+  // (half an edge length) end within 1% of the diagonal (RMS) of the exact flows' results, and
+  // as close to the target surface.
+  fixtures::Matrices whole = ellipsoid(2);
+  std::vector<int> kept(std::size_t(whole.V.rows()), -1);
+  std::vector<Eigen::RowVector3i> faces;
+  for (Eigen::Index f = 0; f < whole.F.rows(); ++f)
+    if (whole.V(whole.F(f, 0), 2) > -0.2 && whole.V(whole.F(f, 1), 2) > -0.2 && whole.V(whole.F(f, 2), 2) > -0.2)
+      faces.push_back(whole.F.row(f));
+  fixtures::Matrices part;
+  part.V.resize(0, 3);
+  part.F.resize(Eigen::Index(faces.size()), 3);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int c = 0; c < 3; ++c) {
+      int& k = kept[std::size_t(faces[f](c))];
+      if (k < 0) {
+        part.V.conservativeResize(part.V.rows() + 1, 3);
+        part.V.row(k = int(part.V.rows()) - 1) = whole.V.row(faces[f](c));
+      }
+      part.F(Eigen::Index(f), c) = k;
+    }
+  part.V = fixtures::rigidly_moved(part.V, fixtures::rotation(10, {0.2, 1, 0.3}), {0.1, -0.05, 0.05});
+  const fixtures::Mesh target = fixtures::to_mesh(ellipsoid(3));
+  const double diagonal = SMF::Discrete_geometry::from_mesh(target).bounding_box_diagonal();
+  for (SMM::Matching_distance distance :
+       {SMM::Matching_distance::pseudo_l2_one_sided, SMM::Matching_distance::pseudo_hausdorff_one_sided}) {
+    auto match = [&](bool precomputed_grid) {
+      fixtures::Mesh template_mesh = fixtures::to_mesh(part);
+      SMF::Quasi_rigid_prior prior;
+      SMM::Matching_options options;
+      options.distance = distance;
+      options.levels = 1;
+      options.precomputed_grid = precomputed_grid;
+      const SMM::Matching_result r = SMM::match_meshes(template_mesh, target, prior, options);
+      EXPECT_TRUE(r.ok()) << SMF::to_string(r.status);
+      EXPECT_LT(r.final_distance, 0.5 * r.initial_distance);
+      std::vector<fixtures::Point> points;
+      for (auto v : vertices(template_mesh)) points.push_back(template_mesh.point(v));
+      return std::pair(SMF::Discrete_geometry::from_mesh(template_mesh).positions(),
+                       CGAL::Polygon_mesh_processing::max_distance_to_triangle_mesh<CGAL::Sequential_tag>(points, target));
+    };
+    const auto [exact, exact_gap] = match(false);
+    const auto [on_grid, grid_gap] = match(true);
+    EXPECT_LT(rms(exact, on_grid), 0.01 * diagonal) << int(distance);
+    EXPECT_LT(grid_gap, exact_gap + 0.005 * diagonal) << int(distance);
+  }
 }

@@ -2,6 +2,8 @@
 #ifndef CGAL_SURFACE_MESH_MATCHING_DISTANCE_OPTIONS_H
 #define CGAL_SURFACE_MESH_MATCHING_DISTANCE_OPTIONS_H
 
+#include <cstddef>
+
 namespace CGAL {
 namespace Surface_mesh_matching {
 
@@ -10,6 +12,13 @@ enum class Neighbourhood {
   all_pairs,  ///< every (i, j): exact, O(PQ) per evaluation; the reference form
   nearest     ///< j with |x_i - y_j| <= (1 + padding) min_k |x_i - y_k| (and symmetrically):
               ///< O((P + Q) log) per evaluation for coarsely aligned shapes (SPEC 3.1)
+};
+
+/// Which sums of a soft distance are taken (SPEC 3.1, 3.3; text 3.6.2).
+enum class Distance_sides {
+  symmetric,           ///< template to target and target to template
+  template_to_target,  ///< the template's sums only (over f_i): a partial template (a scan) onto a complete target
+  target_to_template   ///< the target's sums only (over g_j): a complete template onto a partial target
 };
 
 /// Parameters shared by the pseudo-Hausdorff and pseudo-L2 energies (SPEC 3.1-3.3).
@@ -45,6 +54,20 @@ struct Distance_options {
   /// beta in [0, 1] smoothing the curvatures as ((1 - beta) Id + beta h^2 K) K_G, h^2 the mean
   /// vertex area (so that beta is dimensionless).
   double curvature_smoothing = 0;
+  /// Template-to-target distances only (not with the curvature weight): the template's sums f_i
+  /// and their gradients, which depend on the position x_i alone, are sampled once on a regular
+  /// grid around the target and interpolated trilinearly (points outside it are evaluated
+  /// exactly). A step then costs O(P) instead of O(PQ) (all pairs) or P neighbourhood searches
+  /// (nearest); the grid costs its nodes' exact evaluation once, and memory (40 bytes a node).
+  bool precomputed_grid = false;
+  /// Spacing of the grid, relative to the target's mean edge length: the soft distance varies
+  /// on the scale of the target's sampling (ridges between its vertices, where eps is smaller),
+  /// and a level of the coarse-to-fine matcher gets a grid as coarse as its own target.
+  double grid_spacing = 0.5;
+  /// How far the grid reaches beyond the target's bounding box, in target diagonals.
+  double grid_padding = 0.1;
+  /// A grid with more nodes is refused (Invalid_input), before any memory is taken.
+  std::size_t grid_max_nodes = std::size_t(1) << 23;
 };
 
 }  // namespace Surface_mesh_matching

@@ -37,7 +37,9 @@ enum class Matching_distance {
   pseudo_hausdorff,    ///< symmetric soft Hausdorff distance (SPEC 3.1)
   pseudo_l2,           ///< symmetric soft mean distance (SPEC 3.3)
   pseudo_l2_one_sided,       ///< template to target only: a partial template onto a complete target
-  pseudo_l2_partial_target   ///< target to template only: a complete template onto a partial target
+  pseudo_l2_partial_target,  ///< target to template only: a complete template onto a partial target
+  /// template to target only: the soft maximum over the template of its distance to the target
+  pseudo_hausdorff_one_sided
 };
 
 /// One stage of the continuation: the flow runs with these distance parameters, then the next
@@ -87,6 +89,12 @@ struct Matching_options {
   /// armadillo pair with two limbs 45 degrees off took 0.39 s instead of 0.87 s.
   int neighbourhood_limit = 16;
   double curvature_weight = 0;     ///< gamma of the curvature-enhanced distance (0 = off)
+  /// The one-sided distances (`pseudo_l2_one_sided`, `pseudo_hausdorff_one_sided`) only: their
+  /// flows take the template's sums from a grid precomputed around the target
+  /// (`Distance_options::precomputed_grid`), one per level and stage (the field depends on the
+  /// level's target and on alpha and eps); the reported distances are evaluated exactly.
+  bool precomputed_grid = false;
+  double grid_spacing = 0.5;  ///< of that grid, in mean edge lengths of the level's target
   /// Explicit steps per stage at most (on the coarsest level). On the armadillo, man (17K and
   /// 28K) and camel pose pairs, 100 ended closer to the ground truth than 300 coarse to fine
   /// (a long coarse flow settles on the coarse target's sampling) and as close in a single
@@ -207,9 +215,6 @@ struct Matching_result {
 
 namespace internal {
 
-// Calls `f(distance)` with the distance of `options` from a template level (masses frozen at
-// `reference`) to `target`, with the parameters of `stage`: all pairs while the level is small,
-// nearest neighbourhoods beyond.
 // The distance settings of `stage` for a template of P and a target of Q vertices.
 inline Distance_options distance_options(const Matching_options& options, Eigen::Index P, Eigen::Index Q,
                                          const Matching_stage& stage) {
@@ -220,21 +225,36 @@ inline Distance_options distance_options(const Matching_options& options, Eigen:
   d.curvature_weight = options.curvature_weight;
   d.alpha = stage.alpha;
   d.epsilon = stage.epsilon;
+  d.grid_spacing = options.grid_spacing;
   return d;
 }
 
+inline bool is_one_sided_onto_target(Matching_distance d) {
+  return d == Matching_distance::pseudo_l2_one_sided || d == Matching_distance::pseudo_hausdorff_one_sided;
+}
+
+// How a distance is used: a flow's energy (on the precomputed grid if asked for) or a single
+// evaluation (always exact: a grid would cost more than it saves).
+enum class Distance_use { flow, evaluation };
+
+// Calls `f(distance)` with the distance of `options` from a template level (masses frozen at
+// `reference`) to `target`, with the parameters of `stage`: all pairs while the level is small,
+// nearest neighbourhoods beyond.
 template <class F>
 auto with_distance(const Matching_options& options, const SMF::Discrete_geometry& target,
-                   const SMF::Discrete_geometry& reference, const Matching_stage& stage, F&& f) {
-  const Distance_options d = distance_options(options, reference.number_of_vertices(), target.number_of_vertices(), stage);
+                   const SMF::Discrete_geometry& reference, const Matching_stage& stage, Distance_use use, F&& f) {
+  Distance_options d = distance_options(options, reference.number_of_vertices(), target.number_of_vertices(), stage);
+  d.precomputed_grid = options.precomputed_grid && use == Distance_use::flow;
   switch (options.distance) {
     case Matching_distance::pseudo_hausdorff: return f(Pseudo_hausdorff_energy(target, reference, d));
-    case Matching_distance::pseudo_l2: return f(Pseudo_L2_energy(target, reference, d, L2_sides::symmetric));
+    case Matching_distance::pseudo_hausdorff_one_sided:
+      return f(Pseudo_hausdorff_energy(target, reference, d, Distance_sides::template_to_target));
+    case Matching_distance::pseudo_l2: return f(Pseudo_L2_energy(target, reference, d, Distance_sides::symmetric));
     case Matching_distance::pseudo_l2_one_sided:
-      return f(Pseudo_L2_energy(target, reference, d, L2_sides::template_to_target));
+      return f(Pseudo_L2_energy(target, reference, d, Distance_sides::template_to_target));
     case Matching_distance::pseudo_l2_partial_target: break;
   }
-  return f(Pseudo_L2_energy(target, reference, d, L2_sides::target_to_template));
+  return f(Pseudo_L2_energy(target, reference, d, Distance_sides::target_to_template));
 }
 
 // The landmarks and curves of one level, in that level's vertex numbering.
@@ -283,7 +303,7 @@ void run_stages(SMF::Discrete_geometry& g, const SMF::Discrete_geometry& referen
     SMF::Flow_options flow;
     flow.relative_energy_tolerance = options.relative_energy_tolerance;
     for (std::size_t k = 0; k < stages.size() && !result.failed(); ++k) {
-      with_distance(options, target, reference, stages[k], [&](const auto& distance) {
+      with_distance(options, target, reference, stages[k], Distance_use::flow, [&](const auto& distance) {
         const SMF::Energy_sum<std::decay_t<decltype(distance)>, std::decay_t<decltype(constraint_energy)>> energy(
             distance, constraint_energy);
         SMF::Flow_result r = SMF::explicit_euler_flow(g, energy, prior, flow, np.number_of_iterations(iterations));
@@ -335,7 +355,7 @@ void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_
   auto run = [&](SMF::Discrete_geometry& g, Matching_result& partial) {
     run_stages(g, reference, target, prior, options, stages, options.iterations_per_stage,
                options.implicit_iterations, constraints, np, partial);
-    return with_distance(options, target, reference, stages.back(),
+    return with_distance(options, target, reference, stages.back(), Distance_use::evaluation,
                          [&](const auto& distance) { return distance.value(g); });
   };
   Matching_result spectral_part;
@@ -506,6 +526,11 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
                              const NamedParameters1& np1 = parameters::default_values(),
                              const NamedParameters2& np2 = parameters::default_values()) {
   if (options.stages.empty()) throw SMF::Invalid_input("match_meshes: no continuation stage");
+  if (options.precomputed_grid && !internal::is_one_sided_onto_target(options.distance))
+    throw SMF::Invalid_input("match_meshes: the precomputed grid serves the one-sided distances only "
+                             "(pseudo_l2_one_sided, pseudo_hausdorff_one_sided)");
+  if (!(options.grid_spacing > 0) || !std::isfinite(options.grid_spacing))
+    throw SMF::Invalid_input("match_meshes: grid_spacing must be positive");
   SMF::Discrete_geometry g = SMF::Discrete_geometry::from_mesh(template_mesh, {}, np1);
   const SMF::Discrete_geometry target_geometry = SMF::Discrete_geometry::from_mesh(target, {}, np2);
   for (const Landmark& l : options.landmarks)
@@ -524,6 +549,7 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   }
   auto distance_to_target = [&](const SMF::Discrete_geometry& state, const SMF::Discrete_geometry& reference) {
     return internal::with_distance(options, target_geometry, reference, options.stages.back(),
+                                   internal::Distance_use::evaluation,
                                    [&](const auto& distance) { return distance.value(state); });
   };
 

@@ -7,6 +7,7 @@
 
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 #include <CGAL/Surface_mesh_matching/Distance_options.h>
+#include <CGAL/Surface_mesh_matching/internal/Trilinear_grid.h>
 #include <CGAL/Surface_mesh_matching/internal/parallel_for.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -21,6 +22,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace CGAL {
@@ -62,7 +65,20 @@ struct Log_sum {
 /// otherwise (large alpha with small eps).
 ///   f_i = sum_{j in N(i)} nu_ij d_ij^-alpha,  nu_ij = M^Y_jj / (area of N(i))
 ///   g_j = sum_{i in N(j)} mu_ji d_ij^-alpha,  mu_ji = M^X_ii / (area of N(j))
-/// with N = all vertices of the other set (all_pairs) or the padded nearest neighbourhood.
+/// with N = all vertices of the other set (all_pairs) or the padded nearest neighbourhood. A
+/// one-sided distance (`Distance_sides`) takes only one of the sums: the other is not evaluated.
+///
+/// Precomputed grid (`Distance_options::precomputed_grid`, template to target only): f and its
+/// gradient sums depend on the point x alone, so they are sampled once, at the nodes p of a
+/// regular grid around Y, as
+///   phi(p) = f(p)^(-1/(2 alpha))                     (a soft distance to Y, Lipschitz ~ 1)
+///   grad phi(p) = phi(p) sum_{j in N(p)} nu_pj d_pj^-(alpha+1) (p - y_j) / f(p)
+///   H(p) = sum_{j in N(p)} nu_pj d_pj^-(alpha+1) / f(p)  (the stiffness of the linearization)
+/// and interpolated trilinearly at the template's vertices (x outside the grid: evaluated
+/// exactly). The gradient field is interpolated rather than the interpolated phi differentiated:
+/// the trilinear interpolant's own gradient is discontinuous across cell faces and only O(h)
+/// accurate, the interpolated field is continuous and O(h^2), as phi is; the two differ by
+/// O(h^2), which the flows' step control, deciding on values, absorbs.
 class Soft_correspondence {
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Point = Kernel::Point_3;
@@ -71,6 +87,8 @@ class Soft_correspondence {
   using Tree = CGAL::Kd_tree<Traits>;
   using Nearest = CGAL::Orthogonal_k_neighbor_search<Traits>;
   using Sphere = CGAL::Fuzzy_sphere<Traits>;
+
+  using Grid = Trilinear_grid<5>;  // phi, grad phi, H (see the class comment)
 
   // A fixed point set with its kd-tree (for the nearest neighbourhoods).
   struct Indexed_points {
@@ -101,8 +119,18 @@ class Soft_correspondence {
 
 public:
   Soft_correspondence(const Discrete_geometry& target, const Discrete_geometry& template_reference,
-                      const Distance_options& options)
-      : options_(options) {
+                      const Distance_options& options, Distance_sides sides)
+      : options_(options), sides_(sides) {
+    if (options.precomputed_grid && sides != Distance_sides::template_to_target)
+      throw Surface_mesh_flows::Invalid_input(
+          "distance: the precomputed grid serves the template-to-target (one-sided) distances only");
+    if (options.precomputed_grid && options.curvature_weight > 0)
+      throw Surface_mesh_flows::Invalid_input(
+          "distance: the precomputed grid cannot take the curvature-enhanced distance (it depends on the template's curvature)");
+    if (!(options.grid_spacing > 0) || !std::isfinite(options.grid_spacing))
+      throw Surface_mesh_flows::Invalid_input("distance: grid_spacing must be positive");
+    if (!(options.grid_padding >= 0) || !std::isfinite(options.grid_padding))
+      throw Surface_mesh_flows::Invalid_input("distance: grid_padding must be >= 0");
     if (!(options.alpha >= 1) || !std::isfinite(options.alpha))
       throw Surface_mesh_flows::Invalid_input("distance: alpha must be >= 1");
     if (!(options.epsilon > 0) || !std::isfinite(options.epsilon))
@@ -125,6 +153,7 @@ public:
     if (uses_curvature()) KY_ = dimensionless_curvature(target, options.curvature_smoothing, scale_);
     target_points_.reset(Y_, options.neighbourhood == Neighbourhood::nearest);
     set_template_reference(template_reference);
+    if (options.precomputed_grid) build_grid(target);
   }
 
   /// Freezes the template's masses (and curvatures) at those of `reference`: the energy is
@@ -139,6 +168,10 @@ public:
   double alpha() const { return options_.alpha; }
   double epsilon() const { return options_.epsilon; }  // in units of the scale
   bool uses_curvature() const { return options_.curvature_weight > 0; }
+  bool has_template_sums() const { return sides_ != Distance_sides::target_to_template; }  // the f_i
+  bool has_target_sums() const { return sides_ != Distance_sides::template_to_target; }    // the g_j
+  /// The precomputed grid's nodes (0 without one).
+  std::size_t grid_nodes() const { return grid_ ? grid_->number_of_nodes() : 0; }
   Eigen::Index template_size() const { return X_.rows(); }
   Eigen::Index target_size() const { return Y_.rows(); }
   const Vector& template_weights() const { return mx_; }  // M^X / A_X
@@ -149,7 +182,7 @@ public:
   /// Builds the nearest neighbourhoods at `g` and keeps them for later evaluations, until the
   /// next call (see Soft_distance_energy::update()).
   void fix_neighbourhoods(const Discrete_geometry& g) {
-    if (options_.neighbourhood != Neighbourhood::nearest) return;
+    if (options_.neighbourhood != Neighbourhood::nearest || grid_) return;
     check_size(g);
     X_ = g.positions() / scale_;
     build_neighbourhoods();
@@ -157,26 +190,31 @@ public:
     evaluated_ = false;
   }
 
-  /// Computes log f, log g for the template positions, and the neighbourhoods (nearest form)
-  /// unless they are fixed.
+  /// Computes log f, log g (those of the sides taken; the other is left empty) for the template
+  /// positions, and the neighbourhoods (nearest form) unless they are fixed.
   void evaluate(const Discrete_geometry& g) {
     check_size(g);
     if (evaluated_ && (g.positions() / scale_ - X_).isZero(0))
       return;  // the integrators ask for the value and then the differential of one state
     evaluated_ = true;
     X_ = g.positions() / scale_;
-    if (options_.neighbourhood == Neighbourhood::nearest && !neighbourhoods_fixed_) build_neighbourhoods();
     const double alpha = options_.alpha;
-    log_f_.resize(X_.rows());
-    parallel_for(std::size_t(X_.rows()), [&](std::size_t i) {
+    if (grid_) {
+      interpolate_template_sums();
+      log_f_ = -2 * alpha * fields_.col(0).array().log();
+      return;
+    }
+    if (options_.neighbourhood == Neighbourhood::nearest && !neighbourhoods_fixed_) build_neighbourhoods();
+    log_f_.resize(has_template_sums() ? X_.rows() : 0);
+    parallel_for(std::size_t(log_f_.size()), [&](std::size_t i) {
       log_f_(i) = soft_sum([&](auto&& add) {
-        for_forward(int(i), [&](int j, double w) { add(int(i), j, w, alpha); });
+        for_forward(int(i), [&](int j, double w) { add(d(int(i), j), w); });
       });
     });
-    log_g_.resize(Y_.rows());
-    parallel_for(std::size_t(Y_.rows()), [&](std::size_t j) {
+    log_g_.resize(has_target_sums() ? Y_.rows() : 0);
+    parallel_for(std::size_t(log_g_.size()), [&](std::size_t j) {
       log_g_(j) = soft_sum([&](auto&& add) {
-        for_backward(int(j), [&](int i, double w) { add(i, int(j), w, alpha); });
+        for_backward(int(j), [&](int i, double w) { add(d(i, int(j)), w); });
       });
     });
   }
@@ -184,21 +222,30 @@ public:
   /// grad_i = sum_{j in N(i)} w_ij (x'_i - y'_j) + sum_{j : i in N(j)} w'_ji (x'_i - y'_j) with
   ///   w_ij  = exp(log_a_i + log nu_ij - (alpha+1) log d_ij) kappa_ij
   ///   w'_ji = exp(log_b_j + log mu_ji - (alpha+1) log d_ij) kappa_ij
-  /// (x' = x / s; kappa the curvature factor). log_b_j = -inf drops the second sum. When
-  /// `weight_sums` is given, also W_i = sum of all weights of i and WY_i = sum weights * y'_j.
+  /// (x' = x / s; kappa the curvature factor); a one-sided distance leaves the sum it does not
+  /// take (and its coefficients) out. When `weight_sums` is given, also W_i = sum of all weights
+  /// of i and WY_i = sum weights * y'_j.
   void accumulate(const Vector& log_a, const Vector& log_b, Vertex_matrix& gradient,
                   Vector* weight_sums = nullptr, Vertex_matrix* weighted_targets = nullptr) const {
     const double alpha = options_.alpha;
     gradient.setZero(X_.rows(), 3);
     if (weight_sums) weight_sums->setZero(X_.rows());
     if (weighted_targets) weighted_targets->setZero(X_.rows(), 3);
-    // a one-sided distance leaves one of the sums out (all its coefficients are exp(-inf) = 0)
-    const bool with_forward = std::isfinite(log_a.maxCoeff());
-    const bool with_backward = std::isfinite(log_b.maxCoeff());
+    if (grid_) {  // c_i = a_i f_i: grad_i = c_i grad phi / phi, W_i = c_i H, WY_i = W_i x'_i - grad_i
+      parallel_for(std::size_t(X_.rows()), [&](std::size_t ii) {
+        const Eigen::Index i = Eigen::Index(ii);
+        const double c = std::exp(log_a(i) + log_f_(i));
+        gradient.row(i) = (c / fields_(i, 0)) * fields_.row(i).segment<3>(1);
+        if (weight_sums) (*weight_sums)(i) = c * fields_(i, 4);
+        if (weighted_targets) weighted_targets->row(i) = c * fields_(i, 4) * X_.row(i) - gradient.row(i);
+      });
+      return;
+    }
+    const bool with_forward = has_template_sums(), with_backward = has_target_sums();
     const Vector b = log_b.array().exp();
     parallel_for(std::size_t(X_.rows()), [&](std::size_t ii) {
       const int i = int(ii);
-      const double a = std::exp(log_a(i));
+      const double a = with_forward ? std::exp(log_a(i)) : 0;
       Eigen::RowVector3d grad = Eigen::RowVector3d::Zero(), wy = Eigen::RowVector3d::Zero();
       double wsum = 0;
       // coefficient * pair weight * d^-(alpha+1) * kappa, in the linear or the log domain
@@ -225,8 +272,9 @@ private:
     const double dk = KX_(i) - KY_(j);
     return 1 + options_.curvature_weight * dk * dk;
   }
-  double d(int i, int j) const {
-    return kappa(i, j) * (X_.row(i) - Y_.row(j)).squaredNorm() + options_.epsilon * options_.epsilon;
+  double d(int i, int j) const { return d(X_.row(i), j, kappa(i, j)); }
+  template <class Row> double d(const Row& x, int j, double kappa = 1) const {
+    return kappa * (x - Y_.row(j)).squaredNorm() + options_.epsilon * options_.epsilon;
   }
   // x^p, by multiplications for the usual integer exponents (no transcendental per pair)
   static double power(double x, double p) {
@@ -239,17 +287,102 @@ private:
     }
     return std::pow(x, p);
   }
-  // log sum_k w_k d_k^-alpha over the pairs `visit` hands to its callback
+  // log sum_k w_k d_k^-alpha over the pairs (d_k, w_k) `visit` hands to its callback
   template <class Visit>
   double soft_sum(const Visit& visit) const {
+    const double alpha = options_.alpha;
     if (linear_) {
       double sum = 0;
-      visit([&](int i, int j, double w, double alpha) { sum += w * power(d(i, j), -alpha); });
+      visit([&](double d, double w) { sum += w * power(d, -alpha); });
       return std::log(sum);
     }
     Log_sum sum;
-    visit([&](int i, int j, double w, double alpha) { sum.add(std::log(w) - alpha * std::log(d(i, j))); });
+    visit([&](double d, double w) { sum.add(std::log(w) - alpha * std::log(d)); });
     return sum.value();
+  }
+
+  // Rows (phi, grad phi, H) at `points` (scaled), exactly (see the class comment), over all
+  // pairs or over each point's padded nearest neighbourhood, searched afresh.
+  Grid::Node_values template_sums_at(const Vertex_matrix& points) const {
+    const std::size_t n = std::size_t(points.rows());
+    Neighbour_lists lists;
+    if (options_.neighbourhood == Neighbourhood::nearest) {
+      std::vector<std::size_t> all(n);
+      for (std::size_t q = 0; q < n; ++q) all[q] = q;
+      std::vector<std::vector<int>> candidates(n);
+      gather_candidates(points, target_points_, all, candidates);
+      filter_neighbourhoods(points, Y_, my_, options_.padding, candidates, lists);
+    }
+    Grid::Node_values rows(points.rows(), 5);
+    const double alpha = options_.alpha;
+    parallel_for(n, [&](std::size_t q) {
+      const Eigen::RowVector3d p = points.row(Eigen::Index(q));
+      auto for_neighbours = [&](const auto& fn) {
+        if (options_.neighbourhood == Neighbourhood::all_pairs)
+          for (int j = 0; j < int(Y_.rows()); ++j) fn(j, my_(j));
+        else
+          lists.for_each(q, fn);
+      };
+      const double log_f = soft_sum([&](auto&& add) { for_neighbours([&](int j, double w) { add(d(p, j), w); }); });
+      const double inverse_f = std::exp(-log_f);
+      Eigen::RowVector3d grad = Eigen::RowVector3d::Zero();
+      double H = 0;
+      for_neighbours([&](int j, double w) {
+        const double weight = linear_ ? w * power(d(p, j), -(alpha + 1)) * inverse_f
+                                      : std::exp(std::log(w) - (alpha + 1) * std::log(d(p, j)) - log_f);
+        grad += weight * (p - Y_.row(j));
+        H += weight;
+      });
+      const double phi = std::exp(-log_f / (2 * alpha));
+      rows.row(Eigen::Index(q)) << phi, phi * grad, H;
+    });
+    return rows;
+  }
+
+  // The grid of spacing `grid_spacing` mean target edge lengths over Y's bounding box padded by
+  // `grid_padding` diagonals, its nodes evaluated exactly in batches (which bound the memory of
+  // the nearest form's neighbour lists).
+  void build_grid(const Discrete_geometry& target) {
+    const Surface_mesh_flows::Face_matrix& F = target.faces();
+    double edges = 0;
+    for (Eigen::Index f = 0; f < F.rows(); ++f)
+      for (int c = 0; c < 3; ++c) edges += (Y_.row(F(f, c)) - Y_.row(F(f, (c + 1) % 3))).norm();
+    const double h = options_.grid_spacing * edges / double(3 * F.rows());
+    const double pad = options_.grid_padding;
+    Grid grid((Y_.colwise().minCoeff().array() - pad).matrix(), (Y_.colwise().maxCoeff().array() + pad).matrix(), h);
+    if (grid.number_of_nodes() > options_.grid_max_nodes)
+      throw Surface_mesh_flows::Invalid_input(
+          "distance: the precomputed grid would have " + std::to_string(grid.number_of_nodes()) +
+          " nodes, more than grid_max_nodes (" + std::to_string(options_.grid_max_nodes) + "): raise grid_spacing");
+    Grid::Node_values values(Eigen::Index(grid.number_of_nodes()), 5);
+    const std::size_t batch = std::size_t(1) << 16;
+    for (std::size_t first = 0; first < grid.number_of_nodes(); first += batch) {
+      const std::size_t count = std::min(batch, grid.number_of_nodes() - first);
+      Vertex_matrix nodes(Eigen::Index(count), 3);
+      for (std::size_t k = 0; k < count; ++k) nodes.row(Eigen::Index(k)) = grid.node(first + k);
+      values.middleRows(Eigen::Index(first), Eigen::Index(count)) = template_sums_at(nodes);
+    }
+    grid.set_values(std::move(values));
+    grid_ = std::move(grid);
+  }
+
+  // fields_ at X_: interpolated inside the grid, exact outside.
+  void interpolate_template_sums() {
+    fields_.resize(X_.rows(), 5);
+    std::vector<char> inside(std::size_t(X_.rows()));
+    parallel_for(std::size_t(X_.rows()), [&](std::size_t i) {
+      const Eigen::RowVector3d x = X_.row(Eigen::Index(i));
+      inside[i] = grid_->contains(x);
+      if (inside[i]) fields_.row(Eigen::Index(i)) = grid_->interpolate(x);
+    });
+    std::vector<Eigen::Index> outside;
+    for (std::size_t i = 0; i < inside.size(); ++i)
+      if (!inside[i]) outside.push_back(Eigen::Index(i));
+    if (outside.empty()) return;
+    Vertex_matrix points(Eigen::Index(outside.size()), 3);
+    for (std::size_t k = 0; k < outside.size(); ++k) points.row(Eigen::Index(k)) = X_.row(outside[k]);
+    const Grid::Node_values exact = template_sums_at(points);
+    for (std::size_t k = 0; k < outside.size(); ++k) fields_.row(outside[k]) = exact.row(Eigen::Index(k));
   }
 
   template <class Fn> void for_forward(int i, const Fn& fn) const {
@@ -345,11 +478,16 @@ private:
     });
   }
 
-  // The neighbourhoods at X_: candidates are searched again only where the margin is used up
-  // (per template vertex forward; for all target vertices backward once any template vertex
-  // has moved farther), then filtered; the kd-tree searches are most of the cost of a step.
+  // The neighbourhoods at X_ of the sides taken: candidates are searched again only where the
+  // margin is used up (per template vertex forward; for all target vertices backward once any
+  // template vertex has moved farther), then filtered; the kd-tree searches are most of the cost
+  // of a step.
   void build_neighbourhoods() {
-    const std::size_t P = std::size_t(X_.rows()), Q = std::size_t(Y_.rows());
+    if (has_template_sums()) build_forward_neighbourhoods();
+    if (has_target_sums()) build_backward_neighbourhoods();
+  }
+  void build_forward_neighbourhoods() {
+    const std::size_t P = std::size_t(X_.rows());
     const bool first = forward_candidates_.size() != P;
     if (first) {
       forward_candidates_.assign(P, {});
@@ -362,7 +500,11 @@ private:
         forward_gathered_at_.row(i) = X_.row(i);
       }
     gather_candidates(X_, target_points_, stale, forward_candidates_);
-    if (first || (X_ - backward_gathered_at_).rowwise().norm().maxCoeff() > margin_) {
+    filter_neighbourhoods(X_, Y_, my_, options_.padding, forward_candidates_, forward_);
+  }
+  void build_backward_neighbourhoods() {
+    const std::size_t P = std::size_t(X_.rows()), Q = std::size_t(Y_.rows());
+    if (backward_candidates_.size() != Q || (X_ - backward_gathered_at_).rowwise().norm().maxCoeff() > margin_) {
       Indexed_points template_points;
       template_points.reset(X_, true);
       std::vector<std::size_t> all(Q);
@@ -371,7 +513,6 @@ private:
       gather_candidates(Y_, template_points, all, backward_candidates_);
       backward_gathered_at_ = X_;
     }
-    filter_neighbourhoods(X_, Y_, my_, options_.padding, forward_candidates_, forward_);
     filter_neighbourhoods(Y_, X_, mx_, options_.padding, backward_candidates_, backward_);
     // transpose backward (j -> i) into affecting (i -> j)
     affecting_.offsets.assign(P + 1, 0);
@@ -389,6 +530,7 @@ private:
   }
 
   Distance_options options_;
+  Distance_sides sides_;
   bool evaluated_ = false;
   bool neighbourhoods_fixed_ = false;
   bool linear_ = true;
@@ -399,6 +541,8 @@ private:
   Vector my_, mx_, KY_, KX_;
   Vector log_f_, log_g_;
   Indexed_points target_points_;
+  std::optional<Grid> grid_;
+  Grid::Node_values fields_;  // (phi, grad phi, H) at X_, with the grid
   std::vector<std::vector<int>> forward_candidates_, backward_candidates_;
   Neighbour_lists forward_, backward_, affecting_;
 };

@@ -15,13 +15,14 @@ namespace internal {
 
 /// Distance: a class with `double normalized_value(const Soft_correspondence&) const` (the
 /// distance divided by the scale) and `void coefficients(const Soft_correspondence&, Vector&
-/// log_a, Vector& log_b) const` (see Soft_correspondence::accumulate).
+/// log_a, Vector& log_b) const` (see Soft_correspondence::accumulate), both over the sides the
+/// correspondence takes.
 template <class Distance>
 class Soft_distance_energy {
 public:
   Soft_distance_energy(const Discrete_geometry& target, const Discrete_geometry& template_reference,
-                       const Distance_options& options)
-      : kernel_(target, template_reference, options) {}
+                       const Distance_options& options, Distance_sides sides)
+      : kernel_(target, template_reference, options, sides) {}
 
   /// Re-freezes the template masses (and curvatures) at `reference` (see the energy classes).
   void set_template_reference(const Discrete_geometry& reference) {
