@@ -319,8 +319,10 @@ int main(int argc, char** argv) {
                                    "                              (default 0: off)"},
          {"precomputed-grid", "", "with hausdorff-one-sided or l2-one-sided: the flow reads the template's soft\n"
                                   "                              distances and their gradients off a grid precomputed around each\n"
-                                  "                              level's target (trilinear interpolation); faster steps, a small\n"
-                                  "                              approximation (the report's distances are exact)"},
+                                  "                              level's target and stage (trilinear interpolation): steps far\n"
+                                  "                              cheaper than all pairs, 2-6x than nearest neighbourhoods, after a\n"
+                                  "                              build of seconds; the pull is blurred within about a grid cell of\n"
+                                  "                              the target (the report's distances are exact)"},
          {"grid-spacing", "S", "spacing of that grid in mean edge lengths of the target (default 0.5)"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},

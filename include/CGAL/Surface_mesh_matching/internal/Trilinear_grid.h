@@ -3,8 +3,9 @@
 // and their trilinear interpolation: with p = o + h (c + t), c the cell, t in [0, 1]^3,
 //   v(p) = sum over the 8 corners k in {0, 1}^3 of prod_a (k_a t_a + (1 - k_a)(1 - t_a)) v(c + k).
 // Exact on fields linear along each axis; for a smooth field the error is at most
-// (h^2 / 8) sum_a max |d^2 v / dx_a^2| over the cell. Written by hand: CGAL's grids
-// (Cartesian_grid_3 in Mesh_3/Isosurfacing) are tied to their packages' domains.
+// (h^2 / 8) sum_a max |d^2 v / dx_a^2| over the cell. Written by hand: the trilinear
+// interpolation CGAL 5.5 has (Mesh_3's Sizing_grid, the Image_3 wrappers) serves one scalar of
+// its own package's data, not K fields at arbitrary points.
 #ifndef CGAL_SURFACE_MESH_MATCHING_INTERNAL_TRILINEAR_GRID_H
 #define CGAL_SURFACE_MESH_MATCHING_INTERNAL_TRILINEAR_GRID_H
 
