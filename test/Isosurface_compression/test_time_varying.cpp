@@ -332,6 +332,25 @@ TEST(TimeVarying, DeformingSequencesMoveTheirStatedSpeedAndMerge) {
   EXPECT_LT(fewest, 4u);
 }
 
+// Frame i of a decoded sequence: connectivity bit-exact, triangles those of the exact
+// contouring, normal components within a step (predicted from a reference, Lloyd levels) or
+// half a step (static) plus the closed-loop correction, tangential ones within half their step.
+template <class Sequence>
+void expect_exact_connectivity_and_bounded_geometry(const Sequence& seq, std::size_t i, const ic::Decoded_frame& decoded,
+                                                    const ic::Frame_statistics& coded) {
+  const Exact_surface e = exact_surface(seq.volumes[i], seq.isovalue, seq.inside);
+  ASSERT_TRUE(decoded.connectivity.signs == e.signs) << "connectivity is not bit-exact";
+  const ic::Signed_field field(seq.volumes[i], seq.isovalue, seq.inside);
+  const auto& cells = decoded.connectivity.cells;
+  EXPECT_EQ(decoded.mesh.triangles,
+            ic::internal::contour_cells(e.signs, cells, 1, ic::qef_positions(field, e.signs, cells)).triangles);
+  const bool predicted = coded.type != ic::Frame_type::intra;
+  const double ns = coded.normal_step, ts = coded.tangential_step;
+  const Component_errors worst = component_errors(field, decoded);
+  EXPECT_LE(worst.normal, (predicted ? 1.0 : 0.5) * ns + ic::internal::max_closed_loop_correction * ts + 1e-9);
+  EXPECT_LE(worst.tangential, 0.5 * ts + 1e-9);
+}
+
 TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
   // Every motion model: variable blocks (the default), fixed 8^3 blocks, the predictive
   // search alone; on slow blobs, the advected level set and fast deforming metaballs.
@@ -354,20 +373,8 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
     std::size_t p_frames = 0;
     for (std::size_t i = 0; i < decoded.size(); ++i) {
       SCOPED_TRACE("frame " + std::to_string(i));
-      const bool predicted = s.frames[i].type == ic::Frame_type::predicted;
-      p_frames += predicted;
-      const Exact_surface e = exact_surface(seq.volumes[i], seq.isovalue, seq.inside);
-      ASSERT_TRUE(decoded[i].connectivity.signs == e.signs) << "connectivity is not bit-exact";
-      const ic::Signed_field field(seq.volumes[i], seq.isovalue, seq.inside);
-      const auto& cells = decoded[i].connectivity.cells;
-      EXPECT_EQ(decoded[i].mesh.triangles,
-                ic::internal::contour_cells(e.signs, cells, 1, ic::qef_positions(field, e.signs, cells)).triangles);
-      // Normal components within a step (predicted, Lloyd levels) or half a step (static)
-      // plus the closed-loop correction; tangential ones within half their step.
-      const double ns = s.frames[i].normal_step, ts = s.frames[i].tangential_step;
-      const Component_errors worst = component_errors(field, decoded[i]);
-      EXPECT_LE(worst.normal, (predicted ? 1.0 : 0.5) * ns + ic::internal::max_closed_loop_correction * ts + 1e-9);
-      EXPECT_LE(worst.tangential, 0.5 * ts + 1e-9);
+      p_frames += s.frames[i].type == ic::Frame_type::predicted;
+      expect_exact_connectivity_and_bounded_geometry(seq, i, decoded[i], s.frames[i]);
     }
     EXPECT_GE(p_frames, 2u) << "the moving blobs are predicted";
   }
@@ -415,17 +422,7 @@ TEST(BFrames, RoundTripInDisplayOrderBitExactAndWithinTheBound) {
       ASSERT_EQ(decoded.size(), seq.volumes.size());
       for (std::size_t i = 0; i < decoded.size(); ++i) {
         SCOPED_TRACE("frame " + std::to_string(i));
-        const Exact_surface e = exact_surface(seq.volumes[i], seq.isovalue, seq.inside);
-        ASSERT_TRUE(decoded[i].connectivity.signs == e.signs) << "connectivity is not bit-exact";
-        const ic::Signed_field field(seq.volumes[i], seq.isovalue, seq.inside);
-        const auto& cells = decoded[i].connectivity.cells;
-        EXPECT_EQ(decoded[i].mesh.triangles,
-                  ic::internal::contour_cells(e.signs, cells, 1, ic::qef_positions(field, e.signs, cells)).triangles);
-        const bool predicted = shown[i]->type != ic::Frame_type::intra;
-        const double ns = shown[i]->normal_step, ts = shown[i]->tangential_step;
-        const Component_errors worst = component_errors(field, decoded[i]);
-        EXPECT_LE(worst.normal, (predicted ? 1.0 : 0.5) * ns + ic::internal::max_closed_loop_correction * ts + 1e-9);
-        EXPECT_LE(worst.tangential, 0.5 * ts + 1e-9);
+        expect_exact_connectivity_and_bounded_geometry(seq, i, decoded[i], *shown[i]);
       }
     }
 }

@@ -87,16 +87,32 @@ void expect_gradient_matches_central_differences(const Energy& energy, Discrete_
 }  // namespace
 
 TEST(PseudoHausdorff, DifferentialMatchesFiniteDifferences) {
+  // Symmetric, and each side alone (S = (1/A_X) sum_i M_ii / f_i, or the target's sum), masses
+  // frozen: all pairs, curvature-enhanced, and nearest neighbourhoods (only the taken side's sets
+  // are built one-sided).
   const Discrete_geometry X = perturbed_sphere(2, 0.05, 1, {0.2, 0, 0});
   const Discrete_geometry Y = perturbed_sphere(2, 0.05, 2);
-  for (double alpha : {2.0, 4.0}) {
-    SMM::Distance_options options;
-    options.alpha = alpha;
-    options.epsilon = 1e-2;
-    expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options), X, "all pairs");
-    options.curvature_weight = 0.5;
-    options.curvature_smoothing = 0.3;
-    expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options), X, "curvature");
+  for (double alpha : {2.0, 4.0})
+    for (SMM::Distance_sides sides : {SMM::Distance_sides::symmetric, SMM::Distance_sides::template_to_target,
+                                      SMM::Distance_sides::target_to_template}) {
+      SCOPED_TRACE("sides " + std::to_string(int(sides)) + ", alpha " + std::to_string(alpha));
+      SMM::Distance_options options;
+      options.alpha = alpha;
+      options.epsilon = 1e-2;
+      expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options, sides), X, "all pairs");
+      options.curvature_weight = 0.5;
+      options.curvature_smoothing = 0.3;
+      expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options, sides), X, "curvature");
+    }
+  const Discrete_geometry near = perturbed_sphere(2, 0.03, 5, {0.02, 0, 0});
+  const Discrete_geometry dense = perturbed_sphere(3, 0.0, 6);
+  SMM::Distance_options nearest;
+  nearest.neighbourhood = SMM::Neighbourhood::nearest;
+  for (SMM::Distance_sides sides : {SMM::Distance_sides::template_to_target, SMM::Distance_sides::target_to_template}) {
+    expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(dense, near, nearest, sides), near,
+                                                "one-sided nearest");
+    expect_gradient_matches_central_differences(SMM::Pseudo_L2_energy(dense, near, nearest, sides), near,
+                                                "one-sided L2 nearest");
   }
 }
 
@@ -110,33 +126,6 @@ TEST(PseudoL2, DifferentialMatchesFiniteDifferencesBothSides) {
       SMM::Pseudo_L2_energy(Y, X, options, SMM::Distance_sides::template_to_target), X, "template to target");
   expect_gradient_matches_central_differences(
       SMM::Pseudo_L2_energy(Y, X, options, SMM::Distance_sides::target_to_template), X, "target to template");
-}
-
-TEST(PseudoHausdorff, OneSidedDifferentialMatchesFiniteDifferences) {
-  // S = (1/A_X) sum_i M_ii / f_i alone (or the target's sum alone), masses frozen: all pairs,
-  // curvature-enhanced, and nearest neighbourhoods (only the taken side's sets are built).
-  const Discrete_geometry X = perturbed_sphere(2, 0.05, 1, {0.2, 0, 0});
-  const Discrete_geometry Y = perturbed_sphere(2, 0.05, 2);
-  for (double alpha : {2.0, 4.0}) {
-    SMM::Distance_options options;
-    options.alpha = alpha;
-    options.epsilon = 1e-2;
-    for (SMM::Distance_sides sides : {SMM::Distance_sides::template_to_target, SMM::Distance_sides::target_to_template})
-      expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(Y, X, options, sides), X, "one-sided");
-    options.curvature_weight = 0.5;
-    expect_gradient_matches_central_differences(
-        SMM::Pseudo_hausdorff_energy(Y, X, options, SMM::Distance_sides::template_to_target), X, "curvature");
-  }
-  const Discrete_geometry near = perturbed_sphere(2, 0.03, 5, {0.02, 0, 0});
-  const Discrete_geometry dense = perturbed_sphere(3, 0.0, 6);
-  SMM::Distance_options nearest;
-  nearest.neighbourhood = SMM::Neighbourhood::nearest;
-  for (SMM::Distance_sides sides : {SMM::Distance_sides::template_to_target, SMM::Distance_sides::target_to_template}) {
-    expect_gradient_matches_central_differences(SMM::Pseudo_hausdorff_energy(dense, near, nearest, sides), near,
-                                                "one-sided nearest");
-    expect_gradient_matches_central_differences(SMM::Pseudo_L2_energy(dense, near, nearest, sides), near,
-                                                "one-sided L2 nearest");
-  }
 }
 
 TEST(PseudoHausdorff, OneSidedIsTheSoftMaximumOfTheTemplatesDistanceToTheTarget) {
