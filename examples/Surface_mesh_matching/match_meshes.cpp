@@ -202,9 +202,11 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
 
   const double diagonal = target.bounding_box_diagonal();
   const SMF::Discrete_geometry deformed = SMF::Discrete_geometry::from_mesh(job.template_mesh);
-  SMM::Distance_options last;
-  last.alpha = job.options.stages.back().alpha;
-  last.epsilon = job.options.stages.back().epsilon;
+  // The last stage's pseudo-Hausdorff distance with the matcher's neighbourhoods: all pairs only
+  // while P Q is small, as in the flow (an all-pairs evaluation here cost O(PQ) on any size).
+  SMM::Distance_options last = SMM::internal::distance_options(job.options, rest.number_of_vertices(),
+                                                               target.number_of_vertices(), job.options.stages.back());
+  last.curvature_weight = 0;  // the plain distance, whatever the flow's
   const SMM::Pseudo_hausdorff_energy pseudo(target, rest, last);
   Report report;
   report.field("template", job.template_name);
