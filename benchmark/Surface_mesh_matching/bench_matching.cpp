@@ -12,6 +12,7 @@
 #include "Matching_choices.h"
 #include "Mesh_io.h"
 
+#include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Surface_mesh_matching/match_meshes.h>
 #include <CGAL/Surface_mesh_matching/pose_pair.h>
@@ -203,6 +204,7 @@ struct Settings {
   std::vector<int> refinements{-1};  // Matching_options::refinement_iterations; -1 its default
   std::vector<int> limits{-1};       // Matching_options::neighbourhood_limit; -1 its default
   std::vector<std::string> inits{"plain"};  // Matching_options::initialization
+  std::vector<int> guards{0};                // do_self_intersection_tests: 0 off, 1 on
   bool peer = true;
   SMM::Motion_segmentation_options motion;  // articulated-auto
   bool fit_pose = true;
@@ -211,6 +213,15 @@ struct Settings {
 void run_case(const Case& c, const Settings& settings, Json_writer& json) {
   const SMF::Discrete_geometry rest = SMF::Discrete_geometry::from_mesh(c.template_mesh);
   const double diagonal = SMF::Discrete_geometry::from_mesh(c.target).bounding_box_diagonal();
+  using Guard = SMF::internal::Self_intersection_guard;
+  const std::vector<Guard::Face_pair> template_pairs = Guard::intersecting_pairs(rest.positions(), rest.faces());
+  auto created_intersections = [&](const Surface_mesh& mesh) {  // pairs the template did not have
+    const std::vector<Guard::Face_pair> pairs =
+        Guard::intersecting_pairs(SMF::Discrete_geometry::from_mesh(mesh).positions(), rest.faces());
+    std::vector<Guard::Face_pair> created;
+    std::set_difference(pairs.begin(), pairs.end(), template_pairs.begin(), template_pairs.end(), std::back_inserter(created));
+    return double(created.size());
+  };
   auto begin = [&](const std::string& method, const std::string& prior, const std::string& distance) {
     json.begin_record();
     json.field("case", c.name);
@@ -228,6 +239,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     SMF::write_positions(*c.ground_truth, truth);
     begin("ground truth", "", "");
     write_scores(json, score(c, truth, diagonal));
+    json.field("self_intersections_created", created_intersections(truth));
     json.end_record();
   }
 
@@ -253,6 +265,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     for (int budget : settings.budgets)
     for (int refinement : settings.refinements)
     for (int limit : settings.limits)
+    for (int guard : settings.guards)
     for (const std::string& init : settings.inits) {
       if (prior == "articulated" && c.labels.empty()) continue;
       if (prior == "articulated-auto" && init != "spectral") continue;  // its parts come from the spectral start
@@ -277,7 +290,10 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
         if (prior == "articulated-sdf") labels = SMF::sdf_part_labels(rest);  // no labels given: parts by thickness
         const bool automatic = prior == "articulated-auto" || prior == "articulated-sdf";
         result = matching_choices::with_prior({automatic ? "articulated" : prior, labels, std::nullopt}, rest,
-                                              [&](auto& p) { return SMM::match_meshes(deformed, c.target, p, options); });
+                                              [&](auto& p) {
+                                                return SMM::match_meshes(deformed, c.target, p, options,
+                                                                         CGAL::parameters::do_self_intersection_tests(guard != 0));
+                                              });
       } catch (const SMF::Invalid_input& e) {  // a prior refusing the template (volumetric: not closed, self-intersecting)
         begin("match_meshes", prior, distance);
         json.field("status", "refused");
@@ -293,6 +309,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("refinement_iterations", double(options.refinement_iterations));
       json.field("neighbourhood_limit", double(options.neighbourhood_limit));
       json.field("init", init);
+      json.field("self_intersection_tests", guard != 0 ? "on" : "off");
       if (prior == "articulated-auto" || prior == "articulated-sdf")
         json.field("parts", double(*std::max_element(labels.begin(), labels.end()) + 1));
       json.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
@@ -312,8 +329,9 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       json.field("preparation_seconds", result.preparation_seconds);
       json.field("correspondence_seconds", result.correspondence_seconds);
       write_scores(json, score(c, deformed, diagonal));
+      json.field("self_intersections_created", created_intersections(deformed));
       json.end_record();
-      std::cerr << c.name << " " << prior << " " << distance << " init " << init << " (used "
+      std::cerr << c.name << " " << prior << " " << distance << " init " << init << " guard " << guard << " (used "
                 << matching_choices::initialization_name(result.initialization_used) << ") levels " << result.levels.size() << ": "
                 << SMF::to_string(result.status) << ", " << result.iterations << " iterations, " << seconds << " s\n";
     }
@@ -408,6 +426,7 @@ int main(int argc, char** argv) {
          {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},
          {"refinements", "LIST", "Matching_options::refinement_iterations values to run (default: its default)"},
          {"neighbourhood-limits", "LIST", "Matching_options::neighbourhood_limit values to run (default: its default)"},
+         {"guards", "LIST", "do_self_intersection_tests values to run: 0 off, 1 on (default 0)"},
          {"inits", "LIST", "Matching_options::initialization values to run: plain,spectral (default plain)"},
          {"motion-radius", "R", "articulated-auto: Motion_segmentation_options::neighbourhood_radius"},
          {"motion-tolerance", "T", "articulated-auto: Motion_segmentation_options::tolerance"},
@@ -434,6 +453,10 @@ int main(int argc, char** argv) {
     if (args.has("budgets")) {
       settings.budgets.clear();
       for (const std::string& b : split(args.get("budgets"))) settings.budgets.push_back(std::stoi(b));
+    }
+    if (args.has("guards")) {
+      settings.guards.clear();
+      for (const std::string& g : split(args.get("guards"))) settings.guards.push_back(std::stoi(g));
     }
     if (args.has("neighbourhood-limits")) {
       settings.limits.clear();

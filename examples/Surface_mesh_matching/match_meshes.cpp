@@ -7,6 +7,7 @@
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/distance.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
 
 #include "Command_line.h"
 #include "Matching_choices.h"
@@ -34,6 +35,7 @@ struct Job {
   SMM::Matching_options options;
   std::string frames_dir;
   bool quiet = false;
+  bool self_intersection_tests = false;  ///< refuse flow steps that create self-intersections
   bool automatic_parts = false;  ///< the articulated prior's parts from the spectral start's motion
   std::string segmentation;      ///< how the parts were found, when not given or automatic
   std::string parts_path;        ///< where to write the part labels used (empty: nowhere)
@@ -54,6 +56,17 @@ std::size_t self_intersecting_pairs(const Surface_mesh& mesh) {
   std::vector<std::pair<Surface_mesh::Face_index, Surface_mesh::Face_index>> pairs;
   PMP::self_intersections(mesh, std::back_inserter(pairs));
   return pairs.size();
+}
+
+// Intersecting face pairs of the matched template that the template did not have.
+std::size_t created_intersections(const SMF::Discrete_geometry& rest, const Surface_mesh& matched) {
+  using Guard = SMF::internal::Self_intersection_guard;
+  const std::vector<Guard::Face_pair> before = Guard::intersecting_pairs(rest.positions(), rest.faces());
+  const std::vector<Guard::Face_pair> after =
+      Guard::intersecting_pairs(SMF::Discrete_geometry::from_mesh(matched).positions(), rest.faces());
+  std::vector<Guard::Face_pair> created;
+  std::set_difference(after.begin(), after.end(), before.begin(), before.end(), std::back_inserter(created));
+  return created.size();
 }
 
 std::size_t components(Surface_mesh mesh) {
@@ -130,7 +143,7 @@ SMM::Matching_result run_with(Prior& prior, Job& job, Progress_bar& bar) {
     return true;
   };
   return SMM::match_meshes(job.template_mesh, job.target, prior, job.options,
-                           CGAL::parameters::visitor(visitor));
+                           CGAL::parameters::visitor(visitor).do_self_intersection_tests(job.self_intersection_tests));
 }
 
 // Matches, writes the outputs, returns the report.
@@ -245,16 +258,19 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
                                       job.template_mesh, job.target, 1e-4 * diagonal));
   report.field("bbox_diagonal", diagonal);
   report.field("self_intersections", double(self_intersecting_pairs(job.template_mesh)));
+  report.field("self_intersection_tests", job.self_intersection_tests ? "on" : "off");
+  report.field("self_intersections_created", double(created_intersections(rest, job.template_mesh)));
   for (const auto& [key, value] : extra_fields) report.field(key, value);
   return report.str();
 }
 
-int run_demo(bool quiet) {
+int run_demo(bool quiet, bool self_intersection_tests) {
   const std::string path = std::string(CGAL_SAMPLE_MESH_DIR) + "/hand.off";
   Job job;
   job.template_mesh = read_mesh(path);
   job.template_name = path;
   job.target_name = "pose pair of hand.off";
+  job.self_intersection_tests = self_intersection_tests;
   std::vector<SMM::Joint_bend> bends(3);
   bends[0].point = {0.2, -0.21, 0.25}; bends[0].normal = {0, -1, 0}; bends[0].degrees = 30;
   bends[1].point = {0.2, -0.32, 0.2};  bends[1].normal = {0, -1, 0}; bends[1].degrees = 45;
@@ -341,13 +357,15 @@ int main(int argc, char** argv) {
          {"report", "FILE", "write the JSON report there too"},
          {"write-parts", "FILE", "write the articulated prior's part labels (one per template vertex, as --segmentation reads them)"},
          {"correspondence", "FILE", "per template vertex: target face, barycentric coordinates, point"},
-         {"frames", "DIR", "write the template after every accepted step as DIR/frame_NNNNN.off"}});
+         {"frames", "DIR", "write the template after every accepted step as DIR/frame_NNNNN.off"},
+         {"self-intersection-tests", "", "refuse flow steps that create self-intersecting face pairs the template\n"
+                                         "did not have (exact predicates; the report counts those created either way)"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
       args.print_help(std::cout);
       return int(exit_ok);
     }
-    if (args.positional().empty() && !args.has("o")) return run_demo(args.has("quiet"));
+    if (args.positional().empty() && !args.has("o")) return run_demo(args.has("quiet"), args.has("self-intersection-tests"));
     if (args.positional().size() != 2) throw Bad_input("match_meshes: expected TEMPLATE and TARGET (see --help)");
     if (!args.has("o")) throw Bad_input("match_meshes: missing -o OUT");
     Job job;
@@ -361,6 +379,7 @@ int main(int argc, char** argv) {
     job.prior.name = args.get("prior", "articulated");
     job.distance = args.get("distance", job.distance);
     job.quiet = args.has("quiet");
+    job.self_intersection_tests = args.has("self-intersection-tests");
     job.frames_dir = args.get("frames");
     job.parts_path = args.get("write-parts");
     job.options.prealign = args.has("prealign");

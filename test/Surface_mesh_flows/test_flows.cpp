@@ -10,6 +10,7 @@
 #include <CGAL/Surface_mesh_flows/explicit_euler_flow.h>
 #include <CGAL/Surface_mesh_flows/implicit_euler_flow.h>
 #include <CGAL/Surface_mesh_flows/implicit_fairing.h>
+#include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
 
 #include <CGAL/Polygon_mesh_processing/repair.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -19,6 +20,11 @@
 #include "test_fixtures.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <utility>
+#include <vector>
 
 namespace SMF = CGAL::Surface_mesh_flows;
 using SMF::Discrete_geometry;
@@ -172,6 +178,100 @@ TEST(Flows, SelfIntersectionGuardRefusesStepsThatCreateIntersections) {
   };
   EXPECT_TRUE(run(false));
   EXPECT_FALSE(run(true));
+}
+
+// Every intersecting face pair by Polygon_mesh_processing, as sorted face index pairs.
+std::vector<std::pair<int, int>> pmp_intersecting_pairs(const fixtures::Matrices& m) {
+  const fixtures::Mesh mesh = fixtures::to_mesh(m);
+  std::vector<std::pair<fixtures::Mesh::Face_index, fixtures::Mesh::Face_index>> found;
+  CGAL::Polygon_mesh_processing::self_intersections(mesh, std::back_inserter(found));
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& p : found)
+    pairs.emplace_back(std::min(int(p.first), int(p.second)), std::max(int(p.first), int(p.second)));
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+TEST(Flows, SelfIntersectionGuardFindsThePairsPolygonMeshProcessingFinds) {
+  // A flat ellipsoid whose upper sheet sinks through the lower one in small steps (its
+  // candidate list is kept) and large ones (rebuilt), noisy so that neighbouring faces fold:
+  // at every state the guard built at the start reports exactly PMP's pairs as new.
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V.col(2) *= 0.1;
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0, 0.01);
+  SMF::internal::Self_intersection_guard guard(m.V, m.F);
+  ASSERT_EQ(guard.initial_intersections(), 0u);
+  std::size_t states_with_pairs = 0;
+  fixtures::Matrices state = m;
+  for (int t = 1; t <= 40; ++t) {
+    const double sink = t <= 20 ? 0.002 * t : 0.04 + 0.01 * (t - 20);
+    for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
+      state.V.row(i) = m.V.row(i);
+      if (m.V(i, 2) > 0.02) state.V(i, 2) -= 2 * sink;
+      state.V(i, 2) += (t > 30 ? noise(random) : 0.0);
+    }
+    const auto expected = pmp_intersecting_pairs(state);
+    EXPECT_EQ(guard.creates_new_intersection(state.V), !expected.empty()) << "state " << t;
+    EXPECT_EQ(guard.new_pairs(), expected) << "state " << t;
+    EXPECT_EQ(SMF::internal::Self_intersection_guard::intersecting_pairs(state.V, state.F), expected);
+    states_with_pairs += !expected.empty();
+  }
+  EXPECT_GE(states_with_pairs, 15u);  // the sheets do pass through each other
+}
+
+TEST(Flows, SelfIntersectionGuardToleratesOnlyPairsTheFlowHasNotSeparated) {
+  // Tolerated at the start, a pair the accepted states have separated is new again.
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V.col(2) *= 0.1;
+  fixtures::Matrices crossed = m;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (m.V(i, 2) > 0.02) crossed.V(i, 2) -= 0.2;
+  SMF::internal::Self_intersection_guard guard(crossed.V, crossed.F);
+  ASSERT_GT(guard.initial_intersections(), 0u);
+  EXPECT_FALSE(guard.creates_new_intersection(crossed.V));
+  EXPECT_FALSE(guard.creates_new_intersection(m.V));
+  guard.accept_last_checked();
+  EXPECT_TRUE(guard.tolerated_pairs().empty());
+  EXPECT_TRUE(guard.creates_new_intersection(crossed.V));
+  EXPECT_EQ(guard.new_pairs(), pmp_intersecting_pairs(crossed));
+}
+
+TEST(Flows, GuardedFlowCanHoldContactsAndMoveTheRest) {
+  // The upper sheet of a flat ellipsoid is pulled down through the lower one where x > 0 and
+  // lifted where x < 0. Guarded, the sheets only touch, and the lifted half away from the
+  // pressed one still gets to its targets: a contact holds the faces about to meet, not the
+  // whole step.
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V.col(2) *= 0.1;
+  Vertex_matrix target = m.V;
+  std::vector<Eigen::Index> lifted;
+  for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+    if (m.V(i, 2) > 0.02) {
+      if (m.V(i, 0) > 0) {
+        target(i, 2) -= 0.5;
+      } else {
+        target(i, 2) += 0.3;
+        if (m.V(i, 0) < -0.3) lifted.push_back(i);
+      }
+    }
+  auto run = [&](bool hold_contacts) {
+    Discrete_geometry g(m.V, m.F);
+    const auto energy = SMF::Point_constraint_energy::all_vertices(target, g.mass());
+    SMF::L2_prior prior;
+    SMF::Flow_options options;
+    options.relative_energy_tolerance = 0;  // the pressed half's energy dominates the change
+    options.hold_contacts = hold_contacts;
+    const SMF::Flow_result r = SMF::explicit_euler_flow(
+        g, energy, prior, options, CGAL::parameters::number_of_iterations(100).do_self_intersection_tests(true));
+    EXPECT_TRUE(pmp_intersecting_pairs({g.positions(), g.faces()}).empty());
+    EXPECT_LT(r.final_energy, r.initial_energy);
+    double worst = 0;
+    for (Eigen::Index i : lifted) worst = std::max(worst, (g.positions().row(i) - target.row(i)).norm());
+    return worst;
+  };
+  EXPECT_LT(run(true), 1e-3) << "of a lift of 0.3";
+  EXPECT_GT(run(false), 1e-2) << "shortening the whole step at the contact stops the lift too";
 }
 
 TEST(Fairing, SphereShrinksAtTheAnalyticMeanCurvatureFlowRate) {

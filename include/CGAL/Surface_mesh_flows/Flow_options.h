@@ -25,6 +25,12 @@ struct Flow_options {
   double step_shrink = 0.5;   ///< factor applied to dt when a trial step is refused
   double step_growth = 2.0;   ///< factor applied to dt after an accepted explicit step
   int max_step_reductions = 50;  ///< refusals in a row before the flow reports `stalled`
+  /// Explicit steps with `do_self_intersection_tests`: a trial refused only because faces
+  /// would meet is retried at the same length with their vertices held still (up to 8 times
+  /// a step), so that a contact does not shorten the step of the whole surface. Off by default:
+  /// on the articulated hand of match_meshes' demo the held vertices bend rigid parts and the
+  /// match ends farther from the answer (2.7% against 1.3% correspondence RMS).
+  bool hold_contacts = false;
   /// Implicit steps: refuse (and shorten) a step that increases the energy.
   bool require_energy_decrease = true;
   /// Iterative solves of implicit steps (CG of matrix-free priors, GMRES of priors with a

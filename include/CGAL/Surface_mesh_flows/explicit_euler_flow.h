@@ -4,6 +4,9 @@
 
 #include <CGAL/Surface_mesh_flows/internal/Flow_driver.h>
 
+#include <algorithm>
+#include <vector>
+
 namespace CGAL {
 namespace Surface_mesh_flows {
 
@@ -11,7 +14,9 @@ namespace Surface_mesh_flows {
 ///   X' = X - dt (ML)^-1 dE/dX(X)
 /// with step control on the energy: a trial step is shortened (dt *= step_shrink) until
 /// E(X') <= E(X) - armijo dt ||grad_L E||_L^2 (and, with `do_self_intersection_tests`, until it
-/// creates no new self-intersection); a step that does not decrease the energy is never taken.
+/// creates no new self-intersection; with `Flow_options::hold_contacts` a trial refused only
+/// for that is retried at the same length with the vertices of the faces that would meet held
+/// still); a step that does not decrease the energy is never taken.
 /// After a step accepted at its first trial length dt grows by step_growth. A prior with
 /// `move(X, v, dt, X')` replaces X - dt v (the quasi-rigid prior applies its rigid part as an
 /// exact rigid motion). An energy with `update(g)` is updated at each accepted state (the
@@ -21,8 +26,8 @@ namespace Surface_mesh_flows {
 /// \tparam Energy a model of `FlowEnergy`;  \tparam Prior a model of `FlowPrior`
 /// \param geometry the mesh state, updated in place
 /// \param np `number_of_iterations` (1000), `visitor` (callable `bool(const Flow_step&)`,
-///        false stops the flow), `do_self_intersection_tests` (false; costs one O(F log F)
-///        exact test per trial step)
+///        false stops the flow), `do_self_intersection_tests` (false; costs one exact test of
+///        the face pairs that can meet per trial step, linear in F)
 /// Cost per iteration: one differential, one prior update and application, and one energy
 /// evaluation per trial step.
 template <class Energy, class Prior, class NamedParameters = parameters::Default_named_parameters>
@@ -34,6 +39,8 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   internal::Flow_driver<NamedParameters> driver(geometry, options, np);
   Flow_result& result = driver.result();
   Vertex_matrix X = geometry.positions(), dE, velocity, trial;
+  std::vector<char> held(static_cast<std::size_t>(X.rows()), 0);
+  const int max_contact_holds = options.hold_contacts ? 8 : 0;
   double E = energy.value(geometry);
   if (!driver.start(E)) return result;
   double dt = options.time_step;
@@ -57,18 +64,30 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
       break;
     }
     if (dt <= 0) dt = driver.automatic_step(geometry, velocity);
-    bool accepted = false;
-    int reductions = 0;
+    bool accepted = false, held_any = false;
+    int reductions = 0, holds = 0;
     double trial_energy = E;
+    std::fill(held.begin(), held.end(), 0);
     for (; reductions <= options.max_step_reductions && !accepted; ++reductions) {
       internal::move_along(prior, X, velocity, dt, trial);
+      if (held_any)
+        for (Eigen::Index i = 0; i < X.rows(); ++i)
+          if (held[std::size_t(i)]) trial.row(i) = X.row(i);
+      // the first-order decrease of the step; with held vertices, of what moves
+      const double decrease = held_any ? (dE.array() * (X - trial).array()).sum() : dt * slope;
       geometry.set_positions(trial);
       trial_energy = energy.value(geometry);
-      accepted = std::isfinite(trial_energy) && trial_energy <= E - options.armijo * dt * slope &&
+      accepted = std::isfinite(trial_energy) && trial_energy <= E - options.armijo * decrease &&
                  trial_energy < E && driver.guard_accepts(trial, geometry.faces());
       if (!accepted) {
-        dt *= options.step_shrink;
         ++result.rejected_steps;
+        if (holds < max_contact_holds && driver.hold_contact_vertices(held, geometry.faces())) {
+          held_any = true;  // the same length again, the faces about to meet held still
+          ++holds;
+          --reductions;
+        } else {
+          dt *= options.step_shrink;
+        }
       }
     }
     if (!accepted) {
@@ -80,7 +99,8 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
     const double old_energy = E;
     E = trial_energy;
     const bool full_step = reductions == 1;
-    if (driver.accept(X, old_energy, E, dt, result.final_gradient_norm, full_step)) break;
+    // a step with held vertices says little of convergence: most of the change may be held back
+    if (driver.accept(X, old_energy, E, dt, result.final_gradient_norm, full_step && !held_any)) break;
     if (full_step) dt *= options.step_growth;  // grow only when the last length was accepted
   }
   result.final_energy = E;

@@ -345,8 +345,11 @@ void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_
   SMF::Discrete_geometry from_spectral = level;
   SMF::Flow_options flow;
   flow.relative_energy_tolerance = options.relative_energy_tolerance;
-  const SMF::Flow_result r = SMF::explicit_euler_flow(from_spectral, pull, prior, flow,
-                                                      parameters::number_of_iterations(options.spectral_flow_iterations));
+  const bool guarded =
+      parameters::choose_parameter(parameters::get_parameter(np, internal_np::do_self_intersection_tests), false);
+  const SMF::Flow_result r = SMF::explicit_euler_flow(
+      from_spectral, pull, prior, flow,
+      parameters::number_of_iterations(options.spectral_flow_iterations).do_self_intersection_tests(guarded));
   result.spectral_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (r.status == SMF::Flow_status::diverged || r.status == SMF::Flow_status::solver_failed) {
     result.status = r.status;

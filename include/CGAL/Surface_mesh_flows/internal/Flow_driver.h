@@ -137,8 +137,25 @@ public:
   /// the initial mean: the operators of such a state are meaningless even when the energy
   /// looks fine), and, with the guard, no new self-intersection.
   bool guard_accepts(const Vertex_matrix& X, const Face_matrix& F) {
+    refused_for_contact_ = false;
     if (!X.allFinite() || double_face_areas(X, F).minCoeff() < smallest_face_area_) return false;
-    return !guard_ || !guard_->creates_new_intersection(X);
+    refused_for_contact_ = guard_ && guard_->creates_new_intersection(X);
+    return !refused_for_contact_;
+  }
+
+  /// After a refusal by the guard: marks in `held` the vertices of the faces that would have
+  /// met, and returns whether any was not marked yet (a retry with them held still can pass).
+  bool hold_contact_vertices(std::vector<char>& held, const Face_matrix& F) const {
+    if (!refused_for_contact_) return false;
+    bool grew = false;
+    for (const auto& pair : guard_->new_pairs())
+      for (int f : {pair.first, pair.second})
+        for (int k = 0; k < 3; ++k) {
+          char& h = held[std::size_t(F(f, k))];
+          grew = grew || !h;
+          h = 1;
+        }
+    return grew;
   }
 
   /// Step size whose largest displacement along `velocity` is the option's share of the diagonal.
@@ -160,6 +177,7 @@ public:
   /// shortened by the step control changes the energy little without being near a minimum.
   bool accept(const Vertex_matrix& positions, double old_energy, double new_energy, double dt,
               double gradient_norm, bool full_step = true) {
+    if (guard_) guard_->accept_last_checked();
     ++result_.iterations;
     result_.time += dt;
     result_.final_energy = new_energy;
@@ -182,6 +200,7 @@ private:
   Visitor visitor_;
   int max_iterations_;
   std::unique_ptr<Self_intersection_guard> guard_;
+  bool refused_for_contact_ = false;
   double smallest_face_area_ = 0;
   Flow_result result_;
 };
