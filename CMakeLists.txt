@@ -38,6 +38,8 @@ require_package(Boost "libboost-dev")
 require_package(Eigen3 "libeigen3-dev" CONFIG)
 require_package(TetGen "libtet1.5-dev")
 require_package(CGAL "libcgal-dev" CONFIG)
+# nlohmann's JSON library (header-only): the tools' and benchmarks' reports (examples/common/Json_report.h).
+require_package(nlohmann_json "nlohmann-json3-dev" 3 CONFIG)
 # Spectra (header-only, Eigen only): sparse symmetric eigensolvers for the spectral start.
 find_path(SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h)
 if(NOT SPECTRA_INCLUDE_DIR)

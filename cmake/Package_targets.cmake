@@ -1,9 +1,11 @@
 # Helpers used by the packages' examples/, test/ and benchmark/ subdirectories.
 
-# add_package_executable(NAME SOURCES...): a tool, example or benchmark linked to the library.
+# add_package_executable(NAME SOURCES...): a tool, example or benchmark linked to the library
+# (and to nlohmann's JSON library, which the reports are written with).
 function(add_package_executable name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE deformable_shapes_volumetric deformable_shapes_data_paths)
+  target_link_libraries(${name} PRIVATE deformable_shapes_volumetric deformable_shapes_data_paths
+                        nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
 endfunction()
 

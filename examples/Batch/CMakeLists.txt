@@ -2,11 +2,6 @@
 # It links no geometry: each job runs the tool as a child process. The MPI part is built only
 # when both MPI and Boost.MPI are found (Debian: openmpi-bin, libboost-mpi-dev); without them
 # the same tool runs the jobs one after another.
-find_package(nlohmann_json 3 CONFIG QUIET)
-if(NOT nlohmann_json_FOUND)
-  message(STATUS "nlohmann-json not found (nlohmann-json3-dev): match_batch is not built")
-  return()
-endif()
 add_executable(match_batch match_batch.cpp)
 target_include_directories(match_batch PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
 target_link_libraries(match_batch PRIVATE nlohmann_json::nlohmann_json)
