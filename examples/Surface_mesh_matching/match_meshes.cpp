@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Matching_choices.h"
 #include "Mesh_io.h"
 
@@ -97,18 +98,11 @@ void check_placement(const SMF::Discrete_geometry& a, const SMF::Discrete_geomet
                     "centroids and areas first");
 }
 
+// The report's fields in the order they are set; counts stay integers, strings are escaped.
 struct Report {
-  std::ostringstream json;
-  void field(const std::string& key, const std::string& value, bool quote) {
-    json << (json.tellp() > 0 ? ",\n" : "{\n") << "  \"" << key << "\": " << (quote ? "\"" : "") << value << (quote ? "\"" : "");
-  }
-  void field(const std::string& key, double v) {
-    std::ostringstream os;
-    os << std::setprecision(10) << v;
-    field(key, os.str(), false);
-  }
-  void field(const std::string& key, const std::string& v) { field(key, v, true); }
-  std::string str() const { return json.str() + "\n}\n"; }
+  Json json = Json::object();
+  template <class Value>
+  void field(const std::string& key, const Value& value) { json[key] = value; }
 };
 
 template <class Prior>
@@ -134,8 +128,8 @@ SMM::Matching_result run_with(Prior& prior, Job& job, Progress_bar& bar) {
 }
 
 // Matches, writes the outputs, returns the report.
-std::string run(Job& job, const std::string& output, const std::string& correspondence_path,
-                const std::vector<std::pair<std::string, double>>& extra_fields = {}) {
+Json run(Job& job, const std::string& output, const std::string& correspondence_path,
+         const std::vector<std::pair<std::string, double>>& extra_fields = {}) {
   job.options.distance = matching_choices::distance_named(job.distance);
 
   const SMF::Discrete_geometry rest = checked_geometry(job.template_mesh, job.template_name);
@@ -211,25 +205,24 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   Report report;
   report.field("template", job.template_name);
   report.field("target", job.target_name);
-  report.field("template_vertices", double(rest.number_of_vertices()));
-  report.field("target_vertices", double(target.number_of_vertices()));
+  report.field("template_vertices", rest.number_of_vertices());
+  report.field("target_vertices", target.number_of_vertices());
   report.field("prior", job.prior.name);
   report.field("segmentation", segmentation);
   if (!job.prior.labels.empty())
-    report.field("parts", double(std::set<int>(job.prior.labels.begin(), job.prior.labels.end()).size()));
+    report.field("parts", std::set<int>(job.prior.labels.begin(), job.prior.labels.end()).size());
   report.field("distance", job.distance);
-  report.field("neighbourhood_limit", double(job.options.neighbourhood_limit));
+  report.field("neighbourhood_limit", job.options.neighbourhood_limit);
   report.field("curvature_weight", job.options.curvature_weight);
-  report.field("precomputed_grid", job.options.precomputed_grid ? "true" : "false", false);
+  report.field("precomputed_grid", job.options.precomputed_grid);
   if (job.options.precomputed_grid) report.field("grid_spacing", job.options.grid_spacing);
   report.field("status", SMF::to_string(result.status));
-  report.field("iterations", double(result.iterations));
-  std::ostringstream levels;
+  report.field("iterations", result.iterations);
+  Json levels = Json::array();
   for (const SMM::Matching_level& l : result.levels)
-    levels << (levels.tellp() > 0 ? ", " : "[") << "{\"template_vertices\": " << l.template_vertices
-           << ", \"target_vertices\": " << l.target_vertices << ", \"iterations\": " << l.iterations
-           << ", \"seconds\": " << l.seconds << "}";
-  report.field("levels", levels.str() + "]", false);
+    levels.push_back({{"template_vertices", l.template_vertices}, {"target_vertices", l.target_vertices},
+                      {"iterations", l.iterations}, {"seconds", l.seconds}});
+  report.field("levels", levels);
   report.field("init", matching_choices::initialization_name(job.options.initialization));
   report.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
   report.field("spectral_seconds", result.spectral_seconds);
@@ -244,9 +237,9 @@ std::string run(Job& job, const std::string& output, const std::string& correspo
   report.field("hausdorff_final", PMP::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
                                       job.template_mesh, job.target, 1e-4 * diagonal));
   report.field("bbox_diagonal", diagonal);
-  report.field("self_intersections", double(self_intersecting_pairs(job.template_mesh)));
+  report.field("self_intersections", self_intersecting_pairs(job.template_mesh));
   for (const auto& [key, value] : extra_fields) report.field(key, value);
-  return report.str();
+  return report.json;
 }
 
 int run_demo(bool quiet) {
@@ -276,7 +269,7 @@ int run_demo(bool quiet) {
   // correspondence error against the ground truth, filled in after the match
   const std::string tmp = (std::filesystem::temp_directory_path() / "match_meshes_demo.off").string();
   Surface_mesh truth = pair.ground_truth;
-  std::string report = run(job, tmp, "");
+  Json report = run(job, tmp, "");
   const SMF::Vertex_matrix result = SMF::Discrete_geometry::from_mesh(job.template_mesh).positions();
   const SMF::Vertex_matrix expected = SMF::Discrete_geometry::from_mesh(truth).positions();
   const double diagonal = SMF::Discrete_geometry::from_mesh(job.target).bounding_box_diagonal();
@@ -284,11 +277,9 @@ int run_demo(bool quiet) {
   std::size_t within = 0;
   for (Eigen::Index i = 0; i < result.rows(); ++i) within += (result.row(i) - expected.row(i)).norm() <= 0.02 * diagonal;
   std::filesystem::remove(tmp);
-  std::ostringstream extra;
-  extra << std::setprecision(6) << ",\n  \"correspondence_rms_percent_of_diagonal\": " << 100 * rms / diagonal
-        << ",\n  \"share_within_2_percent\": " << double(within) / result.rows() << "\n}\n";
-  report.resize(report.size() - 3);  // reopen the JSON object
-  std::cout << report << extra.str();
+  report["correspondence_rms_percent_of_diagonal"] = 100 * rms / diagonal;
+  report["share_within_2_percent"] = double(within) / result.rows();
+  std::cout << json_text(report);
   return exit_ok;
 }
 
@@ -417,13 +408,9 @@ int main(int argc, char** argv) {
       job.prior.labels = connected_parts(job.prior.labels, job.template_mesh, args.get("segmentation"));
     if (args.has("landmarks"))
       job.options.landmarks = read_landmarks(args.get("landmarks"), job.template_mesh, job.target);
-    const std::string report = run(job, args.get("o"), args.get("correspondence"));
-    if (args.has("report")) {
-      std::ofstream out(args.get("report"));
-      if (!out) throw Failure("cannot write " + args.get("report"));
-      out << report;
-    }
-    std::cout << report;
+    const Json report = run(job, args.get("o"), args.get("correspondence"));
+    if (args.has("report")) write_json(args.get("report"), report);
+    std::cout << json_text(report);
     return int(exit_ok);
   });
 }
