@@ -2,13 +2,11 @@
 #include <CGAL/Surface_mesh_flows/implicit_fairing.h>
 
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Mesh_io.h"
 #include "Mesh_noise.h"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
-#include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -27,10 +25,11 @@ struct Fairing_report {
   double volume_before = 0, volume_after = 0, area_before = 0, area_after = 0, seconds = 0;
   bool closed = true;
 
-  // The JSON report; an open mesh encloses no volume, so its volume fields are null.
-  std::string json() const {
-    auto volume = [&](double v) { return closed && std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-    const nlohmann::ordered_json report = {
+  // The JSON report; an open mesh encloses no volume, so its volume fields are null (as is the
+  // volume change of a closed mesh of zero volume, not finite).
+  Json json() const {
+    auto volume = [&](double v) { return closed ? Json(v) : Json(); };
+    const Json report = {
         {"input", input},
         {"vertices", vertices},
         {"time_step", options.time_step},
@@ -48,7 +47,7 @@ struct Fairing_report {
         {"area_before", area_before},
         {"area_after", area_after},
         {"seconds", seconds}};
-    return report.dump(2) + "\n";
+    return report;
   }
 };
 
@@ -95,7 +94,7 @@ int run_demo(bool quiet) {
     options.volume_control = lambda;
     const Fairing_report report = fair(mesh, path, options, 10, quiet);
     std::cout << (lambda == 1 ? "plain implicit fairing:" : "volume-controlled fairing (lambda 1e-6):")
-              << "\n" << report.json() << "\n";
+              << "\n" << json_text(report.json()) << "\n";
   }
   return exit_ok;
 }
@@ -146,13 +145,8 @@ int main(int argc, char** argv) {
     else if (!report.result.ok())
       throw Failure("fair_mesh: the flow failed (" + std::string(SMF::to_string(report.result.status)) + ")");
     write_mesh(args.get("o"), mesh);
-    if (args.has("report")) {
-      std::FILE* f = std::fopen(args.get("report").c_str(), "w");
-      if (!f) throw Failure("fair_mesh: cannot write " + args.get("report"));
-      std::fputs(report.json().c_str(), f);
-      std::fclose(f);
-    }
-    std::cout << report.json();
+    if (args.has("report")) write_json(args.get("report"), report.json());
+    std::cout << json_text(report.json());
     return int(exit_ok);
   });
 }
