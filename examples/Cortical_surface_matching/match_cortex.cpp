@@ -15,9 +15,8 @@
 #include <CGAL/Surface_mesh_matching/IO/vertex_files.h>
 
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Mesh_io.h"
-
-#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <ctime>
@@ -31,7 +30,6 @@ namespace SMF = CGAL::Surface_mesh_flows;
 namespace SMM_IO = CGAL::Surface_mesh_matching::IO;
 namespace SMM = CGAL::Surface_mesh_matching;
 using namespace command_line;
-using Json = nlohmann::ordered_json;
 
 namespace {
 
@@ -335,7 +333,7 @@ int run_demo(Settings settings) {
   Json report = run(S, T, settings, match);
   report["mean_vertex_error_before"] = (S.V - T.V).rowwise().norm().mean();
   report["mean_vertex_error_after"] = (match.mapped - T.V).rowwise().norm().mean();
-  std::cout << report.dump(2) << "\n";
+  std::cout << json_text(report);
   return exit_ok;
 }
 
@@ -418,13 +416,8 @@ int main(int argc, char** argv) {
     if (args.has("transfer")) write_labels(args.get("transfer"), CSM::transfer_labels(match.on_subject, T.labels), T);
     if (args.has("transfer-to-subject"))
       write_labels(args.get("transfer-to-subject"), CSM::transfer_labels_to_subject(match.mapped, S.F, S.labels, T.V), S);
-    const std::string text = report.dump(2) + "\n";
-    if (args.has("report")) {
-      std::ofstream out(args.get("report"));
-      if (!out) throw Failure("cannot write " + args.get("report"));
-      out << text;
-    }
-    std::cout << text;
+    if (args.has("report")) write_json(args.get("report"), report);
+    std::cout << json_text(report);
     return int(exit_ok);
   });
 }
