@@ -9,6 +9,7 @@
 
 #include "Command_line.h"
 #include "Generated_sequences.h"
+#include "Json_report.h"
 #include "Volume_io.h"
 
 #include <cstdio>
@@ -287,40 +288,54 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
             << std::setprecision(4) << bpv << " bits/vertex: connectivity " << 8.0 * double(t.connectivity) / v
             << ", geometry " << 8.0 * double(t.geometry) / v << ", motion " << 8.0 * double(t.motion) / v << ")\n";
   if (a.has("report")) {
-    std::ofstream r(a.get("report"));
-    r << std::setprecision(10) << "{\n  \"mode\": \"" << (o.mode == ic::Coding_mode::frame_by_frame ? "ff" : "mp")
-      << "\",\n  \"gop\": " << o.gop << ",\n  \"b_frame_option\": " << o.b_frames << ",\n  \"block_size\": " << o.motion.block_size << ",\n  \"min_block_size\": " << o.motion.min_block_size
-      << ",\n  \"vertex_prediction\": \"" << (o.tangential_prediction ? "full" : "normal") << "\""
-      << ",\n  \"frames\": " << s.frames.size() << ",\n  \"p_frames\": " << t.p_frames
-      << ",\n  \"b_frames\": " << t.b_frames
-      << ",\n  \"vertices\": " << t.vertices << ",\n  \"stream_bytes\": " << s.bytes.size()
-      << ",\n  \"connectivity_bytes\": " << t.connectivity << ",\n  \"geometry_bytes\": " << t.geometry
-      << ",\n  \"motion_bytes\": " << t.motion << ",\n  \"bits_per_vertex\": " << bpv
-      << ",\n  \"connectivity_bits_per_vertex\": " << 8.0 * double(t.connectivity) / v
-      << ",\n  \"geometry_bits_per_vertex\": " << 8.0 * double(t.geometry) / v
-      << ",\n  \"predicted_block_share\": " << (t.blocks ? double(t.predicted_blocks) / double(t.blocks) : 0)
-      << ",\n  \"predicted_vertex_share\": " << double(t.predicted_vertices) / v
-      << ",\n  \"encode_seconds\": " << encode_seconds << ",\n  \"decode_seconds\": "
-      << decode_seconds << ",\n  \"per_frame\": [";
-    for (std::size_t i = 0; i < s.frames.size(); ++i) {
-      const auto& fr = s.frames[i];
-      r << (i ? "," : "") << "\n    {\"type\": \"" << type_letter(fr.type)
-        << "\", \"display_index\": " << fr.display_index << ", \"isovalue\": " << f.frames[fr.display_index].isovalue
-        << ", \"vertices\": " << fr.vertices << ", \"triangles\": " << meshes[fr.display_index].triangles.size()
-        << ", \"point_bytes\": " << fr.point_bytes << ", \"leaf_bytes\": " << fr.leaf_bytes
-        << ", \"motion_bytes\": " << fr.motion_section_bytes()
-        << ", \"predicted_geometry_bytes\": " << fr.predicted_geometry_bytes
-        << ", \"unpredicted_geometry_bytes\": " << fr.geometry_bytes
-        << ", \"triangulation_bytes\": " << fr.diagonal_bytes << ", \"blocks\": " << fr.blocks
-        << ", \"predicted_blocks\": " << fr.predicted_blocks << ", \"backward_blocks\": " << fr.backward_blocks
-        << ", \"bidirectional_blocks\": " << fr.bidirectional_blocks
-        << ", \"predicted_vertices\": " << fr.predicted_vertices
-        << ", \"bidirectional_vertices\": " << fr.bidirectional_vertices
-        << ", \"i_coding_bytes\": " << fr.intra_bytes << ", \"predicted_coding_bytes\": " << fr.predicted_bytes
-        << ", \"normal_step\": " << fr.normal_step << ", \"tangential_step\": " << fr.tangential_step << "}";
-    }
-    r << "\n  ]\n}\n";
-    if (!r) throw Failure("isocodec: cannot write " + a.get("report"));
+    command_line::Json per_frame = command_line::Json::array();
+    for (const auto& fr : s.frames)
+      per_frame.push_back({{"type", type_letter(fr.type)},
+                           {"display_index", fr.display_index},
+                           {"isovalue", f.frames[fr.display_index].isovalue},
+                           {"vertices", fr.vertices},
+                           {"triangles", meshes[fr.display_index].triangles.size()},
+                           {"point_bytes", fr.point_bytes},
+                           {"leaf_bytes", fr.leaf_bytes},
+                           {"motion_bytes", fr.motion_section_bytes()},
+                           {"predicted_geometry_bytes", fr.predicted_geometry_bytes},
+                           {"unpredicted_geometry_bytes", fr.geometry_bytes},
+                           {"triangulation_bytes", fr.diagonal_bytes},
+                           {"blocks", fr.blocks},
+                           {"predicted_blocks", fr.predicted_blocks},
+                           {"backward_blocks", fr.backward_blocks},
+                           {"bidirectional_blocks", fr.bidirectional_blocks},
+                           {"predicted_vertices", fr.predicted_vertices},
+                           {"bidirectional_vertices", fr.bidirectional_vertices},
+                           {"i_coding_bytes", fr.intra_bytes},
+                           {"predicted_coding_bytes", fr.predicted_bytes},
+                           {"normal_step", fr.normal_step},
+                           {"tangential_step", fr.tangential_step}});
+    const command_line::Json report = {
+        {"volumes", files},
+        {"mode", o.mode == ic::Coding_mode::frame_by_frame ? "ff" : "mp"},
+        {"gop", o.gop},
+        {"b_frame_option", o.b_frames},
+        {"block_size", o.motion.block_size},
+        {"min_block_size", o.motion.min_block_size},
+        {"vertex_prediction", o.tangential_prediction ? "full" : "normal"},
+        {"frames", s.frames.size()},
+        {"p_frames", t.p_frames},
+        {"b_frames", t.b_frames},
+        {"vertices", t.vertices},
+        {"stream_bytes", s.bytes.size()},
+        {"connectivity_bytes", t.connectivity},
+        {"geometry_bytes", t.geometry},
+        {"motion_bytes", t.motion},
+        {"bits_per_vertex", bpv},
+        {"connectivity_bits_per_vertex", 8.0 * double(t.connectivity) / v},
+        {"geometry_bits_per_vertex", 8.0 * double(t.geometry) / v},
+        {"predicted_block_share", t.blocks ? double(t.predicted_blocks) / double(t.blocks) : 0.0},
+        {"predicted_vertex_share", double(t.predicted_vertices) / v},
+        {"encode_seconds", encode_seconds},
+        {"decode_seconds", decode_seconds},
+        {"per_frame", per_frame}};
+    command_line::write_json(a.get("report"), report);
   }
   return 0;
 }
