@@ -28,6 +28,28 @@ function(add_tool_test name tool expected_exit message)
                    -P ${PROJECT_SOURCE_DIR}/cmake/Expect_tool_result.cmake)
 endfunction()
 
+# add_tool_report_test(NAME TOOL KEY PATH... [EXPECTED VALUE] [REPORT FILE] ARGS ARGS...): runs a
+# tool (exit code 0) and checks that its JSON report (FILE, or standard output) parses and has
+# a value at PATH (keys and array indices), the string VALUE when given.
+function(add_tool_report_test name tool)
+  cmake_parse_arguments(PARSE_ARGV 2 R "" "REPORT;EXPECTED" "KEY;ARGS")
+  set(report "")
+  if(DEFINED R_REPORT)
+    set(report "-DREPORT=${R_REPORT}")
+  endif()
+  set(expected "")
+  if(DEFINED R_EXPECTED)
+    set(expected "-DEXPECTED=${R_EXPECTED}")
+  endif()
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:${tool}> "-DARGS=${R_ARGS}" "-DKEY=${R_KEY}" ${report}
+                   ${expected} -P ${PROJECT_SOURCE_DIR}/cmake/Expect_json_report.cmake)
+endfunction()
+
+# A file name with characters a JSON string must escape (quotes, a backslash), for copies of
+# the test inputs that the report tests pass to the tools.
+set(JSON_ESCAPED_FILE_NAME "a \"quoted\" back\\slash name")
+
 # add_package_fuzzer(NAME SOURCE SEEDS DIR [SECONDS N] [INCLUDES dirs...] [LIBRARIES flags...]):
 # a libFuzzer target of the project's parsers, compiled with clang (whatever the project's
 # compiler) under AddressSanitizer and UndefinedBehaviorSanitizer, and a test NAME that runs

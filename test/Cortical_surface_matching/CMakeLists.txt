@@ -37,6 +37,13 @@ add_tool_test(match_cortex_half_curves match_cortex 1 "go together" ${tri} ${tri
 set(hemispheres ${cm}/two_hemispheres.off)
 add_tool_test(match_cortex_first_vertices match_cortex 0 "subject_vertices.: 6,"
               ${hemispheres} ${hemispheres} -o ${out} --first-vertices 6 --template-first-vertices 6 --quiet)
+# The report is valid JSON, a file name with quotes and a backslash escaped in it and read back as given.
+set(escaped_name "${CMAKE_CURRENT_BINARY_DIR}/${JSON_ESCAPED_FILE_NAME}.off")
+file(COPY_FILE ${hemispheres} "${escaped_name}")
+set(report ${CMAKE_CURRENT_BINARY_DIR}/match_cortex_report.json)
+add_tool_report_test(match_cortex_report_json match_cortex REPORT ${report} KEY subject EXPECTED "${escaped_name}"
+                     ARGS ${hemispheres} "${escaped_name}" -o ${out} --first-vertices 6 --template-first-vertices 6
+                          --report ${report} --quiet)
 add_tool_test(match_cortex_first_vertices_straddling match_cortex 1 "face 8 joins vertices below and above 7"
               ${hemispheres} ${hemispheres} -o ${out} --first-vertices 7)
 add_tool_test(match_cortex_first_vertices_too_many match_cortex 1 "11 vertices asked of a surface of 10"

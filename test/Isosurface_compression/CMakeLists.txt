@@ -11,7 +11,7 @@ endif()
 # The tool end to end and on bad input (exit code 1 with a message, never a crash).
 add_test(NAME isocodec.tool COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:isocodec>
          -DDIR=${CMAKE_CURRENT_BINARY_DIR}/tool_test -DSHARED=${SHARED_DATA_DIR}
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/tool_test.cmake)
+         "-DESCAPED_NAME=${JSON_ESCAPED_FILE_NAME}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tool_test.cmake)
 
 # libFuzzer target of the decoder, compiled with clang (whatever the project's compiler) and
 # run for a bounded time as a test.

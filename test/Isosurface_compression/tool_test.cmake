@@ -1,5 +1,6 @@
 # Runs the isocodec tool end to end and on bad input; every case checks the exit code.
-# Usage: cmake -DTOOL=isocodec -DDIR=work_dir [-DSHARED=shared_data_dir] -P tool_test.cmake
+# Usage: cmake -DTOOL=isocodec -DDIR=work_dir -DESCAPED_NAME=name [-DSHARED=shared_data_dir] -P tool_test.cmake
+# (ESCAPED_NAME: a file name with characters a JSON string escapes)
 file(REMOVE_RECURSE ${DIR})
 file(MAKE_DIRECTORY ${DIR})
 set(failures 0)
@@ -65,6 +66,20 @@ foreach(key "\"b_frame_option\": 2" "\"b_frames\"" "\"display_index\": 3" "\"bid
     message(SEND_ERROR "the B-frame report lacks ${key}")
   endif()
 endforeach()
+# The report is valid JSON, the name of a volume with quotes and a backslash escaped in it and
+# read back as given.
+set(escaped "${ESCAPED_NAME}.raw")
+file(COPY_FILE ${DIR}/cube.raw "${DIR}/${escaped}")
+expect(0 encode "${escaped}" ${raw} --isovalues 100,110 -o escaped.isoc --report escaped.json)
+file(READ ${DIR}/escaped.json report)
+string(JSON volume ERROR_VARIABLE error GET "${report}" volumes 0)
+if(error OR NOT volume STREQUAL escaped)
+  message(SEND_ERROR "the report's volume is '${volume}', expected '${escaped}' (${error})\n${report}")
+endif()
+string(JSON display_index ERROR_VARIABLE error GET "${report}" per_frame 1 display_index)
+if(error OR NOT display_index STREQUAL "1")
+  message(SEND_ERROR "the report's per_frame[1].display_index is '${display_index}', expected 1 (${error})")
+endif()
 foreach(f cube.off r.json frame_00.off frame_02.off coarse_1.ply mp_4.off mp_coarse_4.off demo_2.off mp_b_4.off)
   if(NOT EXISTS ${DIR}/${f})
     message(SEND_ERROR "missing output ${f}")

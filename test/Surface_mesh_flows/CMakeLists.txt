@@ -32,6 +32,12 @@ add_tool_test(fair_mesh_unknown_option fair_mesh 1 "unknown option" ${bad}/open_
 add_tool_test(fair_mesh_missing_output fair_mesh 1 "missing -o" ${bad}/open_triangle.off)
 add_tool_test(fair_mesh_help fair_mesh 0 "--volume-control" --help)
 add_tool_test(fair_mesh_open_mesh_plain fair_mesh 0 "volume_after" ${bad}/open_triangle.off -o ${out})
+# The report on standard output is valid JSON, a file name with quotes and a backslash escaped in
+# it and read back as given.
+set(escaped_name "${CMAKE_CURRENT_BINARY_DIR}/${JSON_ESCAPED_FILE_NAME}.off")
+file(COPY_FILE ${bad}/open_triangle.off "${escaped_name}")
+add_tool_report_test(fair_mesh_report_json fair_mesh KEY input EXPECTED "${escaped_name}"
+                     ARGS "${escaped_name}" -o ${out} --quiet)
 # A fairing that stalls (CGAL's bull: a thin feature collapses after a few steps) writes its last
 # accepted state with a warning and exits 0.
 add_tool_test(fair_mesh_stalled_fairing_writes_last_state fair_mesh 0 "\"status\": \"stalled\".*stalled after [1-9] of 10 steps"

@@ -67,6 +67,12 @@ add_tool_test(match_meshes_malformed_labels match_meshes 1 "integer" ${good} ${g
 add_tool_test(match_meshes_far_apart match_meshes 1 "far apart" ${good} ${bad}/far_triangle.off -o ${out})
 add_tool_test(match_meshes_far_apart_prealigned match_meshes 0 "hausdorff_final" ${good}
               ${bad}/far_triangle.off -o ${out} --prealign --quiet)
+# The report is valid JSON, a file name with quotes and a backslash escaped in it and read back as given.
+set(escaped_name "${CMAKE_CURRENT_BINARY_DIR}/${JSON_ESCAPED_FILE_NAME}.off")
+file(COPY_FILE ${good} "${escaped_name}")
+set(report ${CMAKE_CURRENT_BINARY_DIR}/match_meshes_report.json)
+add_tool_report_test(match_meshes_report_json match_meshes REPORT ${report} KEY template EXPECTED "${escaped_name}"
+                     ARGS "${escaped_name}" ${good} -o ${out} --report ${report} --quiet)
 
 # A flow that diverges (a landmark term that overflows): reported, exit code 2.
 add_tool_test(match_meshes_diverging_flow match_meshes 2 "the flow failed .diverged."
