@@ -6,6 +6,7 @@
 // of the analysis, of a numeric refactorization on the analyzed pattern, and of a 3-column solve.
 //   bench_sparse_cholesky [-o results.json] [--mesh FILE] [--max-block-unknowns N]
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Mesh_io.h"
 
 #include <CGAL/Subdivision_method_3/subdivision_methods_3.h>
@@ -16,9 +17,7 @@
 #include <unsupported/Eigen/KroneckerProduct>
 
 #include <chrono>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 
 namespace SMF = CGAL::Surface_mesh_flows;
@@ -33,6 +32,10 @@ double seconds_of(F&& f) {
 
 struct Timing {
   double analysis = 0, refactor = 0, solve = 0, residual = 0;
+  command_line::Json json() const {
+    return {{"analysis_seconds", analysis}, {"refactor_seconds", refactor}, {"solve_seconds", solve},
+            {"residual", residual}};
+  }
 };
 
 // Analyze, factor once, then time the refactorization (best of 2) and a 3-column solve.
@@ -79,16 +82,14 @@ int main(int argc, char** argv) {
       CGAL::make_icosahedron<command_line::Surface_mesh, command_line::Kernel::Point_3>(icosahedron);
       cases.push_back({"icosahedron", icosahedron, 5, 7});
     }
-    std::ostringstream json;
-    json << "{\n  \"solver\": \"" <<
+    command_line::Json json = {
 #ifdef CGAL_LINKED_WITH_CHOLMOD
-        "Sparse_cholesky with CHOLMOD's ordering"
+        {"solver", "Sparse_cholesky with CHOLMOD's ordering"},
 #else
-        "Sparse_cholesky without CHOLMOD (AMD only)"
+        {"solver", "Sparse_cholesky without CHOLMOD (AMD only)"},
 #endif
-         << "\",\n  \"compare_orderings_from\": " << SMF::internal::Sparse_cholesky::compare_orderings_from
-         << ",\n  \"rows\": [";
-    bool first = true;
+        {"compare_orderings_from", SMF::internal::Sparse_cholesky::compare_orderings_from},
+        {"rows", command_line::Json::array()}};
     for (Case& c : cases) {
       for (int level = 0; level <= c.last; ++level) {
         if (level > 0) CGAL::Subdivision_method_3::Loop_subdivision(c.mesh);
@@ -109,24 +110,14 @@ int main(int argc, char** argv) {
                     << " blocks): refactor SimplicialLDLT " << peer.refactor << " s, Sparse_cholesky " << ours.refactor
                     << " s (ratio " << peer.refactor / ours.refactor << "); analysis " << peer.analysis << " / "
                     << ours.analysis << " s\n";
-          json << (first ? "" : ",") << "\n    {\"mesh\": \"" << c.name << "\", \"subdivisions\": " << level
-               << ", \"vertices\": " << g.number_of_vertices() << ", \"blocks\": " << blocks
-               << ", \"unknowns\": " << A.rows() << ", \"nonzeros\": " << A.nonZeros()
-               << ", \"simplicial_ldlt_amd\": {\"analysis_seconds\": " << peer.analysis
-               << ", \"refactor_seconds\": " << peer.refactor << ", \"solve_seconds\": " << peer.solve
-               << ", \"residual\": " << peer.residual << "}, \"sparse_cholesky\": {\"analysis_seconds\": "
-               << ours.analysis << ", \"refactor_seconds\": " << ours.refactor << ", \"solve_seconds\": " << ours.solve
-               << ", \"residual\": " << ours.residual << "}, \"refactor_speedup\": " << peer.refactor / ours.refactor
-               << "}";
-          first = false;
+          json["rows"].push_back({{"mesh", c.name}, {"subdivisions", level}, {"vertices", g.number_of_vertices()},
+                                  {"blocks", blocks}, {"unknowns", A.rows()}, {"nonzeros", A.nonZeros()},
+                                  {"simplicial_ldlt_amd", peer.json()}, {"sparse_cholesky", ours.json()},
+                                  {"refactor_speedup", peer.refactor / ours.refactor}});
         }
       }
     }
-    json << "\n  ]\n}\n";
-    if (args.has("o")) {
-      std::ofstream out(args.get("o"));
-      if (!(out << json.str())) throw command_line::Failure("cannot write " + args.get("o"));
-    }
+    if (args.has("o")) command_line::write_json(args.get("o"), json);
     return 0;
   });
 }
