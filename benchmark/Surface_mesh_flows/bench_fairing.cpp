@@ -6,6 +6,7 @@
 // meshes, volume-controlled against plain. Writes JSON (see doc/Surface_mesh_flows/benchmark.md).
 
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Mesh_io.h"
 #include "Mesh_noise.h"
 
@@ -18,7 +19,6 @@
 
 #include <cmath>
 #include <ctime>
-#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <iostream>
@@ -31,6 +31,7 @@ namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 namespace SMF = CGAL::Surface_mesh_flows;
+using command_line::Json;
 using command_line::Surface_mesh;
 
 struct Shape_measures {
@@ -178,13 +179,6 @@ Run calibrate(const Method& method, const Surface_mesh& noisy, int iterations, d
   return best;
 }
 
-std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(6) << x;
-  return s.str();
-}
-
 std::string sample_mesh_path(const std::string& name) {
   return name.find('/') != std::string::npos ? name : std::string(CGAL_SAMPLE_MESH_DIR) + "/" + name + ".off";
 }
@@ -192,12 +186,12 @@ std::string sample_mesh_path(const std::string& name) {
 // The cost of `implicit_fairing()` at fair_mesh's defaults (10 steps of 1e-4) on the clean mesh,
 // plain and volume-controlled, with CGAL's smooth_shape over the same time as the peer: what a
 // user trying the tool on a mesh pays. JSON objects, one per mesh.
-std::string cost_at_defaults(const std::vector<std::string>& names) {
-  std::ostringstream json;
-  for (std::size_t m = 0; m < names.size(); ++m) {
-    const Surface_mesh clean = command_line::read_mesh(sample_mesh_path(names[m]));
-    if (!CGAL::is_closed(clean)) throw command_line::Bad_input(names[m] + ": needs a closed mesh");
-    json << (m ? "," : "") << "\n    {\"name\": \"" << names[m] << "\", \"vertices\": " << num_vertices(clean);
+Json cost_at_defaults(const std::vector<std::string>& names) {
+  Json costs = Json::array();
+  for (const std::string& name : names) {
+    const Surface_mesh clean = command_line::read_mesh(sample_mesh_path(name));
+    if (!CGAL::is_closed(clean)) throw command_line::Bad_input(name + ": needs a closed mesh");
+    Json json = {{"name", name}, {"vertices", num_vertices(clean)}};
     double plain_cpu = 0;
     for (double lambda : {1.0, 1e-6}) {
       Surface_mesh mesh = clean;
@@ -207,19 +201,21 @@ std::string cost_at_defaults(const std::vector<std::string>& names) {
       const SMF::Flow_result r = SMF::implicit_fairing(mesh, options, CGAL::parameters::number_of_iterations(10));
       const double cpu = double(std::clock() - start) / CLOCKS_PER_SEC;
       if (lambda == 1) plain_cpu = cpu;
-      std::cerr << names[m] << (lambda == 1 ? " plain" : " volume-controlled") << ": " << SMF::to_string(r.status)
+      std::cerr << name << (lambda == 1 ? " plain" : " volume-controlled") << ": " << SMF::to_string(r.status)
                 << " after " << r.iterations << " steps, " << cpu << " s cpu\n";
-      json << ",\n     \"" << (lambda == 1 ? "plain" : "volume_controlled") << "\": {\"status\": \""
-           << SMF::to_string(r.status) << "\", \"iterations\": " << r.iterations
-           << ", \"rejected_steps\": " << r.rejected_steps << ", \"cpu_seconds\": " << json_number(cpu) << "}";
-      if (lambda < 1) json << ", \"volume_controlled_vs_plain\": " << json_number(cpu / plain_cpu);
+      json[lambda == 1 ? "plain" : "volume_controlled"] = {{"status", SMF::to_string(r.status)},
+                                                          {"iterations", r.iterations},
+                                                          {"rejected_steps", r.rejected_steps},
+                                                          {"cpu_seconds", cpu}};
+      if (lambda < 1) json["volume_controlled_vs_plain"] = cpu / plain_cpu;
     }
     Surface_mesh mesh = clean;
     const std::clock_t start = std::clock();
     PMP::smooth_shape(mesh, 1e-4 * PMP::area(mesh), CGAL::parameters::number_of_iterations(10u));
-    json << ", \"smooth_shape_cpu_seconds\": " << json_number(double(std::clock() - start) / CLOCKS_PER_SEC) << "}";
+    json["smooth_shape_cpu_seconds"] = double(std::clock() - start) / CLOCKS_PER_SEC;
+    costs.push_back(json);
   }
-  return json.str();
+  return costs;
 }
 
 }  // namespace
@@ -262,18 +258,19 @@ int main(int argc, char** argv) {
     if (names.empty()) names = {"homer", "elephant", "fandisk", "bull"};
     const std::vector<Method> all = methods();
 
-    std::ostringstream json;
-    json << "{\n  \"settings\": {\"noise\": " << noise << ", \"seed\": " << seed
-         << ", \"iterations\": " << iterations << ", \"tolerance\": " << tolerance
-         << ", \"hausdorff_error_bound\": " << hausdorff_error
-         << ", \"volume_control_lambda\": 1e-06"
-         << ",\n    \"roughness\": \"integral of |H| / sqrt(4 pi area), |H| = |M^-1 L_d X| / 2\""
-         << ",\n    \"target\": \"roughness_fraction times the roughness of the noise-free mesh\""
-         << ",\n    \"time_step\": \"relative to the area of the noisy mesh\""
-         << ",\n    \"hausdorff\": \"symmetric, to the noise-free mesh, relative to its bounding-box diagonal\"},\n"
-         << "  \"meshes\": [";
-    for (std::size_t m = 0; m < names.size(); ++m) {
-      const std::string& name = names[m];
+    Json json = {{"settings",
+                  {{"noise", noise},
+                   {"seed", seed},
+                   {"iterations", iterations},
+                   {"tolerance", tolerance},
+                   {"hausdorff_error_bound", hausdorff_error},
+                   {"volume_control_lambda", 1e-6},
+                   {"roughness", "integral of |H| / sqrt(4 pi area), |H| = |M^-1 L_d X| / 2"},
+                   {"target", "roughness_fraction times the roughness of the noise-free mesh"},
+                   {"time_step", "relative to the area of the noisy mesh"},
+                   {"hausdorff", "symmetric, to the noise-free mesh, relative to its bounding-box diagonal"}}},
+                 {"meshes", Json::array()}};
+    for (const std::string& name : names) {
       const std::string path = sample_mesh_path(name);
       const Surface_mesh clean = command_line::read_mesh(path);
       if (!CGAL::is_closed(clean) || !CGAL::is_triangle_mesh(clean))
@@ -289,15 +286,14 @@ int main(int argc, char** argv) {
       const Shape_measures clean_shape = measure(clean), noisy_shape = measure(noisy);
       std::cerr << name << ": " << num_vertices(clean) << " vertices, roughness clean "
                 << clean_shape.roughness << ", noisy " << noisy_shape.roughness << "\n";
-      json << (m ? "," : "") << "\n    {\"name\": \"" << name << "\", \"vertices\": "
-           << num_vertices(clean) << ", \"roughness_clean\": " << json_number(clean_shape.roughness)
-           << ", \"roughness_noisy\": " << json_number(noisy_shape.roughness)
-           << ",\n     \"noisy_volume_change_vs_clean_percent\": "
-           << json_number(percent_change(noisy_shape.volume, clean_shape.volume))
-           << ", \"noisy_area_change_vs_clean_percent\": "
-           << json_number(percent_change(noisy_shape.area, clean_shape.area))
-           << ", \"noisy_hausdorff_to_clean\": " << json_number(hausdorff(noisy))
-           << ",\n     \"levels\": [";
+      Json mesh_json = {{"name", name},
+                        {"vertices", num_vertices(clean)},
+                        {"roughness_clean", clean_shape.roughness},
+                        {"roughness_noisy", noisy_shape.roughness},
+                        {"noisy_volume_change_vs_clean_percent", percent_change(noisy_shape.volume, clean_shape.volume)},
+                        {"noisy_area_change_vs_clean_percent", percent_change(noisy_shape.area, clean_shape.area)},
+                        {"noisy_hausdorff_to_clean", hausdorff(noisy)},
+                        {"levels", Json::array()}};
       std::vector<double> previous_steps(all.size());
       for (std::size_t l = 0; l < levels.size(); ++l) {
         const double target = levels[l] * clean_shape.roughness;
@@ -313,8 +309,7 @@ int main(int argc, char** argv) {
           previous_steps[k] = runs.back().time_step;
         }
         const double reference_cpu_seconds = runs.back().cpu_seconds;  // smooth_shape
-        json << (l ? "," : "") << "\n      {\"roughness_fraction\": " << levels[l]
-             << ", \"roughness_target\": " << json_number(target) << ", \"methods\": [";
+        Json methods = Json::array();
         for (std::size_t k = 0; k < all.size(); ++k) {
           const Run& run = runs[k];
           const bool reached = run.ok && std::abs(run.shape.roughness / target - 1) <= tolerance;
@@ -323,44 +318,37 @@ int main(int argc, char** argv) {
                     << run.time_step << (reached ? "" : " (target not reached)") << ", volume "
                     << percent_change(run.shape.volume, noisy_shape.volume) << " %, Hausdorff "
                     << distance << ", " << run.cpu_seconds << " s cpu\n";
-          json << (k ? "," : "") << "\n        {\"method\": \"" << all[k].name
-               << "\", \"target_reached\": " << (reached ? "true" : "false")
-               << ", \"time_step\": " << json_number(run.time_step)
-               << ", \"calibration_runs\": " << run.evaluations
-               << ", \"calibration_failures\": " << run.failures
-               << ", \"roughness\": " << json_number(run.shape.roughness)
-               << ",\n         \"volume_change_percent\": "
-               << json_number(percent_change(run.shape.volume, noisy_shape.volume))
-               << ", \"volume_change_vs_clean_percent\": "
-               << json_number(percent_change(run.shape.volume, clean_shape.volume))
-               << ", \"area_change_percent\": "
-               << json_number(percent_change(run.shape.area, noisy_shape.area))
-               << ", \"area_change_vs_clean_percent\": "
-               << json_number(percent_change(run.shape.area, clean_shape.area))
-               << ",\n         \"hausdorff_to_clean\": " << json_number(distance)
-               << ", \"seconds\": " << json_number(run.seconds)
-               << ", \"cpu_seconds\": " << json_number(run.cpu_seconds)
-               << ", \"cpu_seconds_vs_smooth_shape\": "
-               << json_number(run.cpu_seconds / reference_cpu_seconds)
-               << "}";
+          methods.push_back({{"method", all[k].name},
+                             {"target_reached", reached},
+                             {"time_step", run.time_step},
+                             {"calibration_runs", run.evaluations},
+                             {"calibration_failures", run.failures},
+                             {"roughness", run.shape.roughness},
+                             {"volume_change_percent", percent_change(run.shape.volume, noisy_shape.volume)},
+                             {"volume_change_vs_clean_percent", percent_change(run.shape.volume, clean_shape.volume)},
+                             {"area_change_percent", percent_change(run.shape.area, noisy_shape.area)},
+                             {"area_change_vs_clean_percent", percent_change(run.shape.area, clean_shape.area)},
+                             {"hausdorff_to_clean", distance},
+                             {"seconds", run.seconds},
+                             {"cpu_seconds", run.cpu_seconds},
+                             {"cpu_seconds_vs_smooth_shape", run.cpu_seconds / reference_cpu_seconds}});
         }
-        json << "]}";
+        mesh_json["levels"].push_back(
+            {{"roughness_fraction", levels[l]}, {"roughness_target", target}, {"methods", methods}});
       }
-      json << "]}";
+      json["meshes"].push_back(mesh_json);
     }
-    json << "\n  ],\n  \"cost_at_defaults\": [";
     std::vector<std::string> defaults_meshes;
     std::istringstream list(args.get("defaults-meshes", "homer,elephant,fandisk,bull,camel,man,armadillo"));
     for (std::string name; std::getline(list, name, ',');)
       if (!name.empty() && name != "none") defaults_meshes.push_back(name);
-    json << cost_at_defaults(defaults_meshes) << "\n  ]\n}\n";
+    json["cost_at_defaults"] = cost_at_defaults(defaults_meshes);
 
     const std::string output = args.get("o");
     if (output.empty()) {
-      std::cout << json.str();
+      std::cout << command_line::json_text(json);
     } else {
-      std::ofstream out(output);
-      if (!(out << json.str())) throw command_line::Failure(output + ": cannot write");
+      command_line::write_json(output, json);
     }
     return 0;
   });
