@@ -8,6 +8,7 @@
 #include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_hausdorff_energy.h>
 
+#include "Json_report.h"
 #include "Mesh_io.h"
 
 #include <chrono>
@@ -73,7 +74,7 @@ double seconds_per_step(const Energy& energy, const SMF::Discrete_geometry& X, i
 
 template <class Energy>
 void compare(const char* name, const SMF::Discrete_geometry& Y, const SMF::Discrete_geometry& X,
-             SMM::Distance_options options, const char* neighbourhood, bool& first) {
+             SMM::Distance_options options, const char* neighbourhood, command_line::Json& rows) {
   const int steps = 10;
   const Energy exact(Y, X, options, SMM::Distance_sides::template_to_target);
   const double exact_step = seconds_per_step(exact, X, steps);
@@ -88,16 +89,21 @@ void compare(const char* name, const SMF::Discrete_geometry& Y, const SMF::Discr
     const double build = seconds_since(start);
     const double grid_step = seconds_per_step(grid, X, steps);
     grid.differential(X, d_grid);
-    std::cout << (first ? "" : ",\n") << "  {\"distance\": \"" << name << "\", \"neighbourhood\": \"" << neighbourhood
-              << "\", \"template_vertices\": " << X.number_of_vertices() << ", \"target_vertices\": "
-              << Y.number_of_vertices() << ", \"alpha\": " << options.alpha << ", \"epsilon\": " << options.epsilon
-              << ", \"grid_spacing\": " << spacing << ", \"grid_nodes\": " << grid.correspondence().grid_nodes()
-              << ", \"grid_build_seconds\": " << build << ", \"exact_step_seconds\": " << exact_step
-              << ", \"grid_step_seconds\": " << grid_step << ", \"speedup\": " << exact_step / grid_step
-              << ", \"value_error\": " << std::abs(grid.value(X) - value) / std::abs(value)
-              << ", \"differential_error\": "
-              << (d_grid - d_exact).rowwise().norm().maxCoeff() / d_exact.rowwise().norm().maxCoeff() << "}";
-    first = false;
+    rows.push_back({{"distance", name},
+                    {"neighbourhood", neighbourhood},
+                    {"template_vertices", X.number_of_vertices()},
+                    {"target_vertices", Y.number_of_vertices()},
+                    {"alpha", options.alpha},
+                    {"epsilon", options.epsilon},
+                    {"grid_spacing", spacing},
+                    {"grid_nodes", grid.correspondence().grid_nodes()},
+                    {"grid_build_seconds", build},
+                    {"exact_step_seconds", exact_step},
+                    {"grid_step_seconds", grid_step},
+                    {"speedup", exact_step / grid_step},
+                    {"value_error", std::abs(grid.value(X) - value) / std::abs(value)},
+                    {"differential_error",
+                     (d_grid - d_exact).rowwise().norm().maxCoeff() / d_exact.rowwise().norm().maxCoeff()}});
   }
 }
 
@@ -106,8 +112,7 @@ void compare(const char* name, const SMF::Discrete_geometry& Y, const SMF::Discr
 int main(int argc, char** argv) {
   std::vector<std::string> paths(argv + 1, argv + argc);
   if (paths.empty()) paths = {std::string(CGAL_SAMPLE_MESH_DIR) + "/elephant.off"};
-  bool first = true;
-  std::cout << "[\n";
+  command_line::Json rows = command_line::Json::array();
   for (const std::string& path : paths) {
     const SMF::Discrete_geometry Y = SMF::Discrete_geometry::from_mesh(command_line::read_mesh(path));
     const SMF::Discrete_geometry X = scan_of(Y);
@@ -115,12 +120,12 @@ int main(int argc, char** argv) {
       SMM::Distance_options options;
       options.epsilon = epsilon;
       if (double(X.number_of_vertices()) * double(Y.number_of_vertices()) <= 2e7)
-        compare<SMM::Pseudo_L2_energy>("l2-one-sided", Y, X, options, "all_pairs", first);
+        compare<SMM::Pseudo_L2_energy>("l2-one-sided", Y, X, options, "all_pairs", rows);
       options.neighbourhood = SMM::Neighbourhood::nearest;
       options.neighbourhood_limit = 16;  // as the matcher
-      compare<SMM::Pseudo_L2_energy>("l2-one-sided", Y, X, options, "nearest", first);
-      compare<SMM::Pseudo_hausdorff_energy>("hausdorff-one-sided", Y, X, options, "nearest", first);
+      compare<SMM::Pseudo_L2_energy>("l2-one-sided", Y, X, options, "nearest", rows);
+      compare<SMM::Pseudo_hausdorff_energy>("hausdorff-one-sided", Y, X, options, "nearest", rows);
     }
   }
-  std::cout << "\n]\n";
+  std::cout << command_line::json_text(rows);
 }
