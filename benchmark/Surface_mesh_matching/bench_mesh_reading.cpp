@@ -6,6 +6,7 @@
 // tools leave out. Best of N runs each. Writes JSON (doc/Robustness.md, results/mesh_reading.json).
 
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Mesh_io.h"
 
 #include <CGAL/Deformable_shape_analysis/IO/repair_triangle_soup.h>
@@ -15,7 +16,6 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -71,9 +71,8 @@ int main(int argc, char** argv) {
     std::vector<std::string> names = args.positional();
     if (names.empty()) names = {"armadillo", "elephant"};
 
-    std::ostringstream json;
-    json << "{\n  \"settings\": {\"runs\": " << runs << ", \"seconds\": \"best of the runs, wall clock\"},\n"
-         << "  \"meshes\": [";
+    command_line::Json json = {{"settings", {{"runs", runs}, {"seconds", "best of the runs, wall clock"}}},
+                               {"meshes", command_line::Json::array()}};
     for (std::size_t m = 0; m < names.size(); ++m) {
       const std::string& name = names[m];
       const std::string path =
@@ -113,20 +112,21 @@ int main(int argc, char** argv) {
       std::filesystem::remove(reversed);
       std::cerr << name << ": CGAL " << cgal << " s, read_mesh " << ours << " s (one face reversed: " << ours_reversed
                 << " s), repair " << repair << " s, with self-intersections " << repair_counting << " s\n";
-      json << (m ? "," : "") << "\n    {\"name\": \"" << name << "\", \"vertices\": " << num_vertices(mesh)
-           << ", \"faces\": " << num_faces(mesh) << ",\n     \"cgal_read_polygon_mesh_seconds\": " << cgal
-           << ", \"read_mesh_seconds\": " << ours << ", \"read_mesh_vs_cgal\": " << ours / cgal
-           << ",\n     \"read_mesh_one_face_reversed_seconds\": " << ours_reversed
-           << ", \"repair_seconds\": " << repair << ", \"repair_with_self_intersections_seconds\": " << repair_counting
-           << "}";
+      json["meshes"].push_back({{"name", name},
+                                {"vertices", num_vertices(mesh)},
+                                {"faces", num_faces(mesh)},
+                                {"cgal_read_polygon_mesh_seconds", cgal},
+                                {"read_mesh_seconds", ours},
+                                {"read_mesh_vs_cgal", ours / cgal},
+                                {"read_mesh_one_face_reversed_seconds", ours_reversed},
+                                {"repair_seconds", repair},
+                                {"repair_with_self_intersections_seconds", repair_counting}});
     }
-    json << "\n  ]\n}\n";
     const std::string output = args.get("o");
     if (output.empty()) {
-      std::cout << json.str();
+      std::cout << command_line::json_text(json);
     } else {
-      std::ofstream out(output);
-      if (!(out << json.str())) throw command_line::Failure(output + ": cannot write");
+      command_line::write_json(output, json);
     }
     return 0;
   });
