@@ -9,6 +9,7 @@
 
 #include "Arap_icp_peer.h"
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Matching_choices.h"
 #include "Mesh_io.h"
 
@@ -168,21 +169,22 @@ Scores score(const Case& c, const Surface_mesh& deformed, double diagonal) {
   return s;
 }
 
+// The results: named arrays of records, each record's fields in the order they are set.
 class Json_writer {
 public:
-  void begin_record() { os_ << (records_++ ? ",\n    {" : "\n    {"); first_ = true; }
-  void end_record() { os_ << "}"; }
-  void field(const std::string& key, const std::string& value) { key_(key); os_ << '"' << value << '"'; }
-  void field(const std::string& key, double value) { key_(key); os_ << std::setprecision(6) << value; }
-  void raw_field(const std::string& key, const std::string& json) { key_(key); os_ << json; }
-  void begin_array(const std::string& name) { os_ << (arrays_++ ? "\n  ],\n  \"" : "{\n  \"") << name << "\": ["; records_ = 0; }
-  std::string finish() const { return os_.str() + "\n  ]\n}\n"; }
+  void begin_array(const std::string& name) {
+    array_ = name;
+    document_[name] = command_line::Json::array();
+  }
+  void begin_record() { record_ = command_line::Json::object(); }
+  template <class Value>
+  void field(const std::string& key, const Value& value) { record_[key] = value; }
+  void end_record() { document_[array_].push_back(record_); }
+  const command_line::Json& document() const { return document_; }
 
 private:
-  void key_(const std::string& key) { os_ << (first_ ? "" : ", ") << '"' << key << "\": "; first_ = false; }
-  std::ostringstream os_;
-  int records_ = 0, arrays_ = 0;
-  bool first_ = true;
+  command_line::Json document_ = command_line::Json::object(), record_;
+  std::string array_;
 };
 
 void write_scores(Json_writer& json, const Scores& s) {
@@ -217,8 +219,8 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
     json.field("method", method);
     json.field("prior", prior);
     json.field("distance", distance);
-    json.field("template_vertices", double(num_vertices(c.template_mesh)));
-    json.field("target_vertices", double(num_vertices(c.target)));
+    json.field("template_vertices", num_vertices(c.template_mesh));
+    json.field("target_vertices", num_vertices(c.target));
   };
   begin("initial", "", "");
   write_scores(json, score(c, c.template_mesh, diagonal));
@@ -289,12 +291,12 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       const double seconds = clock.seconds();
       begin("match_meshes", prior, distance);
       json.field("levels_requested", levels);
-      json.field("iterations_per_stage", double(options.iterations_per_stage));
-      json.field("refinement_iterations", double(options.refinement_iterations));
-      json.field("neighbourhood_limit", double(options.neighbourhood_limit));
+      json.field("iterations_per_stage", options.iterations_per_stage);
+      json.field("refinement_iterations", options.refinement_iterations);
+      json.field("neighbourhood_limit", options.neighbourhood_limit);
       json.field("init", init);
       if (prior == "articulated-auto" || prior == "articulated-sdf")
-        json.field("parts", double(*std::max_element(labels.begin(), labels.end()) + 1));
+        json.field("parts", *std::max_element(labels.begin(), labels.end()) + 1);
       json.field("initialization_used", matching_choices::initialization_name(result.initialization_used));
       json.field("spectral_seconds", result.spectral_seconds);
       if (std::isfinite(result.spectral_start_distance))
@@ -302,13 +304,12 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       if (std::isfinite(result.plain_start_distance))
         json.field("coarse_distance_from_plain_start", result.plain_start_distance);
       json.field("status", SMF::to_string(result.status));
-      json.field("iterations", double(result.iterations));
+      json.field("iterations", result.iterations);
       json.field("seconds", seconds);
-      std::ostringstream per_level;  // coarsest first
+      command_line::Json per_level = command_line::Json::array();  // coarsest first
       for (const SMM::Matching_level& l : result.levels)
-        per_level << (per_level.tellp() > 0 ? ", " : "[") << "[" << l.template_vertices << ", "
-                  << l.target_vertices << ", " << l.iterations << ", " << l.seconds << "]";
-      json.raw_field("levels", per_level.str() + "]");
+        per_level.push_back({l.template_vertices, l.target_vertices, l.iterations, l.seconds});
+      json.field("levels", per_level);
       json.field("preparation_seconds", result.preparation_seconds);
       json.field("correspondence_seconds", result.correspondence_seconds);
       write_scores(json, score(c, deformed, diagonal));
@@ -369,10 +370,10 @@ void run_scaling(Json_writer& json, const std::vector<int>& limits) {
       const SMM::Matching_result result = SMM::match_meshes(tmpl, target, prior, options);
       const double seconds = clock.seconds();
       json.begin_record();
-      json.field("template_vertices", double(num_vertices(tmpl)));
-      json.field("target_vertices", double(num_vertices(target)));
-      json.field("neighbourhood_limit", double(options.neighbourhood_limit));
-      json.field("iterations", double(result.iterations));
+      json.field("template_vertices", num_vertices(tmpl));
+      json.field("target_vertices", num_vertices(target));
+      json.field("neighbourhood_limit", options.neighbourhood_limit);
+      json.field("iterations", result.iterations);
       json.field("seconds_per_iteration", seconds / std::max(1, result.iterations));
       // the level's own time (energy, neighbourhoods, steps) without reading and preparation
       json.field("level_seconds_per_iteration", result.levels.front().seconds / std::max(1, result.iterations));
@@ -466,9 +467,7 @@ int main(int argc, char** argv) {
       json.begin_array("scaling");
       run_scaling(json, settings.limits);
     }
-    std::ofstream out(args.get("o"));
-    if (!out) throw command_line::Failure("cannot write " + args.get("o"));
-    out << json.finish();
+    command_line::write_json(args.get("o"), json.document());
     return int(command_line::exit_ok);
   });
 }
