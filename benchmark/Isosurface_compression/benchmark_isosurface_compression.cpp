@@ -20,6 +20,7 @@
 #include "Command_line.h"
 #include "Draco_peer.h"
 #include "Generated_sequences.h"
+#include "Json_report.h"
 #include "Volume_io.h"
 
 #include <CGAL/Isosurface_compression/Codec.h>
@@ -37,17 +38,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <limits>
-#include <sstream>
 
 namespace ic = CGAL::Isosurface_compression;
 namespace PMP = CGAL::Polygon_mesh_processing;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, CGAL::AABB_face_graph_triangle_primitive<Mesh>>>;
+using command_line::Json;
 
 namespace {
 
@@ -120,7 +119,7 @@ std::vector<std::uint8_t> xz(const std::vector<std::uint8_t>& in) {
 
 struct Rate_point {
   std::string parameter;
-  double value = 0;
+  Json value;  // of the parameter: a step, or a number of bits
   std::size_t bytes = 0, connectivity_bytes = 0, geometry_bytes = 0;
   double encode_seconds = 0, decode_seconds = 0;
   Distortion distortion;
@@ -208,20 +207,19 @@ Rate_point codec_point(const Dataset& d, double step, double tangential_factor, 
   return out;
 }
 
-void write_points(std::ostream& os, const char* name, const std::vector<Rate_point>& points,
-                  std::size_t vertices) {
-  os << "      \"" << name << "\": [";
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Rate_point& p = points[i];
-    os << (i ? "," : "") << "\n        {\"" << p.parameter << "\": " << p.value
-       << ", \"bytes\": " << p.bytes << ", \"connectivity_bytes\": " << p.connectivity_bytes
-       << ", \"geometry_bytes\": " << p.geometry_bytes
-       << ", \"bits_per_vertex\": " << 8.0 * double(p.bytes) / double(vertices)
-       << ", \"rms\": " << p.distortion.rms << ", \"hausdorff\": " << p.distortion.hausdorff
-       << ", \"encode_seconds\": " << p.encode_seconds
-       << ", \"decode_seconds\": " << p.decode_seconds << "}";
-  }
-  os << "\n      ]";
+Json points_json(const std::vector<Rate_point>& points, std::size_t vertices) {
+  Json out = Json::array();
+  for (const Rate_point& p : points)
+    out.push_back({{p.parameter, p.value},
+                   {"bytes", p.bytes},
+                   {"connectivity_bytes", p.connectivity_bytes},
+                   {"geometry_bytes", p.geometry_bytes},
+                   {"bits_per_vertex", 8.0 * double(p.bytes) / double(vertices)},
+                   {"rms", p.distortion.rms},
+                   {"hausdorff", p.distortion.hausdorff},
+                   {"encode_seconds", p.encode_seconds},
+                   {"decode_seconds", p.decode_seconds}});
+  return out;
 }
 
 // The static datasets whose name contains `only` (all when it is empty); volumes of the others
@@ -281,7 +279,7 @@ struct Sequence {
 };
 
 struct Sequence_point {
-  double step = 0;
+  Json step;  // the normal step, or Draco's quantization bits
   std::size_t bytes = 0, motion_bytes = 0, connectivity_bytes = 0, p_frames = 0, b_frames = 0, predicted_vertices = 0;
   std::size_t p_frame_connectivity_bytes = 0, p_frame_bytes = 0;
   double rms = 0, encode_seconds_per_frame = 0, decode_seconds_per_frame = 0;
@@ -357,21 +355,29 @@ Sequence_point draco_sequence_point(const Sequence& s, const Sequence_references
   return p;
 }
 
-void write_sequence_points(std::ostream& os, const char* name, const std::vector<Sequence_point>& points) {
-  os << "      \"" << name << "\": [";
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Sequence_point& p = points[i];
-    os << (i ? "," : "") << "\n        {\"" << (std::string(name) == "draco" ? "quantization_bits" : "normal_step")
-       << "\": " << p.step << ", \"bytes\": " << p.bytes << ", \"motion_bytes\": " << p.motion_bytes
-       << ", \"connectivity_bytes\": " << p.connectivity_bytes << ", \"p_frames\": " << p.p_frames
-       << ", \"b_frames\": " << p.b_frames
-       << ", \"predicted_vertices\": " << p.predicted_vertices
-       << ", \"p_frame_connectivity_bytes\": " << p.p_frame_connectivity_bytes
-       << ", \"p_frame_section_bytes\": " << p.p_frame_bytes << ", \"rms\": " << p.rms
-       << ", \"encode_seconds_per_frame\": " << p.encode_seconds_per_frame
-       << ", \"decode_seconds_per_frame\": " << p.decode_seconds_per_frame << "}";
-  }
-  os << "\n      ]";
+Json sequence_points_json(const std::string& name, const std::vector<Sequence_point>& points) {
+  Json out = Json::array();
+  for (const Sequence_point& p : points)
+    out.push_back({{name == "draco" ? "quantization_bits" : "normal_step", p.step},
+                   {"bytes", p.bytes},
+                   {"motion_bytes", p.motion_bytes},
+                   {"connectivity_bytes", p.connectivity_bytes},
+                   {"p_frames", p.p_frames},
+                   {"b_frames", p.b_frames},
+                   {"predicted_vertices", p.predicted_vertices},
+                   {"p_frame_connectivity_bytes", p.p_frame_connectivity_bytes},
+                   {"p_frame_section_bytes", p.p_frame_bytes},
+                   {"rms", p.rms},
+                   {"encode_seconds_per_frame", p.encode_seconds_per_frame},
+                   {"decode_seconds_per_frame", p.decode_seconds_per_frame}});
+  return out;
+}
+
+// A sequence's entry in the results, before its points.
+Json sequence_json(const Sequence& s, const Sequence_references& r) {
+  const auto& d = s.volumes[0].dims;
+  return {{"name", s.name}, {"kind", s.kind}, {"dims", {d[0], d[1], d[2]}}, {"frames", s.volumes.size()},
+          {"vertices", r.vertices}};
 }
 
 // The q-quantile of a volume's values (isovalues of the real sequences).
@@ -465,9 +471,11 @@ std::vector<Sequence> sequences(const std::string& shared, bool quick, const std
   return out;
 }
 
-int run_sequences(const std::string& shared, bool quick, const std::string& filter, std::ostream& os) {
-  os << std::setprecision(6) << "{\n  \"sequences\": [";
-  bool first = true;
+// Each run writes its results to `path` after every dataset or sequence, so that an interrupted
+// run leaves the finished ones as valid JSON.
+int run_sequences(const std::string& shared, bool quick, const std::string& filter, const std::string& path) {
+  Json results = {{"sequences", Json::array()}};
+  command_line::write_json(path, results);
   for (const Sequence& s : sequences(shared, quick, filter)) {
     std::cerr << "benchmark: sequence " << s.name << "\n";
     const Sequence_references r(s);
@@ -489,24 +497,15 @@ int run_sequences(const std::string& shared, bool quick, const std::string& filt
     o.tangential_prediction = false;
     mp_normal_prediction.push_back(sequence_point(s, r, o));
     for (int bits : {10, 12, 14}) draco.push_back(draco_sequence_point(s, r, bits));
-    const auto& d = s.volumes[0].dims;
-    os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
-       << "\", \"dims\": [" << d[0] << ", " << d[1] << ", " << d[2] << "], \"frames\": " << s.volumes.size()
-       << ", \"vertices\": " << r.vertices << ",\n";
-    write_sequence_points(os, "ff", ff);
-    os << ",\n";
-    write_sequence_points(os, "mp", mp);
-    os << ",\n";
-    write_sequence_points(os, "mp_static_connectivity", mp_static_connectivity);
-    os << ",\n";
-    write_sequence_points(os, "mp_normal_prediction", mp_normal_prediction);
-    os << ",\n";
-    write_sequence_points(os, "draco", draco);
-    os << "\n    }";
-    os.flush();
-    first = false;
+    Json entry = sequence_json(s, r);
+    entry["ff"] = sequence_points_json("ff", ff);
+    entry["mp"] = sequence_points_json("mp", mp);
+    entry["mp_static_connectivity"] = sequence_points_json("mp_static_connectivity", mp_static_connectivity);
+    entry["mp_normal_prediction"] = sequence_points_json("mp_normal_prediction", mp_normal_prediction);
+    entry["draco"] = sequence_points_json("draco", draco);
+    results["sequences"].push_back(entry);
+    command_line::write_json(path, results);
   }
-  os << "\n  ]\n}\n";
   return 0;
 }
 
@@ -514,7 +513,7 @@ int run_sequences(const std::string& shared, bool quick, const std::string& filt
 // +-4 voxels (the earlier default), fixed 8^3 blocks with the hierarchical search, and variable
 // 16^3 -> 4^3 blocks with the hierarchical search (the default), on the deforming metaballs and
 // the real sequences (`filter`); generated sequences of `frames` frames.
-int run_motion_models(const std::string& shared, const std::string& filter, std::size_t frames, std::ostream& os) {
+int run_motion_models(const std::string& shared, const std::string& filter, std::size_t frames, const std::string& path) {
   struct Model {
     const char* name;
     ic::Coding_mode mode;
@@ -527,15 +526,12 @@ int run_motion_models(const std::string& shared, const std::string& filter, std:
                           {"mp_fixed8_hierarchical", ic::Coding_mode::motion_prediction, 8, 8, true, 32},
                           {"mp_variable16to8_hierarchical", ic::Coding_mode::motion_prediction, 16, 8, true, 32},
                           {"mp_variable16to4_hierarchical", ic::Coding_mode::motion_prediction, 16, 4, true, 32}};
-  os << std::setprecision(6) << "{\n  \"normal_step\": " << 1.0 / 32 << ",\n  \"sequences\": [";
-  bool first = true;
+  Json results = {{"normal_step", 1.0 / 32}, {"sequences", Json::array()}};
+  command_line::write_json(path, results);
   for (const Sequence& s : sequences(shared, false, filter, frames)) {
     std::cerr << "benchmark: motion models on " << s.name << "\n";
     const Sequence_references r(s);
-    const auto& d = s.volumes[0].dims;
-    os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
-       << "\", \"dims\": [" << d[0] << ", " << d[1] << ", " << d[2] << "], \"frames\": " << s.volumes.size()
-       << ", \"vertices\": " << r.vertices;
+    Json entry = sequence_json(s, r);
     for (const Model& m : models) {
       ic::Encoder_options o;
       o.mode = m.mode;
@@ -543,29 +539,23 @@ int run_motion_models(const std::string& shared, const std::string& filter, std:
       o.motion.min_block_size = m.smallest;
       o.motion.hierarchical_search = m.hierarchical;
       o.motion.search_radius = m.radius;
-      os << ",\n";
-      write_sequence_points(os, m.name, {sequence_point(s, r, o)});
-      os.flush();
+      entry[m.name] = sequence_points_json(m.name, {sequence_point(s, r, o)});
     }
-    os << "\n    }";
-    first = false;
+    results["sequences"].push_back(entry);
+    command_line::write_json(path, results);
   }
-  os << "\n  ]\n}\n";
   return 0;
 }
 
 // MP with 0 .. 3 B-frames between the reference frames, at steps 1/24, 1/32 and 1/48, on the
 // generated and real sequences (`filter`); generated sequences of `frames` frames.
-int run_b_frames(const std::string& shared, const std::string& filter, std::size_t frames, std::ostream& os) {
-  os << std::setprecision(6) << "{\n  \"b_frame_runs\": [";
-  bool first = true;
+int run_b_frames(const std::string& shared, const std::string& filter, std::size_t frames, const std::string& path) {
+  Json results = {{"b_frame_runs", Json::array()}};
+  command_line::write_json(path, results);
   for (const Sequence& s : sequences(shared, false, filter, frames)) {
     std::cerr << "benchmark: B-frames on " << s.name << "\n";
     const Sequence_references r(s);
-    const auto& d = s.volumes[0].dims;
-    os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
-       << "\", \"dims\": [" << d[0] << ", " << d[1] << ", " << d[2] << "], \"frames\": " << s.volumes.size()
-       << ", \"vertices\": " << r.vertices;
+    Json entry = sequence_json(s, r);
     for (std::size_t b = 0; b <= 3; ++b) {
       ic::Encoder_options o;
       o.b_frames = b;
@@ -574,14 +564,12 @@ int run_b_frames(const std::string& shared, const std::string& filter, std::size
         o.normal_step = step;
         points.push_back(sequence_point(s, r, o));
       }
-      os << ",\n";
-      write_sequence_points(os, ("mp_b" + std::to_string(b)).c_str(), points);
-      os.flush();
+      const std::string name = "mp_b" + std::to_string(b);
+      entry[name] = sequence_points_json(name, points);
     }
-    os << "\n    }";
-    first = false;
+    results["b_frame_runs"].push_back(entry);
+    command_line::write_json(path, results);
   }
-  os << "\n  ]\n}\n";
   return 0;
 }
 
@@ -612,20 +600,20 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!a.has("o")) throw command_line::Bad_input("benchmark: -o RESULTS.json is required");
-    std::ofstream os(a.get("o"));
+    const std::string output = a.get("o");
     if (a.has("sequences") && a.has("dataset"))
       throw command_line::Bad_input("benchmark: --dataset selects static datasets, not sequences");
     if (a.has("b-frames"))
       return run_b_frames(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "129^3"),
-                          std::size_t(a.get_int("frames", 10)), os);
+                          std::size_t(a.get_int("frames", 10)), output);
     if (a.has("motion-models"))
       return run_motion_models(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "deforming,Enright"),
-                               std::size_t(a.get_int("frames", 10)), os);
+                               std::size_t(a.get_int("frames", 10)), output);
     if (a.has("sequences"))
-      return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("sequence", ""), os);
+      return run_sequences(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("sequence", ""), output);
     const double factor = a.get_double("tangential-factor", ic::Encoder_options().tangential_factor);
-    os << std::setprecision(6) << "{\n  \"tangential_factor\": " << factor << ",\n  \"datasets\": [";
-    bool first = true;
+    Json results = {{"tangential_factor", factor}, {"datasets", Json::array()}};
+    command_line::write_json(output, results);
     for (Dataset& d : datasets(a.get("shared", SHARED_DATA_DIR), a.has("quick"), a.get("dataset", ""))) {
       std::cerr << "benchmark: " << d.name << "\n";
       const ic::Scalar_grid& vol = d.volumes[0];
@@ -648,22 +636,19 @@ int main(int argc, char** argv) {
         for (int bits : {2, 3, 4, 5, 6})
           baseline.push_back(xz_point(vol, f.signs, cells, f.exact_positions, bits, r, false));
       }
-      os << (first ? "" : ",") << "\n    {\"name\": \"" << d.name << "\", \"kind\": \"" << d.kind
-         << "\", \"dims\": [" << vol.dims[0] << ", " << vol.dims[1] << ", " << vol.dims[2]
-         << "], \"isovalue\": " << d.isovalue << ", \"vertices\": " << ref.points.size()
-         << ", \"triangles\": " << ref.triangles.size()
-         << ", \"bbox_diagonal\": " << r.diagonal()
-         << ", \"hausdorff_measured\": " << (hausdorff ? "true" : "false") << ",\n";
-      write_points(os, "codec", codec, ref.points.size());
-      os << ",\n";
-      write_points(os, "draco", draco, ref.points.size());
-      os << ",\n";
-      write_points(os, "xz_baseline", baseline, ref.points.size());
-      os << "\n    }";
-      os.flush();
-      first = false;
+      results["datasets"].push_back({{"name", d.name},
+                                     {"kind", d.kind},
+                                     {"dims", {vol.dims[0], vol.dims[1], vol.dims[2]}},
+                                     {"isovalue", d.isovalue},
+                                     {"vertices", ref.points.size()},
+                                     {"triangles", ref.triangles.size()},
+                                     {"bbox_diagonal", r.diagonal()},
+                                     {"hausdorff_measured", hausdorff},
+                                     {"codec", points_json(codec, ref.points.size())},
+                                     {"draco", points_json(draco, ref.points.size())},
+                                     {"xz_baseline", points_json(baseline, ref.points.size())}});
+      command_line::write_json(output, results);
     }
-    os << "\n  ]\n}\n";
     return 0;
   });
 }
