@@ -38,6 +38,9 @@ set(escaped_name "${CMAKE_CURRENT_BINARY_DIR}/${JSON_ESCAPED_FILE_NAME}.off")
 file(COPY_FILE ${bad}/open_triangle.off "${escaped_name}")
 add_tool_report_test(fair_mesh_report_json fair_mesh KEY input EXPECTED "${escaped_name}"
                      ARGS "${escaped_name}" -o ${out} --quiet)
+# A report that cannot be written: exit code 2, the path and the reason.
+add_tool_test(fair_mesh_unwritable_report fair_mesh 2 "cannot write .*no_such_directory/report.json .No such file or directory."
+              ${bad}/open_triangle.off -o ${out} --report ${CMAKE_CURRENT_BINARY_DIR}/no_such_directory/report.json --quiet)
 # A fairing that stalls (CGAL's bull: a thin feature collapses after a few steps) writes its last
 # accepted state with a warning and exits 0.
 add_tool_test(fair_mesh_stalled_fairing_writes_last_state fair_mesh 0 "\"status\": \"stalled\".*stalled after [1-9] of 10 steps"
