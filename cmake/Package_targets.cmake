@@ -47,7 +47,8 @@ function(add_tool_report_test name tool)
 endfunction()
 
 # A file name with characters a JSON string must escape (quotes, a backslash), for copies of
-# the test inputs that the report tests pass to the tools.
+# the test inputs that the report tests pass to the tools. Copy with file(COPY_FILE):
+# configure_file takes the backslash for a directory separator.
 set(JSON_ESCAPED_FILE_NAME "a \"quoted\" back\\slash name")
 
 # add_package_fuzzer(NAME SOURCE SEEDS DIR [SECONDS N] [INCLUDES dirs...] [LIBRARIES flags...]):
