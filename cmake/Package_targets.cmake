@@ -1,9 +1,11 @@
 # Helpers used by the packages' examples/, test/ and benchmark/ subdirectories.
 
-# add_package_executable(NAME SOURCES...): a tool, example or benchmark linked to the library.
+# add_package_executable(NAME SOURCES...): a tool, example or benchmark linked to the library
+# (and to nlohmann's JSON library, which the reports are written with).
 function(add_package_executable name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE deformable_shapes_volumetric deformable_shapes_data_paths)
+  target_link_libraries(${name} PRIVATE deformable_shapes_volumetric deformable_shapes_data_paths
+                        nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples/common)
 endfunction()
 
@@ -25,6 +27,29 @@ function(add_tool_test name tool expected_exit message)
                    -DEXPECTED_EXIT=${expected_exit} "-DEXPECTED_MESSAGE=${message}"
                    -P ${PROJECT_SOURCE_DIR}/cmake/Expect_tool_result.cmake)
 endfunction()
+
+# add_tool_report_test(NAME TOOL KEY PATH... [EXPECTED VALUE] [REPORT FILE] ARGS ARGS...): runs a
+# tool (exit code 0) and checks that its JSON report (FILE, or standard output) parses and has
+# a value at PATH (keys and array indices), the string VALUE when given.
+function(add_tool_report_test name tool)
+  cmake_parse_arguments(PARSE_ARGV 2 R "" "REPORT;EXPECTED" "KEY;ARGS")
+  set(report "")
+  if(DEFINED R_REPORT)
+    set(report "-DREPORT=${R_REPORT}")
+  endif()
+  set(expected "")
+  if(DEFINED R_EXPECTED)
+    set(expected "-DEXPECTED=${R_EXPECTED}")
+  endif()
+  add_test(NAME ${name}
+           COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:${tool}> "-DARGS=${R_ARGS}" "-DKEY=${R_KEY}" ${report}
+                   ${expected} -P ${PROJECT_SOURCE_DIR}/cmake/Expect_json_report.cmake)
+endfunction()
+
+# A file name with characters a JSON string must escape (quotes, a backslash), for copies of
+# the test inputs that the report tests pass to the tools. Copy with file(COPY_FILE):
+# configure_file takes the backslash for a directory separator.
+set(JSON_ESCAPED_FILE_NAME "a \"quoted\" back\\slash name")
 
 # add_package_fuzzer(NAME SOURCE SEEDS DIR [SECONDS N] [INCLUDES dirs...] [LIBRARIES flags...]):
 # a libFuzzer target of the project's parsers, compiled with clang (whatever the project's
