@@ -4,17 +4,15 @@
 // candidate list kept) and turned by 5 degrees (rebuilt). Best of three of each.
 //   bench_self_intersection_guard [-o results.json] [--mesh FILE]...
 #include "Command_line.h"
+#include "Json_report.h"
 #include "Mesh_io.h"
 
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh_flows/Discrete_geometry.h>
 #include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <random>
 #include <string>
@@ -71,7 +69,7 @@ int main(int argc, char** argv) {
     if (meshes.empty())
       for (const char* name : {"hand", "bull", "camel", "man", "armadillo"})
         meshes.push_back(std::string(CGAL_SAMPLE_MESH_DIR) + "/" + name + ".off");
-    nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+    command_line::Json rows = command_line::Json::array();
     for (const std::string& path : meshes) {
       const command_line::Surface_mesh mesh = command_line::read_mesh(path);
       const SMF::Discrete_geometry g = SMF::Discrete_geometry::from_mesh(mesh);
@@ -99,7 +97,7 @@ int main(int argc, char** argv) {
         (void)guard.creates_new_intersection(far);
         (void)guard.creates_new_intersection(X);  // so that the next far check rebuilds again
       }) / 2;
-      nlohmann::ordered_json row = {
+      command_line::Json row = {
           {"mesh", path.substr(path.find_last_of('/') + 1)},
           {"faces", g.faces().rows()},
           {"intersecting_pairs_pmp", pmp_pairs},
@@ -113,11 +111,8 @@ int main(int argc, char** argv) {
       std::cout << row.dump() << std::endl;
       rows.push_back(row);
     }
-    const nlohmann::ordered_json results = {{"benchmark", "self_intersection_guard"}, {"meshes", rows}};
-    if (const std::string out = args.get("o"); !out.empty()) {
-      std::ofstream file(out);
-      if (!(file << results.dump(2) << '\n')) throw command_line::Failure("cannot write " + out);
-    }
+    const command_line::Json results = {{"benchmark", "self_intersection_guard"}, {"meshes", rows}};
+    if (const std::string out = args.get("o"); !out.empty()) command_line::write_json(out, results);
     return 0;
   });
 }
