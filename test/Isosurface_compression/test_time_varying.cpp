@@ -538,16 +538,17 @@ std::uint64_t fnv1a(const std::vector<std::uint8_t>& bytes) {
 TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   // The bytes of these streams (I- and P-frames, the default options and a variant with fixed
   // blocks, the predictive search, normal-only vertex prediction and static P-frame
-  // connectivity) were recorded before the codec's headers were split (version 5), and again
-  // at version 6 (B-frames), where they differed from version 5 in the version field only. A
-  // refactoring must keep them; change the constants only together with a stream_version
-  // bump (Stream.h).
+  // connectivity) were recorded before the codec's headers were split (version 5), again
+  // at version 6 (B-frames), where they differed from version 5 in the version field only,
+  // and at version 7 (the predicted tangential residuals' own contexts, and the encoder's
+  // rate model predicting motion as the motion coder does). A refactoring must keep them;
+  // change the constants only together with a stream_version bump (Stream.h).
   const auto seq = isocodec::generate_sequence("merging", 33, 4);
   ic::Encoder_options o;
   const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
   ASSERT_EQ(s.frames[1].type, ic::Frame_type::predicted);
-  EXPECT_EQ(s.bytes.size(), 2212u);
-  EXPECT_EQ(fnv1a(s.bytes), 0x1c75d2c70d4a4b3dull);
+  EXPECT_EQ(s.bytes.size(), 2211u);
+  EXPECT_EQ(fnv1a(s.bytes), 0x8be8d28390880ea2ull);
   o.normal_step = 1.0 / 16;
   o.motion.min_block_size = o.motion.block_size;
   o.motion.hierarchical_search = false;
@@ -555,8 +556,8 @@ TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   o.predicted_sign_contexts = false;
   const auto variant = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
   ASSERT_EQ(variant.frames[3].type, ic::Frame_type::predicted);
-  EXPECT_EQ(variant.bytes.size(), 1681u);
-  EXPECT_EQ(fnv1a(variant.bytes), 0x0c3db548b2d33038ull);
+  EXPECT_EQ(variant.bytes.size(), 1624u);
+  EXPECT_EQ(fnv1a(variant.bytes), 0xf0be9cfc1171f2a2ull);
 }
 
 TEST(TimeVarying, TheStaticDecoderDecodesIFramesAsDecodeFrameAndRefusesPFrames) {

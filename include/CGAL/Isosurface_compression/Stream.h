@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The stream container of the isosurface codec (all integers little-endian).
 //
-//   header   "ISOC"  u16 version (6)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//   header   "ISOC"  u16 version (7)  u8 grid exponent n  u8 inside (0 above, 1 below)
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
 //   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
 //            previous reference frame, 2 = B-frame: predicted from the two last reference
@@ -36,6 +36,8 @@
 // holds a vector per reference and block, internal/Motion_coder.h); a non-reference I-frame
 // is a B-frame's place coded statically. P-frames must be reference frames, B-frames must
 // not, and a non-reference frame needs two reference frames before it.
+// Version 7 codes the predicted vertices' tangential residuals in context sets of their own
+// (internal/Geometry_coder.h); the layout is version 6's.
 // Streams of other versions are refused with a message naming both versions. Every read is
 // bounds-checked; sizes are validated before any allocation that depends on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
@@ -59,7 +61,7 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-constexpr std::uint16_t stream_version = 6;
+constexpr std::uint16_t stream_version = 7;
 
 enum class Frame_type : std::uint8_t { intra = 0, predicted = 1, bidirectional = 2 };
 

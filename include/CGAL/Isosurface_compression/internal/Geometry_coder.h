@@ -24,10 +24,13 @@
 // to the predicted position x1 (when the prediction has one; the text's method has not),
 //   q_t = round((r - d) . tangent_i / tangential_step),  d = x1 - (o + f.origin),
 //   b = o + f.origin + sum (d . tangent_i + q_t tangential_step) tangent_i,
-// in the context sets of static coding (own sets per configuration: 0.1-1.9 % fewer bytes on
-// the generated sequences and Enright, 0.1-0.8 % more on the 4-D MRI series at step 1/32,
-// from 2.5 % more to 2.5 % fewer over the steps on the moving blobs; the simpler model is
-// kept), and with s the predicted normal coordinate at b
+// in one context set per component of their own (stream version 7; version 6 coded them in
+// the per-configuration sets of the static residuals, whose statistics they blurred: at step
+// 1/32 the own sets code the deforming metaballs at 8 voxels per frame in 1.3 % fewer bytes
+// (the unpredicted residuals 3.5 % fewer, the predicted ones 1.3 %) and the Enright frames
+// in 0.3 % fewer; own sets per configuration gained 1.0 %, the same sets split by the
+// prediction's likelihood-ellipsoid distance 1.3 %, both more contexts to learn), and with s
+// the predicted normal coordinate at b
 //   q_n = round((t* - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
 // level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
 // context sets chosen by the decoded neighbours' plane relative to s; the predicted vertices' residuals go to their own stream.
@@ -254,6 +257,7 @@ struct Geometry_models {
   std::vector<Integer_models> normal = std::vector<Integer_models>(normal_contexts);
   std::vector<Integer_models> tangential = std::vector<Integer_models>(512);  // [config][component]
   std::vector<Integer_models> predicted_normal = std::vector<Integer_models>(normal_contexts);
+  std::array<Integer_models, 2> predicted_tangential;  // [component]
 };
 
 /// Shared by encoder and decoder: on return `positions` (one per vertex, for_each_cell_vertex
@@ -290,10 +294,10 @@ void code_geometry(Coder& unpredicted, Coder& predicted, const Sign_grid& g,
       d1 = dot(d, f.tangent1);
       d2 = dot(d, f.tangent2);
     }
-    const std::int32_t q1 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent1) - d1) / q.tangential_step)),
-                                         models.tangential[2 * config]);
-    const std::int32_t q2 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent2) - d2) / q.tangential_step)),
-                                         models.tangential[2 * config + 1]);
+    Integer_models& m1 = prediction ? models.predicted_tangential[0] : models.tangential[2 * config];
+    Integer_models& m2 = prediction ? models.predicted_tangential[1] : models.tangential[2 * config + 1];
+    const std::int32_t q1 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent1) - d1) / q.tangential_step)), m1);
+    const std::int32_t q2 = code_integer(coder, std::int32_t(std::lround((dot(r, f.tangent2) - d2) / q.tangential_step)), m2);
     Vec3 b;
     for (int k = 0; k < 3; ++k)
       b[k] = base[k] + (d1 + q1 * q.tangential_step) * f.tangent1[k] + (d2 + q2 * q.tangential_step) * f.tangent2[k];

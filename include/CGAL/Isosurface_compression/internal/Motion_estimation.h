@@ -31,12 +31,18 @@
 //      bits(predicted) = motion + sum_p min(7, 1 + 3 log2(1 + e_p / normal_step)),
 //      motion = 1 + sum_a (1 + 2 log2(1 + |T_a - P_a| / motion_step)),
 //      bits(static) = 1 + 7 |P_j|,
-//    P the vector the motion coder predicts from (the parent's, or the median of the coded
-//    -x, -y, -z neighbours'); 7 bits is about what a static vertex costs at the default steps,
+//    P the vector the motion coder will predict the node's from: the median (three), the mean
+//    (two) or the value (one) of the -x, -y, -z neighbours' vectors at the node's origin,
+//    those of earlier macroblocks as chosen and those inside the macroblock as chosen for the
+//    subtrees solved so far (0 with none: internal/Motion_coder.h); 7 bits is about what a static vertex costs at the default steps,
 //    and the log terms what an adaptive code of a Laplacian residual of that scale costs (the
 //    residual's weight 3 measured best of 1.5, 2, 3, 4, 6 on the deforming metaballs at 8
 //    voxels per frame, and better than 2 on the slow ones and the advected level set; the
 //    motion's weight 1 best of 0.5, 1, 2).
+// (Earlier, P was the parent node's vector where there was one, which the coder never
+// predicts from: split and mode decisions then saw cheap vectors that cost 10-20 bits per
+// component in the stream. The coder's own predictor makes the deforming metaballs at 8
+// voxels per frame 1.4 % smaller, their motion section 7 %.)
 // Variable block sizes: each macroblock (block_size^3) is an octree down to min_block_size^3;
 // a node's motion is estimated as above (its parent's vector one more candidate), and a node
 // is split where the children's bits plus one split flag are below its own (bottom-up, i.e.
@@ -267,14 +273,22 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
     const auto it = field.find(cell_key(u[0], u[1], u[2]));
     return it != field.end() && it->second.has_motion ? &it->second : nullptr;
   };
-  // The estimated vectors towards reference r of the earlier macroblocks -x, -y, -z of unit o.
+  // The vectors towards reference r chosen so far inside the current macroblock, by unit.
+  std::array<std::map<Cell_key, Eigen::Vector3d>, 2> chosen;
+  // The vectors towards reference r of the -x, -y, -z neighbours of unit o: in the earlier
+  // macroblocks, or chosen for an already solved subtree of this one.
   auto neighbours = [&](const Unit& o, std::size_t r) {
     std::vector<Eigen::Vector3d> v;
     for (int a = 0; a < 3; ++a) {
       if (o[a] == 0) continue;
       Unit n = o;
       --n[a];
-      if (const Block_motion* m = motion_at(out[r], n)) v.push_back(m->translation);
+      if (const Block_motion* m = motion_at(out[r], n)) {
+        v.push_back(m->translation);
+      } else {
+        const auto it = chosen[r].find(cell_key(n[0], n[1], n[2]));
+        if (it != chosen[r].end()) v.push_back(it->second);
+      }
     }
     return v;
   };
@@ -282,6 +296,15 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
   struct Choice {
     double bits = 0;
     std::vector<std::pair<Cell_key, std::array<Block_motion, 2>>> units;
+  };
+  auto remember = [&](const Choice& c) {
+    for (const auto& [unit, motion] : c.units)
+      for (std::size_t r = 0; r < count; ++r) {
+        if (motion[r].has_motion)
+          chosen[r][unit] = motion[r].translation;
+        else
+          chosen[r].erase(unit);
+      }
   };
   // Node of edge 2^level units at unit origin o holding `list` (unit keys, non-empty).
   auto solve = [&](auto& self, const Unit& o, unsigned level, const std::vector<Cell_key>& list,
@@ -298,9 +321,7 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
       Block_registration registration(*references[r].distance, points, node_points, options);
       std::vector<Eigen::Vector3d> candidates = neighbours(o, r);
       Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // what the motion coder predicts from
-      if (parents[r]) {
-        predicted = *parents[r];
-      } else if (!candidates.empty()) {
+      if (!candidates.empty()) {
         for (int a = 0; a < 3; ++a) {
           std::vector<double> c;
           for (const auto& v : candidates) c.push_back(v[a]);
@@ -342,7 +363,10 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
     Choice leaf;
     leaf.bits = best_bits + (splittable ? 1 : 0);
     for (Cell_key u : list) leaf.units.emplace_back(u, m);
-    if (!splittable) return leaf;
+    if (!splittable) {
+      remember(leaf);
+      return leaf;
+    }
     std::array<std::vector<Cell_key>, 8> children;
     for (Cell_key k : list) {
       const auto u = cell_origin(k);
@@ -361,7 +385,9 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
       split.bits += ch.bits;
       split.units.insert(split.units.end(), ch.units.begin(), ch.units.end());
     }
-    return split.bits < leaf.bits ? split : leaf;
+    const Choice& best = split.bits < leaf.bits ? split : leaf;
+    remember(best);
+    return best;
   };
   std::map<Cell_key, std::vector<Cell_key>> macroblocks;  // raster order: the -x, -y, -z ones first
   for (const auto& m : members) {
@@ -373,6 +399,7 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
     for (auto& c : o) c <<= split_levels;
     for (auto& [unit, motion] : solve(solve, o, split_levels, list, Parents{{nullptr, nullptr}}).units)
       for (std::size_t r = 0; r < count; ++r) out[r][unit] = motion[r];
+    for (auto& c : chosen) c.clear();
   }
   return out;
 }
