@@ -29,7 +29,7 @@ const char* synopsis =
     "extract VOLUME --isovalue A -o MESH\n"
     "       isocodec encode VOLUME... [--isovalue A | --isovalues A1,A2,...] [--step D | --bits B]"
     " [--mode ff|mp] [--gop N] [--b-frames N] [--block-size B] [--min-block-size b] [--search hierarchical|predictive]"
-    " [--search-radius R] [--vertex-prediction full|normal] -o STREAM [--report R.json]\n"
+    " [--search-radius R] [--motion affine|translation] [--vertex-prediction full|normal] -o STREAM [--report R.json]\n"
     "       isocodec decode STREAM -o PATTERN [--level L]\n"
     "       isocodec info STREAM\n"
     "       isocodec demo [--sequence moving|merging|splitting|advected|deforming-2|deforming-4|deforming-8] [--size N] [--frames F]"
@@ -232,6 +232,10 @@ ic::Encoder_options encoder_options(const Arguments& a) {
   if (search != "hierarchical" && search != "predictive")
     throw Bad_input("isocodec: --search expects 'hierarchical' or 'predictive'");
   o.motion.hierarchical_search = search == "hierarchical";
+  const std::string motion = a.get("motion", "affine");
+  if (motion != "affine" && motion != "translation")
+    throw Bad_input("isocodec: --motion expects 'affine' or 'translation'");
+  o.motion.affine_motion = motion == "affine";
   const std::string prediction = a.get("vertex-prediction", "full");
   if (prediction != "full" && prediction != "normal")
     throw Bad_input("isocodec: --vertex-prediction expects 'full' or 'normal'");
@@ -312,7 +316,8 @@ int encode(const Arguments& a, const std::vector<std::string>& files) {
         << ", \"predicted_geometry_bytes\": " << fr.predicted_geometry_bytes
         << ", \"unpredicted_geometry_bytes\": " << fr.geometry_bytes
         << ", \"triangulation_bytes\": " << fr.diagonal_bytes << ", \"blocks\": " << fr.blocks
-        << ", \"predicted_blocks\": " << fr.predicted_blocks << ", \"backward_blocks\": " << fr.backward_blocks
+        << ", \"predicted_blocks\": " << fr.predicted_blocks << ", \"affine_blocks\": " << fr.affine_blocks
+        << ", \"backward_blocks\": " << fr.backward_blocks
         << ", \"bidirectional_blocks\": " << fr.bidirectional_blocks
         << ", \"predicted_vertices\": " << fr.predicted_vertices
         << ", \"bidirectional_vertices\": " << fr.bidirectional_vertices
@@ -478,6 +483,10 @@ int main(int argc, char** argv) {
                   "mp: motion search: predictive from neighbouring and previous vectors, then coarse to fine "
                   "over downsampled distances where that fails (default), or the predictive one alone"},
                  {"search-radius", "R", "mp: motion search range in voxels per axis (default 32, at most 64)"},
+                 {"motion", "affine|translation",
+                  "mp: P-frame block motion: leaves of 8^3 voxels or more also affine where the rate model "
+                  "prefers it, each P-frame also coded with translations only and the smaller coding kept "
+                  "(default affine; about twice the P-frame encoding time), or translations only"},
                  {"vertex-prediction", "full|normal",
                   "mp: predict every component of a vertex (default), or the normal one only as in the text"},
                  {"sequence", "NAME", "demo: moving, merging (default), splitting, advected, deforming-2, deforming-4 or deforming-8"},

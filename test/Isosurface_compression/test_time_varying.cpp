@@ -256,6 +256,64 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
   }
 }
 
+TEST(MotionCoder, AffineLeavesRoundTrip) {
+  // P-frame fields over random octree partitions (1 and 2 split levels) whose leaves of two
+  // units or more carry a random affine part or none: the decoder recovers every unit's vector,
+  // affine part and leaf level; leaves of one unit and leaves without a vector have none.
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 30; ++trial) {
+    const unsigned split_levels = 1 + unsigned(trial % 2);
+    std::vector<ic::Cell_key> blocks;
+    for (std::uint32_t z = 0; z < 8; ++z)
+      for (std::uint32_t y = 0; y < 8; ++y)
+        for (std::uint32_t x = 0; x < 8; ++x)
+          if (rng() % 2 == 0) blocks.push_back(ic::cell_key(x, y, z));
+    std::map<std::array<std::uint32_t, 4>, std::pair<ic::internal::Block_vectors, ic::internal::Quantized_gradient>> leaves;
+    std::map<std::array<std::uint32_t, 4>, bool> leaf_here;
+    std::uniform_int_distribution<std::int32_t> c(-300, 300);
+    std::vector<ic::internal::Block_vectors> motion(blocks.size());
+    std::vector<std::uint8_t> levels(blocks.size());
+    ic::internal::Block_gradients gradients;
+    gradients.gradient.resize(blocks.size());
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      const auto u = ic::cell_origin(blocks[i]);
+      unsigned level = split_levels;
+      for (; level > 0; --level) {
+        const std::array<std::uint32_t, 4> node{{u[0] >> level, u[1] >> level, u[2] >> level, level}};
+        if (leaf_here.try_emplace(node, rng() % 2 == 0).first->second) break;
+      }
+      const std::array<std::uint32_t, 4> node{{u[0] >> level, u[1] >> level, u[2] >> level, level}};
+      auto [it, inserted] = leaves.try_emplace(node);
+      if (inserted && rng() % 4 != 0) {
+        it->second.first[0] = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
+        if (level > 0 && rng() % 2 == 0) {
+          std::array<std::int32_t, 9> g;
+          for (auto& x : g) x = c(rng);
+          it->second.second = g;
+        }
+      }
+      motion[i] = it->second.first;
+      gradients.gradient[i] = it->second.second;
+      levels[i] = std::uint8_t(level);
+    }
+    ic::internal::Block_gradients coded = gradients;
+    const auto bytes = ic::internal::encode_motion(blocks, split_levels, 1, motion, levels, 1000, &coded);
+    ic::internal::Block_gradients decoded;
+    EXPECT_EQ(ic::internal::decode_motion(bytes, blocks, split_levels, 1, 1000, &decoded), motion);
+    EXPECT_EQ(decoded.gradient, coded.gradient);
+    EXPECT_EQ(decoded.leaf_level, coded.leaf_level);
+    std::size_t affine = 0;
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      affine += decoded.gradient[i].has_value();
+      if (decoded.gradient[i]) {
+        EXPECT_GT(decoded.leaf_level[i], 0) << "a unit leaf is never affine";
+        EXPECT_TRUE(motion[i][0].has_value());
+      }
+    }
+    EXPECT_GT(affine, 0u);
+  }
+}
+
 TEST(MotionCoder, SplittingPaysForBlocksMovingDifferently) {
   // One 16^3 macroblock of 4^3 units whose halves (two half-planes) move oppositely by 0.6
   // voxel: the estimation splits it (the children's vectors cost less than the residuals of one
@@ -378,6 +436,44 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
     }
     EXPECT_GE(p_frames, 2u) << "the moving blobs are predicted";
   }
+}
+
+TEST(TimeVarying, AffineLeavesRoundTripOnAShearedShapeAndBeatTranslations) {
+  // A ball sheared and stretched a little more in every frame (x' = x + 0.06 t y, z' = (1 +
+  // 0.05 t) z about the centre): P-frames use affine leaves, every frame's connectivity is
+  // bit-exact and its geometry within the bound, and the stream is smaller than with
+  // translations only.
+  isocodec::Generated_sequence seq{"sheared", {}, 0, ic::Inside::below};
+  const int n = 65, frames = 5;
+  for (int t = 0; t < frames; ++t) {
+    ic::Scalar_grid g;
+    g.dims = {{std::size_t(n), std::size_t(n), std::size_t(n)}};
+    g.values.resize(std::size_t(n) * n * n);
+    const double c = 0.5 * (n - 1), shear = 0.06 * t, stretch = 1 + 0.05 * t;
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          // The inverse map of the deformation, then the distance to a ball of radius 18.
+          const double z = (k - c) / stretch, y = j - c, x = i - c - shear * y;
+          g.values[std::size_t(i) + std::size_t(n) * (std::size_t(j) + std::size_t(n) * std::size_t(k))] =
+              float(std::sqrt(x * x + y * y + z * z) - 18);
+        }
+    seq.volumes.push_back(std::move(g));
+  }
+  ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction);
+  const ic::Encoded_stream s = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+  const auto decoded = decode_all(s.bytes);
+  std::size_t affine = 0;
+  for (std::size_t i = 0; i < decoded.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    affine += s.frames[i].affine_blocks;
+    expect_exact_connectivity_and_bounded_geometry(seq, i, decoded[i], s.frames[i]);
+  }
+  EXPECT_GT(affine, 0u) << "no affine leaf on a sheared shape";
+  options.motion.affine_motion = false;
+  const ic::Encoded_stream translations = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+  EXPECT_LT(s.bytes.size(), translations.bytes.size());
+  for (const auto& f : translations.frames) EXPECT_EQ(f.affine_blocks, 0u);
 }
 
 // Decodes a stream from frame `first` (coding order) in display order.
@@ -540,15 +636,15 @@ TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   // blocks, the predictive search, normal-only vertex prediction and static P-frame
   // connectivity) were recorded before the codec's headers were split (version 5), again
   // at version 6 (B-frames), where they differed from version 5 in the version field only,
-  // and at version 7 (the predicted tangential residuals' own contexts, and the encoder's
-  // rate model predicting motion as the motion coder does). A refactoring must keep them;
+  // and at version 7 (the predicted tangential residuals' own contexts, the encoder's rate
+  // model predicting motion as the motion coder does, affine leaves). A refactoring must keep them;
   // change the constants only together with a stream_version bump (Stream.h).
   const auto seq = isocodec::generate_sequence("merging", 33, 4);
   ic::Encoder_options o;
   const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
   ASSERT_EQ(s.frames[1].type, ic::Frame_type::predicted);
   EXPECT_EQ(s.bytes.size(), 2211u);
-  EXPECT_EQ(fnv1a(s.bytes), 0x8be8d28390880ea2ull);
+  EXPECT_EQ(fnv1a(s.bytes), 0x549003a91fa10f66ull);
   o.normal_step = 1.0 / 16;
   o.motion.min_block_size = o.motion.block_size;
   o.motion.hierarchical_search = false;

@@ -97,8 +97,25 @@ Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Insid
     const bool forced_intra = options.gop > 0 && i % options.gop == 0;
     std::optional<Encoded_frame> p;
     if (predictive && reference && !forced_intra && latest) {
+      // With affine leaves allowed, the P-frame is also coded with translations only and the
+      // smaller coding kept: the rate model prices an affine leaf by its vertices' distances
+      // to the reference, which do not see how well the map matches the surface along it.
+      std::map<Cell_key, internal::Block_motion> field;
       p = internal::encode_predicted(a, frames[i].isovalue, options, {{&latest->surface, nullptr}},
-                                     {internal::Motion_reference{&latest->distance, &motion_field, 1}}, &motion_field);
+                                     {internal::Motion_reference{&latest->distance, &motion_field, 1}}, &field);
+      if (options.motion.affine_motion) {
+        Encoder_options translations = options;
+        translations.motion.affine_motion = false;
+        std::map<Cell_key, internal::Block_motion> translation_field;
+        Encoded_frame t = internal::encode_predicted(
+            a, frames[i].isovalue, translations, {{&latest->surface, nullptr}},
+            {internal::Motion_reference{&latest->distance, &motion_field, 1}}, &translation_field);
+        if (t.statistics.section_bytes() <= p->statistics.section_bytes()) {
+          p = std::move(t);
+          field = std::move(translation_field);
+        }
+      }
+      motion_field = std::move(field);
     } else if (!reference) {
       // The B-frame's share of the distance between its references scales the P-frame's field.
       const double share = double(i - earlier->display_index) / double(latest->display_index - earlier->display_index);

@@ -38,6 +38,10 @@ struct Motion_options {
   int max_iterations = 20;
   /// RMS registration error (voxels) above which a block gets no motion vector.
   double max_registration_error = 0.25;
+  /// P-frames: leaves of 8^3 voxels or more may move by an affine map (a vector and a 3 x 3
+  /// matrix) where the rate model finds that cheaper than translations; false: translations
+  /// only.
+  bool affine_motion = true;
 };
 
 /// Radii of the likelihood ellipsoid of the vertex prediction (internal/Vertex_prediction.h)

@@ -74,12 +74,28 @@ struct Quantization {
 /// coded statically, as in the text). `reference`: the reference surface of x2 (a B-frame's
 /// 0 = previous, 1 = next); `next`: in a bidirectional block, x2 and T of the prediction from
 /// the next reference, averaged with this one (internal/Predicted_coding.h).
+/// An affine block motion: the point x moves by translation + matrix (x - centre) (matrix row
+/// by row).
+struct Affine_motion {
+  Vec3 translation;
+  std::array<double, 9> matrix;
+  Vec3 centre;
+  Vec3 at(const Vec3& x) const {
+    const Vec3 d{{x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]}};
+    Vec3 out = translation;
+    for (int r = 0; r < 3; ++r) out[r] += matrix[3 * r] * d[0] + matrix[3 * r + 1] * d[1] + matrix[3 * r + 2] * d[2];
+    return out;
+  }
+};
+
 struct Vertex_prediction {
   std::uint32_t previous_vertex;
   Vec3 motion;
   std::optional<Vec3> position;
   unsigned reference = 0;
   std::optional<std::pair<std::uint32_t, Vec3>> next;
+  /// An affine block's motion (`motion` is then its value at the cell's centre).
+  std::optional<Affine_motion> affine;
 };
 
 /// The predictor of static coding: no vertex is predicted.

@@ -55,6 +55,16 @@
 // in the residual term); each mode codes one motion bit per reference. The previous P-frame's
 // field, scaled by the B-frame's share of the distance between the references (negated
 // towards the next one), adds search candidates.
+// Affine leaves (P-frames, affine_motion): a leaf of 8^3 or more with at least 12 vertices is
+// also registered by an affine map y = p + t + M (p - c) (c the leaf's centre; Gauss-Newton
+// over the 12 parameters from the translation, J = dy/d(t, M), the same damping); its bits are
+// the translation's with the vector t, plus M's 9 entries priced as components in units of
+// motion_step / B (B the leaf's edge: the displacement M adds at the leaf's faces, in half motion
+// steps), plus a flag bit that every leaf of 8^3 or more with a vector pays; where its RMS
+// distance passes max_registration_error and its bits are fewer, the leaf is affine. (A scale
+// per block, M = s I or diagonal, registered worse and made P-frames larger than I-frames on
+// the deforming metaballs; affine leaves at 16^3 only gained half of what 8^3 and 16^3 gain
+// on the Enright frames.)
 // Sign convention: p + T lies on the previous surface, so a shape that moved by m gives
 // T = -m. Complexity: per block, O(iterations * |P_j|) approximant look-ups, each lazily
 // fitting at most once.
@@ -70,6 +80,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <tuple>
 #include <vector>
 
@@ -81,6 +92,8 @@ namespace internal {
 struct Block_motion {
   bool has_motion = false;
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  /// An affine leaf's matrix M: x moves by translation + M (x - c), c the leaf's centre.
+  std::optional<Eigen::Matrix3d> gradient;
   double rms_error = 0;  // truncated RMS distance at `translation`, voxels
   unsigned size = 0;     // edge of the (octree leaf) block the motion belongs to, voxels
 };
@@ -214,6 +227,71 @@ public:
 
   double rms_error(const Eigen::Vector3d& T) const { return std::sqrt(cost(T, points_.size(), -1)); }
 
+  /// Affine registration around centre c: y = p + t + M (p - c), theta = (t, M row by row),
+  /// damped Gauss-Newton from t = T, M = 0 as for the translation (J = dy/dtheta, 3 x 12).
+  using Theta = Eigen::Matrix<double, 12, 1>;
+  Eigen::Vector3d moved(const Theta& th, const Eigen::Vector3d& p, const Eigen::Vector3d& c) const {
+    Eigen::Matrix3d M;
+    M << th[3], th[4], th[5], th[6], th[7], th[8], th[9], th[10], th[11];
+    return p + th.head<3>() + M * (p - c);
+  }
+  double linearize_affine(const Theta& th, const Eigen::Vector3d& c, Eigen::Matrix<double, 12, 12>* H, Theta* g) {
+    double cost = 0;
+    if (H) H->setZero();
+    if (g) g->setZero();
+    for (const Eigen::Vector3d& p : points_) {
+      const Quadratic_model m = d2_.model(moved(th, p, c));
+      if (m.value > registration_truncation) {
+        cost += registration_truncation;
+        continue;
+      }
+      cost += std::max(0.0, m.value);
+      Eigen::Matrix<double, 3, 12> J = Eigen::Matrix<double, 3, 12>::Zero();
+      J.block<3, 3>(0, 0).setIdentity();
+      const Eigen::Vector3d q = p - c;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) J(i, 3 + 3 * i + j) = q[j];
+      if (H) *H += J.transpose() * m.hessian * J;
+      if (g) *g += J.transpose() * m.gradient;
+    }
+    return cost;
+  }
+  /// The affine map registering the block, from the translation T.
+  Theta affine(const Eigen::Vector3d& T, const Eigen::Vector3d& c) {
+    Theta th = Theta::Zero();
+    th.head<3>() = T;
+    Eigen::Matrix<double, 12, 12> H;
+    Theta g;
+    double cost = linearize_affine(th, c, &H, &g);
+    double mu = 1e-3 * std::max(H.trace() / 12, 1e-9);
+    for (int it = 0; it < options_.max_iterations; ++it) {
+      bool accepted = false;
+      for (int tries = 0; tries < 8 && !accepted; ++tries) {
+        Theta t = (H + mu * Eigen::Matrix<double, 12, 12>::Identity()).ldlt().solve(-g);
+        if (!t.allFinite()) break;
+        const double trial = linearize_affine(th + t, c, nullptr, nullptr);
+        if (trial < cost) {
+          th += t;
+          mu = std::max(mu / 3, 1e-12);
+          accepted = true;
+          if (t.norm() < 1e-5) return th;
+          cost = linearize_affine(th, c, &H, &g);
+        } else {
+          mu = 10 * std::max(mu, 1e-6 * std::max(H.trace(), 1.0));
+        }
+      }
+      if (!accepted) break;
+    }
+    return th;
+  }
+  /// The distances of the block's vertices moved by the affine map theta, truncated at 1 voxel.
+  std::vector<double> errors_affine(const Theta& th, const Eigen::Vector3d& c) const {
+    std::vector<double> e;
+    for (const Eigen::Vector3d& p : points_)
+      e.push_back(std::sqrt(std::min(registration_truncation, d2_.squared_distance(moved(th, p, c)))));
+    return e;
+  }
+
   /// The distances of the block's vertices moved by T, truncated at 1 voxel.
   std::vector<double> errors(const Eigen::Vector3d& T) const {
     std::vector<double> e;
@@ -263,7 +341,7 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
   const unsigned b = options.min_block_size;
   if (std::all_of(references.begin(), references.end(), [](const Motion_reference& r) { return r.distance->empty(); })) {
     for (auto& field : out)
-      for (const auto& m : members) field[m.first] = Block_motion{false, Eigen::Vector3d::Zero(), 0, b};
+      for (const auto& m : members) field[m.first] = Block_motion{false, Eigen::Vector3d::Zero(), std::nullopt, 0, b};
     return out;
   }
   unsigned split_levels = 0;
@@ -315,12 +393,13 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
     std::array<std::vector<double>, 2> errors;
     std::array<std::array<double, 3>, 2> motion_bits{};  // per component
     std::array<bool, 2> usable{{false, false}};
+    std::array<Eigen::Vector3d, 2> predicted_of{{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}};
     for (std::size_t r = 0; r < count; ++r) {
       m[r].size = b << level;
       if (references[r].distance->empty()) continue;
       Block_registration registration(*references[r].distance, points, node_points, options);
       std::vector<Eigen::Vector3d> candidates = neighbours(o, r);
-      Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // what the motion coder predicts from
+      Eigen::Vector3d& predicted = predicted_of[r];  // what the motion coder predicts from
       if (!candidates.empty()) {
         for (int a = 0; a < 3; ++a) {
           std::vector<double> c;
@@ -357,6 +436,30 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
         if ((mode >> r) & 1u)
           for (double x : motion_bits[r]) bits += x;
       if (bits < best_bits) std::tie(best_bits, best_mode) = std::make_pair(bits, mode);
+    }
+    // A P-frame's leaf of 8^3 or more: an affine motion where its bits are fewer (one flag bit
+    // for every leaf with a vector; the matrix's entries priced as vector components in units
+    // of motion_step over the leaf's edge).
+    if (options.affine_motion && count == 1 && level > 0 && usable[0] && node_points.size() >= 12) {
+      Block_registration registration(*references[0].distance, points, node_points, options);
+      const double B = double(b << level);
+      const Eigen::Vector3d c(o[0] * double(b) + B / 2, o[1] * double(b) + B / 2, o[2] * double(b) + B / 2);
+      const Block_registration::Theta th = registration.affine(m[0].translation, c);
+      const std::vector<double> e = registration.errors_affine(th, c);
+      double square = 0;
+      for (double x : e) square += x * x;
+      double bits = flags + 1 + residual_bits(e, rate.normal_step);
+      for (int a = 0; a < 3; ++a) bits += 1 + 2 * std::log2(1 + std::abs(th[a] - predicted_of[0][a]) / rate.motion_step);
+      for (int k = 3; k < 12; ++k) bits += 1 + 2 * std::log2(1 + std::abs(th[k]) * B / rate.motion_step);
+      if (best_mode != 0) best_bits += 1;
+      if (std::sqrt(square / double(e.size())) <= options.max_registration_error && bits < best_bits) {
+        best_bits = bits;
+        best_mode = 1;
+        m[0].translation = th.head<3>();
+        Eigen::Matrix3d M;
+        M << th[3], th[4], th[5], th[6], th[7], th[8], th[9], th[10], th[11];
+        m[0].gradient = M;
+      }
     }
     for (std::size_t r = 0; r < count; ++r) m[r].has_motion = (best_mode >> r) & 1u;
     const bool splittable = level > 0 && list.size() > 1;

@@ -65,21 +65,27 @@ class Block_predictor {
 public:
   /// `references`: a P-frame's previous one (the second null) or a B-frame's two.
   Block_predictor(std::array<const Reference_surface*, 2> references, const Prediction_parameters& p,
-                  const std::vector<Cell_key>& blocks, const std::vector<Block_vectors>& motion)
+                  const std::vector<Cell_key>& blocks, const std::vector<Block_vectors>& motion,
+                  const Block_gradients* gradients = nullptr)
       : block_size_(p.block_size), motion_step_(p.motion_step), tangential_(p.tangential_prediction),
-        blocks_(blocks), motion_(motion) {
+        blocks_(blocks), motion_(motion), gradients_(gradients) {
     for (int r = 0; r < 2; ++r)
       if (references[r]) predictors_[r].emplace(*references[r], p.ellipsoid);
   }
 
   std::optional<Vertex_prediction> operator()(const std::array<std::uint32_t, 3>& o, unsigned config, unsigned patch) {
-    const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), block_of(o, block_size_));
-    const Block_vectors& m = motion_[std::size_t(it - blocks_.begin())];
+    const Cell_key key = block_of(o, block_size_);
+    const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), key);
+    const std::size_t index = std::size_t(it - blocks_.begin());
+    const Block_vectors& m = motion_[index];
     std::array<std::optional<Vertex_prediction>, 2> by_reference;
     for (unsigned r = 0; r < 2; ++r) {
       if (!m[r]) continue;
-      const Vec3 T{{(*m[r])[0] * motion_step_, (*m[r])[1] * motion_step_, (*m[r])[2] * motion_step_}};
-      by_reference[r] = predictors_[r]->predict(o, config, patch, T);
+      Vec3 T{{(*m[r])[0] * motion_step_, (*m[r])[1] * motion_step_, (*m[r])[2] * motion_step_}};
+      std::optional<Affine_motion> affine;
+      if (r == 0 && gradients_ && !gradients_->empty()) affine = gradients_->affine(index, cell_origin(key), T);
+      if (affine) T = affine->at(Vec3{{o[0] + 0.5, o[1] + 0.5, o[2] + 0.5}});
+      by_reference[r] = predictors_[r]->predict(o, config, patch, T, affine ? &*affine : nullptr);
       if (by_reference[r]) by_reference[r]->reference = r;
     }
     std::optional<Vertex_prediction> prediction = by_reference[0] ? by_reference[0] : by_reference[1];
@@ -109,6 +115,7 @@ private:
   bool tangential_;
   const std::vector<Cell_key>& blocks_;
   const std::vector<Block_vectors>& motion_;
+  const Block_gradients* gradients_;
   std::size_t predicted_ = 0, bidirectional_ = 0;
 };
 
@@ -145,11 +152,24 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
       motion[i][r] = v;
     }
   }
+  Block_gradients gradients{std::vector<Quantized_gradient>(blocks.size()), leaf_level, p.block_size, p.motion_step};
+  if (count == 1)
+    for (std::size_t i = 0; i < blocks.size(); ++i) {
+      const Block_motion& m = estimated[0].at(blocks[i]);
+      if (!m.has_motion || !m.gradient) continue;
+      std::array<std::int32_t, 3 * 3> g;
+      for (int k = 0; k < 9; ++k)
+        g[k] = std::int32_t(std::clamp<double>(std::round((*m.gradient)(k / 3, k % 3) * m.size / p.motion_step),
+                                               -limit, limit));
+      gradients.gradient[i] = g;
+    }
   if (estimated_field) *estimated_field = estimated[0];
-  std::vector<std::uint8_t> motion_bytes = encode_motion(blocks, p.split_levels(), count, motion, leaf_level, limit);
+  std::vector<std::uint8_t> motion_bytes =
+      encode_motion(blocks, p.split_levels(), count, motion, leaf_level, limit, &gradients);
+  if (count != 1) gradients = Block_gradients{};
   Connectivity_streams connectivity = a.connectivity;
   if (p.predicted_sign_contexts) {
-    const Motion_compensated_signs prediction(references, p.block_size, p.motion_step, blocks, motion);
+    const Motion_compensated_signs prediction(references, p.block_size, p.motion_step, blocks, motion, gradients);
     encode_connectivity(a.signs, a.tree, connectivity, &prediction);
   }
   // Lloyd levels from a first pass over the residuals (the thresholds, hence the residual
@@ -158,7 +178,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   {
     std::vector<Vec3> positions = a.exact_positions;
     Bit_encoder u, v;
-    Block_predictor predict(references, p, blocks, motion);
+    Block_predictor predict(references, p, blocks, motion, &gradients);
     code_geometry(u, v, a.signs, a.cells, a.neighbourhoods, q, p.lloyd, predict, positions, &residuals,
                   &a.exact_normals);
   }
@@ -168,7 +188,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
   out.record.reference = type == Frame_type::predicted;
   out.decoded_positions = a.exact_positions;
   Bit_encoder unpredicted, predicted;
-  Block_predictor predict(references, p, blocks, motion);
+  Block_predictor predict(references, p, blocks, motion, &gradients);
   code_geometry(unpredicted, predicted, a.signs, a.cells, a.neighbourhoods, q, p.lloyd, predict,
                 out.decoded_positions, nullptr, &a.exact_normals);
   std::vector<std::uint8_t> diagonals = encode_diagonals(a.signs, a.cells, out.decoded_positions, a.exact_diagonals);
@@ -190,6 +210,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
     s.backward_blocks += !m[0] && m[1];
     s.bidirectional_blocks += m[0] && m[1];
   }
+  for (const Quantized_gradient& g : gradients.gradient) s.affine_blocks += g.has_value();
   s.predicted_vertices = predict.predicted();
   s.bidirectional_vertices = predict.bidirectional();
   out.record.sections = {std::move(connectivity.points), std::move(connectivity.leaf_bits), std::move(parameters),
@@ -220,13 +241,15 @@ inline Decoded_frame decode_predicted(const Stream_header& header, const Frame_r
   out.isovalue = record.isovalue;
   std::vector<Cell_key> predicted_blocks;
   std::vector<Block_vectors> motion;
+  Block_gradients gradients{{}, {}, p.block_size, p.motion_step};
   std::optional<Motion_compensated_signs> sign_prediction;
   out.connectivity = decode_connectivity(
       Connectivity_streams{record.sections[0], record.sections[1]}, n, level, record.vertex_count,
       first_predicted_level, [&](const std::vector<Cell_key>& cells_of_level) {
         predicted_blocks = Motion_compensated_signs::blocks_of_cells(cells_of_level, p.block_size);
-        motion = decode_motion(record.sections[3], predicted_blocks, p.split_levels(), count, p.motion_limit(n));
-        sign_prediction.emplace(references, p.block_size, p.motion_step, predicted_blocks, motion);
+        motion = decode_motion(record.sections[3], predicted_blocks, p.split_levels(), count, p.motion_limit(n),
+                               &gradients);
+        sign_prediction.emplace(references, p.block_size, p.motion_step, predicted_blocks, motion, gradients);
         return &*sign_prediction;
       });
   decode_surface(record, n, record.sections[6],
@@ -237,11 +260,12 @@ inline Decoded_frame decode_predicted(const Stream_header& header, const Frame_r
                    if (sign_prediction && blocks != predicted_blocks)
                      throw Corrupt_stream("the connectivity's macroblocks are not those of its vertices");
                    if (!sign_prediction)
-                     motion = decode_motion(record.sections[3], blocks, p.split_levels(), count, p.motion_limit(n));
+                     motion = decode_motion(record.sections[3], blocks, p.split_levels(), count, p.motion_limit(n),
+                                            &gradients);
                    std::vector<Vec3> positions(record.vertex_count, {{0, 0, 0}});
                    Bit_decoder predicted_coder{Range_decoder(record.sections[4].data(), record.sections[4].size())};
                    Bit_decoder unpredicted_coder{Range_decoder(record.sections[5].data(), record.sections[5].size())};
-                   Block_predictor predict(references, p, blocks, motion);
+                   Block_predictor predict(references, p, blocks, motion, &gradients);
                    code_geometry(unpredicted_coder, predicted_coder, g, crossed, neighbourhoods, q, p.lloyd, predict,
                                  positions);
                    check_inside_grid(positions, g, q);

@@ -15,6 +15,7 @@
 // are the lattice one. (The 27 cells around y give the same bytes on the generated sequences,
 // 1% more on the real ones, and more than double what the prediction adds to the decoding
 // time: +48% instead of +21% on the moving blobs at 129^3.)
+// In an affine block (internal/Motion_coder.h) T is the map's value at q.
 // A block without motion vector is predicted by the previous frame unmoved (the previous
 // sign at q), which is what an isovalue sweep or a slowly evolving volume needs (predicting
 // nothing there costs 12-27% more connectivity on them).
@@ -63,9 +64,10 @@ public:
   /// second null for a P-frame), `blocks` (sorted keys) and their decoded `motion`, in units of
   /// `motion_step`.
   Motion_compensated_signs(std::array<const Reference_surface*, 2> references, unsigned block_size,
-                           double motion_step, std::vector<Cell_key> blocks, std::vector<Block_vectors> motion)
+                           double motion_step, std::vector<Cell_key> blocks, std::vector<Block_vectors> motion,
+                           Block_gradients gradients = {})
       : references_(references), block_size_(block_size), motion_step_(motion_step), blocks_(std::move(blocks)),
-        motion_(std::move(motion)) {}
+        motion_(std::move(motion)), gradients_(std::move(gradients)) {}
 
   /// The first octree level whose points are predicted, for a grid of 2^exponent + 1 points.
   static int first_level(int exponent, unsigned block_size) {
@@ -86,14 +88,22 @@ public:
   }
 
   /// The motion of the block of the cell at `cell_origin`, in voxels.
-  Compensating_motion motion_of(const std::array<std::uint32_t, 3>& cell_origin) const override {
-    const Cell_key b = block_of(cell_origin, block_size_);
+  Compensating_motion motion_of(const std::array<std::uint32_t, 3>& cell_origin_) const override {
+    const Cell_key b = block_of(cell_origin_, block_size_);
     const auto it = std::lower_bound(blocks_.begin(), blocks_.end(), b);
     Compensating_motion out;
     if (it == blocks_.end() || *it != b) return out;
+    const std::size_t i = std::size_t(it - blocks_.begin());
     for (int r = 0; r < 2; ++r)
-      if (const Quantized_motion& m = motion_[std::size_t(it - blocks_.begin())][r])
+      if (const Quantized_motion& m = motion_[i][r])
         out[r] = Vec3{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
+    if (out[0] && !gradients_.empty())
+      if (const std::optional<Affine_motion> a = gradients_.affine(i, cell_origin(b), *out[0])) {
+        std::array<double, 12> linear;
+        std::copy(a->matrix.begin(), a->matrix.end(), linear.begin());
+        std::copy(a->centre.begin(), a->centre.end(), linear.begin() + 9);
+        out.affine = linear;
+      }
     return out;
   }
 
@@ -105,7 +115,7 @@ public:
     }
     if (!motion[0] || !motion[1]) {
       const int r = motion[0] ? 0 : 1;
-      const Reference_sign s = compensated(*references_[r], q, *motion[r]);
+      const Reference_sign s = compensated(*references_[r], q, *motion.at(r, q));
       return {s.distance < 0, s.lattice};
     }
     const Reference_sign a = compensated(*references_[0], q, *motion[0]);
@@ -147,6 +157,7 @@ private:
   double motion_step_;
   std::vector<Cell_key> blocks_;
   std::vector<Block_vectors> motion_;
+  Block_gradients gradients_;
 };
 
 }  // namespace internal

@@ -32,6 +32,9 @@
 //    full Phong surface lies outside as much (the tangent plane alone is off by
 //    curvature * distance^2 / 2); on a translated sphere of radius 12 voxels the residual
 //    RMS is 0.63, 0.56 and 0.63 normal steps (1/32) for a lift of 0, 1/2 and 1.
+// In an affine block (a P-frame leaf moving x by T(x) = t + M (x - c)), T is the map's value
+// at the cell's centre for the candidates, and each corner c, the mass point x1 and the decoded
+// position b move by the map's value there.
 // Cost: 27 cell look-ups in a two-level table and O(candidates + one ring) work per vertex.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_VERTEX_PREDICTION_H
 #define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_VERTEX_PREDICTION_H
@@ -69,7 +72,9 @@ public:
   /// The prediction of patch `patch` of the cell at `o` with configuration `config`, in a
   /// block moved by `T`; none where the previous surface does not explain the cell.
   std::optional<Vertex_prediction> predict(const std::array<std::uint32_t, 3>& o, unsigned config,
-                                         unsigned patch, const Vec3& T) {
+                                         unsigned patch, const Vec3& T, const Affine_motion* affine = nullptr) {
+    // The motion at x: T, or an affine block's map (T is its value at the cell's centre).
+    auto motion_at = [&](const Vec3& x) { return affine ? affine->at(x) : T; };
     const auto& P = reference_.surface().points;
     const auto& N = reference_.normals();
     std::size_t count = 0;  // at most 4 vertices in each of the 27 cells
@@ -83,7 +88,9 @@ public:
     if (count == 0) return std::nullopt;
     std::array<double, 8> distance;
     for (unsigned c = 0; c < 8; ++c) {
-      const Vec3 y{{o[0] + (c & 1) + T[0], o[1] + ((c >> 1) & 1) + T[1], o[2] + ((c >> 2) & 1) + T[2]}};
+      const Vec3 corner{{double(o[0] + (c & 1)), double(o[1] + ((c >> 1) & 1)), double(o[2] + ((c >> 2) & 1))}};
+      const Vec3 Tc = motion_at(corner);
+      const Vec3 y{{corner[0] + Tc[0], corner[1] + Tc[1], corner[2] + Tc[2]}};
       std::size_t nearest = 0;
       double best = std::numeric_limits<double>::infinity();
       for (std::size_t j = 0; j < count; ++j) {
@@ -95,7 +102,7 @@ public:
       if (inside != (distance[c] < 0) && std::abs(distance[c]) > sign_tolerance) return std::nullopt;
     }
     const Cell_tables& t = cell_tables();
-    Vec3 x1{{0, 0, 0}};
+    Vec3 x0{{0, 0, 0}};  // the crossings' mass point in the new frame
     int crossings = 0;
     for (unsigned e = 0; e < 12; ++e) {
       if (t.patch_of_edge[config][e] != int(patch)) continue;
@@ -104,11 +111,13 @@ public:
       const double s = da == db ? 0.5 : std::clamp(da / (da - db), 0.0, 1.0);
       for (int k = 0; k < 3; ++k) {
         const double a = o[k] + ((ends[0] >> k) & 1u), b = o[k] + ((ends[1] >> k) & 1u);
-        x1[k] += a + s * (b - a) + T[k];
+        x0[k] += a + s * (b - a);
       }
       ++crossings;
     }
-    for (double& x : x1) x /= crossings;
+    for (double& x : x0) x /= crossings;
+    const Vec3 T0 = motion_at(x0);
+    const Vec3 x1{{x0[0] + T0[0], x0[1] + T0[1], x0[2] + T0[2]}};  // mapped to the previous frame
     const Patch_frame& f = t.frames[config][patch];
     std::optional<std::uint32_t> x2;
     double best = 1;
@@ -121,7 +130,9 @@ public:
       if (m <= best) std::tie(best, x2) = std::make_pair(m, std::optional<std::uint32_t>(candidates_[j]));
     }
     if (!x2 || dot(N[*x2], f.normal) < 0.5) return std::nullopt;
-    return Vertex_prediction{*x2, T, Vec3{{x1[0] - T[0], x1[1] - T[1], x1[2] - T[2]}}};
+    Vertex_prediction out{*x2, T, x0};
+    if (affine) out.affine = *affine;
+    return out;
   }
 
   /// The predicted normal coordinate s of a vertex at b + s n (b: the decoded tangential
@@ -130,7 +141,8 @@ public:
     const auto& P = reference_.surface().points;
     const Vec3& x2 = P[p.previous_vertex];
     const Vec3& n2 = reference_.normals()[p.previous_vertex];
-    const Vec3 origin{{b[0] + p.motion[0], b[1] + p.motion[1], b[2] + p.motion[2]}};
+    const Vec3 Tb = p.affine ? p.affine->at(b) : p.motion;
+    const Vec3 origin{{b[0] + Tb[0], b[1] + Tb[1], b[2] + Tb[2]}};
     const double plane = dot(n2, minus(x2, origin)) / dot(n2, n);
     double best = plane, margin = std::numeric_limits<double>::infinity();
     reference_.for_each_incident_triangle(p.previous_vertex, [&](const std::array<std::uint32_t, 3>& t) {
