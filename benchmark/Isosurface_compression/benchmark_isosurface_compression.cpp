@@ -511,9 +511,11 @@ int run_sequences(const std::string& shared, bool quick, const std::string& filt
 }
 
 // Motion models at the median step 1/32: FF, fixed 8^3 blocks with the predictive search of
-// +-4 voxels (the earlier default), fixed 8^3 blocks with the hierarchical search, and variable
-// 16^3 -> 4^3 blocks with the hierarchical search (the default), on the deforming metaballs and
-// the real sequences (`filter`); generated sequences of `frames` frames.
+// +-4 voxels, fixed 8^3 blocks with the hierarchical search, variable 16^3 -> 8^3 blocks, all
+// three with translations only, and variable 16^3 -> 4^3 blocks with the hierarchical search
+// with translations only and with affine leaves (the default), on the deforming metaballs and
+// the real sequences (`filter`); generated sequences of `frames` frames. FF also at steps 1/24
+// and 1/48 ("ff_steps"), so that the gains can be read at equal RMS distortion.
 int run_motion_models(const std::string& shared, const std::string& filter, std::size_t frames, std::ostream& os) {
   struct Model {
     const char* name;
@@ -521,12 +523,15 @@ int run_motion_models(const std::string& shared, const std::string& filter, std:
     unsigned block, smallest;
     bool hierarchical;
     int radius;
+    bool affine;
   };
-  const Model models[] = {{"ff", ic::Coding_mode::frame_by_frame, 16, 4, true, 32},
-                          {"mp_fixed8_predictive_r4", ic::Coding_mode::motion_prediction, 8, 8, false, 4},
-                          {"mp_fixed8_hierarchical", ic::Coding_mode::motion_prediction, 8, 8, true, 32},
-                          {"mp_variable16to8_hierarchical", ic::Coding_mode::motion_prediction, 16, 8, true, 32},
-                          {"mp_variable16to4_hierarchical", ic::Coding_mode::motion_prediction, 16, 4, true, 32}};
+  const Model models[] = {
+      {"ff", ic::Coding_mode::frame_by_frame, 16, 4, true, 32, true},
+      {"mp_fixed8_predictive_r4", ic::Coding_mode::motion_prediction, 8, 8, false, 4, false},
+      {"mp_fixed8_hierarchical", ic::Coding_mode::motion_prediction, 8, 8, true, 32, false},
+      {"mp_variable16to8_hierarchical", ic::Coding_mode::motion_prediction, 16, 8, true, 32, false},
+      {"mp_variable16to4_translation", ic::Coding_mode::motion_prediction, 16, 4, true, 32, false},
+      {"mp_variable16to4_hierarchical", ic::Coding_mode::motion_prediction, 16, 4, true, 32, true}};
   os << std::setprecision(6) << "{\n  \"normal_step\": " << 1.0 / 32 << ",\n  \"sequences\": [";
   bool first = true;
   for (const Sequence& s : sequences(shared, false, filter, frames)) {
@@ -536,6 +541,17 @@ int run_motion_models(const std::string& shared, const std::string& filter, std:
     os << (first ? "" : ",") << "\n    {\"name\": \"" << s.name << "\", \"kind\": \"" << s.kind
        << "\", \"dims\": [" << d[0] << ", " << d[1] << ", " << d[2] << "], \"frames\": " << s.volumes.size()
        << ", \"vertices\": " << r.vertices;
+    {
+      ic::Encoder_options o;
+      o.mode = ic::Coding_mode::frame_by_frame;
+      std::vector<Sequence_point> points;
+      for (double step : {1.0 / 24, 1.0 / 32, 1.0 / 48}) {
+        o.normal_step = step;
+        points.push_back(sequence_point(s, r, o));
+      }
+      os << ",\n";
+      write_sequence_points(os, "ff_steps", points);
+    }
     for (const Model& m : models) {
       ic::Encoder_options o;
       o.mode = m.mode;
@@ -543,6 +559,7 @@ int run_motion_models(const std::string& shared, const std::string& filter, std:
       o.motion.min_block_size = m.smallest;
       o.motion.hierarchical_search = m.hierarchical;
       o.motion.search_radius = m.radius;
+      o.motion.affine_motion = m.affine;
       os << ",\n";
       write_sequence_points(os, m.name, {sequence_point(s, r, o)});
       os.flush();

@@ -3,6 +3,7 @@
 
 Usage: make_report.py RESULTS.json TABLE.md PLOT.png
        make_report.py B_FRAMES.json TABLE.md
+       make_report.py MOTION_MODELS.json TABLE.md
        make_report.py --merge-peers CODEC.json PEERS.json OUT.json
        make_report.py --factor-table PEERS.json RUN.json...
 --merge-peers completes a --codec-only run (CODEC.json) with the Draco and xz points of the
@@ -21,7 +22,9 @@ point's RMS), P-frame connectivity coded statically against the predicted-sign c
 predictions only, as in the text (a run at 1/32), and rate/distortion curves of FF, MP and Draco
 per frame. A --b-frames results file gives, per sequence and B-frame count, the bytes and
 RMS at step 1/32, the bytes at the RMS of 0 B-frames at 1/32 (the curve of steps 1/24, 1/32,
-1/48 interpolated log-log there) against 0 B-frames, and the times. Without matplotlib (Debian: python3-matplotlib) the tables are written, the plots not."""
+1/48 interpolated log-log there) against 0 B-frames, and the times. A --motion-models results
+file gives, per sequence and motion model, the bytes at step 1/32 and the gain over FF there
+and at equal RMS (FF's steps 1/24, 1/32, 1/48 interpolated log-log at the model's RMS). Without matplotlib (Debian: python3-matplotlib) the tables are written, the plots not."""
 import json
 import math
 import os
@@ -157,6 +160,55 @@ def b_frame_table(data):
     return "\n".join(lines) + "\n"
 
 
+MOTION_MODEL_PREAMBLE = """# Motion models, measured
+
+Written by `make_report.py` from `benchmark/Isosurface_compression/results/motion_models.json`
+(`benchmark_isosurface_compression --motion-models`, run by `run_benchmark.sh`). Set-up: each
+sequence at normal step 1/32 frame by frame (FF) and with motion prediction under five motion
+models (translations only: fixed 8^3 blocks with the predictive search within +-4 voxels; fixed
+8^3 blocks with the hierarchical search within +-32; 16^3 macroblocks split down to 8^3; split
+down to 4^3; and the default, split down to 4^3 with affine leaves of 8^3 and 16^3, each P-frame
+also coded with translations only and the smaller coding kept), FF also at steps 1/24 and 1/48. "Gain": 1 - MP bytes / FF bytes at step 1/32; "at equal
+RMS": against the FF bytes interpolated log-log along FF's three steps at the MP run's RMS
+distance to the uncompressed surfaces (per frame the symmetric RMS vertex-to-surface distance,
+the RMS over the frames, relative to the first frame's bounding-box diagonal). Times per frame
+on a 2-core machine shared with other work (encoding one run, decoding the fastest of three).
+
+"""
+
+MOTION_MODELS = [("mp_fixed8_predictive_r4", "8^3 predictive +-4"), ("mp_fixed8_hierarchical", "8^3 hierarchical"),
+                 ("mp_variable16to8_hierarchical", "16^3->8^3 hierarchical"),
+                 ("mp_variable16to4_translation", "16^3->4^3 hierarchical, translations"),
+                 ("mp_variable16to4_hierarchical", "16^3->4^3 hierarchical, affine leaves (default)")]
+
+
+def motion_model_table(data):
+    head = " | ".join(f"{label}: bytes (gain / at equal RMS)" for _, label in MOTION_MODELS)
+    lines = [
+        f"| sequence | frames | vertices per frame | bytes FF | {head} | predicted vertices (default) | "
+        "motion share (default) | RMS FF / default | encode s/frame (default) | decode fps FF / default |",
+        "|---|---:|---:|---:|" + "---:|" * len(MOTION_MODELS) + "---:|---:|---|---:|---:|",
+    ]
+    for s in data["sequences"]:
+        f = s["ff"][0]
+        cells = []
+        for key, _ in MOTION_MODELS:
+            if key not in s:
+                cells.append("-")
+                continue
+            m = s[key][0]
+            equal = interpolate(s["ff_steps"], m["rms"], "rms") if "ff_steps" in s else None
+            at_rms = f"{100 * (1 - m['bytes'] / equal):.1f} %" if equal else "-"
+            cells.append(f'{m["bytes"]} ({100 * (1 - m["bytes"] / f["bytes"]):.1f} % / {at_rms})')
+        d = s["mp_variable16to4_hierarchical"][0]
+        lines.append(
+            f'| {s["name"]} | {s["frames"]} | {s["vertices"] // s["frames"]} | {f["bytes"]} | {" | ".join(cells)} | '
+            f'{100 * d["predicted_vertices"] / s["vertices"]:.0f} % | {100 * d["motion_bytes"] / d["bytes"]:.1f} % | '
+            f'{f["rms"]:.3e} / {d["rms"]:.3e} | {d["encode_seconds_per_frame"]:.2f} | '
+            f'{1 / f["decode_seconds_per_frame"]:.0f} / {1 / d["decode_seconds_per_frame"]:.0f} |')
+    return "\n".join(lines) + "\n"
+
+
 def plot(data, path, key="datasets", series=None, x="bits_per_vertex", xlabel="bits per vertex"):
     """Small multiples, one panel per surface: rate (x) against RMS / diagonal (y), log where
     the data of all panels span a decade, one series per coder; without matplotlib, none."""
@@ -243,6 +295,9 @@ def main():
         sys.stdout.write(factor_table(sys.argv[2], sys.argv[3:]))
         return
     data = json.load(open(sys.argv[1]))
+    if "normal_step" in data and "sequences" in data:
+        open(sys.argv[2], "w").write(MOTION_MODEL_PREAMBLE + motion_model_table(data))
+        return
     if "b_frame_runs" in data:
         open(sys.argv[2], "w").write(B_FRAME_PREAMBLE + b_frame_table(data))
         return

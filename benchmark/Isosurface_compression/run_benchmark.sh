@@ -3,7 +3,7 @@
 # results/results.json here and the table and plot into doc/Isosurface_compression/; then the
 # time-varying one (frame by frame vs motion prediction), results/sequences.json and
 # doc/Isosurface_compression/time_varying_table.md, time_varying_rate_distortion.png; then the
-# motion models, results/motion_models.json; then 0 .. 3 B-frames, results/b_frames.json and
+# motion models, results/motion_models.json and doc/Isosurface_compression/motion_models_table.md; then 0 .. 3 B-frames, results/b_frames.json and
 # doc/Isosurface_compression/b_frames_table.md.
 # Usage: run_benchmark.sh [BUILD_DIR] [--quick]
 set -euo pipefail
@@ -23,6 +23,7 @@ python3 "$here/make_report.py" "$here/results/sequences.json" \
   "$root/doc/Isosurface_compression/time_varying_rate_distortion.png"
 # The motion models on the deforming metaballs and the Enright frames (the manual's table).
 "$build/bin/benchmark_isosurface_compression" --motion-models -o "$here/results/motion_models.json"
+python3 "$here/make_report.py" "$here/results/motion_models.json" "$root/doc/Isosurface_compression/motion_models_table.md"
 # B-frames on the generated sequences at 129^3, 9 frames (the manual's B-frame table).
 "$build/bin/benchmark_isosurface_compression" --b-frames --frames 9 -o "$here/results/b_frames.json"
 python3 "$here/make_report.py" "$here/results/b_frames.json" "$root/doc/Isosurface_compression/b_frames_table.md"
