@@ -37,7 +37,9 @@
 // is a B-frame's place coded statically. P-frames must be reference frames, B-frames must
 // not, and a non-reference frame needs two reference frames before it.
 // Version 7 codes the predicted vertices' tangential residuals in context sets of their own
-// (internal/Geometry_coder.h); the layout is version 6's.
+// (internal/Geometry_coder.h) and a P-frame's affine leaves (in its motion section, per leaf of
+// two unit blocks or more with a vector an affine bit and, if set, the matrix's nine entries:
+// internal/Motion_coder.h); the layout is version 6's.
 // Streams of other versions are refused with a message naming both versions. Every read is
 // bounds-checked; sizes are validated before any allocation that depends on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
