@@ -29,7 +29,8 @@
 // 1/32 the own sets code the deforming metaballs at 8 voxels per frame in 1.3 % fewer bytes
 // (the unpredicted residuals 3.5 % fewer, the predicted ones 1.3 %) and the Enright frames
 // in 0.3 % fewer; own sets per configuration gained 1.0 %, the same sets split by the
-// prediction's likelihood-ellipsoid distance 1.3 %, both more contexts to learn), and with s
+// prediction's likelihood-ellipsoid distance 1.3 %, both more contexts to learn; on the noisy
+// HeadMRVolume isovalue sweep they cost 0.39 %, on the 4-D MRI series 0.01-0.07 %), and with s
 // the predicted normal coordinate at b
 //   q_n = round((t* - s) / normal_step),  x = b + (s + level(q_n) normal_step) normal,
 // level() the Lloyd reconstruction of Lloyd_quantizer.h (error < 1 normal step), in their own
