@@ -45,6 +45,28 @@ double rms(const Vertex_matrix& a, const Vertex_matrix& b) {
 
 }  // namespace
 
+TEST(MatchMeshes, RefinedDetailPokingThroughIsSmoothedOutLocally) {
+  // A flat ellipsoid whose top vertex pokes through the lower sheet, as a finer level's detail
+  // can after a refinement: the new pairs are smoothed out, the far side is left as it was,
+  // and a pair the template already had is left too.
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V.col(2) *= 0.1;
+  Eigen::Index top = 0;
+  m.V.col(2).maxCoeff(&top);
+  Vertex_matrix X = m.V;
+  X(top, 2) -= 0.3;
+  using Guard = SMF::internal::Self_intersection_guard;
+  ASSERT_FALSE(Guard::intersecting_pairs(X, m.F).empty());
+  Vertex_matrix smoothed = X;
+  EXPECT_EQ(SMM::internal::smooth_out_new_intersections(smoothed, m.F, {}), 0u);
+  EXPECT_TRUE(Guard::intersecting_pairs(smoothed, m.F).empty());
+  for (Eigen::Index i = 0; i < X.rows(); ++i)
+    if ((m.V.row(i) - m.V.row(top)).norm() > 0.8) EXPECT_EQ(smoothed.row(i), X.row(i)) << "vertex " << i;
+  Vertex_matrix kept = X;
+  EXPECT_EQ(SMM::internal::smooth_out_new_intersections(kept, m.F, Guard::intersecting_pairs(X, m.F)), 0u);
+  EXPECT_EQ(kept, X);
+}
+
 TEST(MatchMeshes, RigidPriorRecoversARigidMotionBetweenDifferentSamplings) {
   // A vertex-based distance lets vertices slide along the surface towards target samples, so
   // the pose is judged by the best rigid fit of the result and the fit to the target surface.

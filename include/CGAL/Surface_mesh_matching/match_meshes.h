@@ -12,6 +12,7 @@
 #include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_hausdorff_energy.h>
 #include <CGAL/Surface_mesh_matching/internal/parallel_for.h>
+#include <CGAL/Surface_mesh_matching/internal/smooth_out_new_intersections.h>
 #include <CGAL/Surface_mesh_matching/spectral_start.h>
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
@@ -511,7 +512,8 @@ inline SMF::Vertex_matrix spectral_start_positions(const SMF::Discrete_geometry&
 ///         `inverse_matrix` or `apply`), carried to the coarse levels by `Prior_on_levels`
 /// \param np1 for the template: `vertex_point_map`, `vertex_index_map`, `visitor` (called at
 ///        each accepted step of every stage and level; on a coarse level `Flow_step::positions`
-///        has that level's rows), `do_self_intersection_tests` (false)
+///        has that level's rows), `do_self_intersection_tests` (false; true also smooths out
+///        the intersections a refinement from a coarser level creates)
 /// \param np2 for the target: `vertex_point_map`, `vertex_index_map`
 /// \throws Surface_mesh_flows::Invalid_input on invalid meshes (see `extract_mesh_matrices()`),
 ///         landmarks or curves out of range, an empty stage list, or levels the simplification cannot
@@ -557,6 +559,8 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   };
 
   Matching_result result;
+  const bool guarded =
+      parameters::choose_parameter(parameters::get_parameter(np1, internal_np::do_self_intersection_tests), false);
   const auto preparation = std::chrono::steady_clock::now();
   auto seconds_since = [](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -625,6 +629,12 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
                              result.iterations - iterations_before, seconds_since(start)});
     if (result.failed()) return result;
     X = k > 0 ? template_levels.refine(k, level.positions()) : level.positions();
+    if (k > 0 && guarded) {  // the refinement is no flow step: its new intersections are smoothed out
+      const SMF::Vertex_matrix& finer_rest = k > 1 ? template_levels.positions(k - 1) : rest.positions();
+      internal::smooth_out_new_intersections(
+          X, template_levels.faces(k - 1),
+          SMF::internal::Self_intersection_guard::intersecting_pairs(finer_rest, template_levels.faces(k - 1)));
+    }
   }
   const auto correspondence = std::chrono::steady_clock::now();
   g.set_positions(X);
