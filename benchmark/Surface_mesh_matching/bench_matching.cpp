@@ -218,11 +218,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
   using Guard = SMF::internal::Self_intersection_guard;
   const std::vector<Guard::Face_pair> template_pairs = Guard::intersecting_pairs(rest.positions(), rest.faces());
   auto created_intersections = [&](const Surface_mesh& mesh) {  // pairs the template did not have
-    const std::vector<Guard::Face_pair> pairs =
-        Guard::intersecting_pairs(SMF::Discrete_geometry::from_mesh(mesh).positions(), rest.faces());
-    std::vector<Guard::Face_pair> created;
-    std::set_difference(pairs.begin(), pairs.end(), template_pairs.begin(), template_pairs.end(), std::back_inserter(created));
-    return created.size();
+    return Guard::created_pairs(SMF::Discrete_geometry::from_mesh(mesh).positions(), rest.faces(), template_pairs).size();
   };
   auto begin = [&](const std::string& method, const std::string& prior, const std::string& distance) {
     json.begin_record();

@@ -62,12 +62,9 @@ std::size_t self_intersecting_pairs(const Surface_mesh& mesh) {
 // Intersecting face pairs of the matched template that the template did not have.
 std::size_t created_intersections(const SMF::Discrete_geometry& rest, const Surface_mesh& matched) {
   using Guard = SMF::internal::Self_intersection_guard;
-  const std::vector<Guard::Face_pair> before = Guard::intersecting_pairs(rest.positions(), rest.faces());
-  const std::vector<Guard::Face_pair> after =
-      Guard::intersecting_pairs(SMF::Discrete_geometry::from_mesh(matched).positions(), rest.faces());
-  std::vector<Guard::Face_pair> created;
-  std::set_difference(after.begin(), after.end(), before.begin(), before.end(), std::back_inserter(created));
-  return created.size();
+  return Guard::created_pairs(SMF::Discrete_geometry::from_mesh(matched).positions(), rest.faces(),
+                              Guard::intersecting_pairs(rest.positions(), rest.faces()))
+      .size();
 }
 
 std::size_t components(Surface_mesh mesh) {

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <utility>
 #include <vector>
@@ -71,6 +72,14 @@ public:
   /// Every intersecting face pair of (X, F), sorted, by the same rules.
   static std::vector<Face_pair> intersecting_pairs(const Vertex_matrix& X, const Face_matrix& F) {
     return Self_intersection_guard(X, F).tolerated_;
+  }
+  /// The intersecting face pairs of (X, F) that are not in `before` (sorted, as above).
+  static std::vector<Face_pair> created_pairs(const Vertex_matrix& X, const Face_matrix& F,
+                                              const std::vector<Face_pair>& before) {
+    const std::vector<Face_pair> pairs = intersecting_pairs(X, F);
+    std::vector<Face_pair> created;
+    std::set_difference(pairs.begin(), pairs.end(), before.begin(), before.end(), std::back_inserter(created));
+    return created;
   }
 
 private:

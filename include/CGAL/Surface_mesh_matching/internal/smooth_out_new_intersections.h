@@ -9,8 +9,6 @@
 #include <CGAL/Surface_mesh_flows/Flow_types.h>
 #include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
 
-#include <algorithm>
-#include <iterator>
 #include <vector>
 
 namespace CGAL {
@@ -25,13 +23,7 @@ inline std::size_t smooth_out_new_intersections(Surface_mesh_flows::Vertex_matri
                                                 const std::vector<std::pair<int, int>>& tolerated,
                                                 int rounds = 20) {
   using Guard = Surface_mesh_flows::internal::Self_intersection_guard;
-  auto new_pairs = [&] {
-    const std::vector<Guard::Face_pair> pairs = Guard::intersecting_pairs(X, F);
-    std::vector<Guard::Face_pair> created;
-    std::set_difference(pairs.begin(), pairs.end(), tolerated.begin(), tolerated.end(), std::back_inserter(created));
-    return created;
-  };
-  std::vector<Guard::Face_pair> created = new_pairs();
+  std::vector<Guard::Face_pair> created = Guard::created_pairs(X, F, tolerated);
   if (created.empty()) return 0;
   std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(X.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -58,7 +50,7 @@ inline std::size_t smooth_out_new_intersections(Surface_mesh_flows::Vertex_matri
       for (int j : neighbours[i]) mean += before.row(j);
       X.row(Eigen::Index(i)) = 0.5 * (before.row(Eigen::Index(i)) + mean / double(neighbours[i].size()));
     }
-    created = new_pairs();
+    created = Guard::created_pairs(X, F, tolerated);
   }
   return created.size();
 }
