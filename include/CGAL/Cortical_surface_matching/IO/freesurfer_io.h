@@ -204,8 +204,8 @@ inline Labels parse_freesurfer_annot(const std::string& bytes, const std::string
         labels.table.entries.push_back(e);
       }
     } else {
-      if (-count_or_version != 2)
-        in.fail("colour table version " + std::to_string(-count_or_version) + " (only 2 is supported)");
+      if (count_or_version != -2)  // the version, negated (not negated here: -INT32_MIN overflows)
+        in.fail("colour table version " + std::to_string(-std::int64_t(count_or_version)) + " (only 2 is supported)");
       const std::int32_t max_entries = in.i32("colour table size");
       read_name();
       const std::int32_t count = in.i32("colour table entry count");
