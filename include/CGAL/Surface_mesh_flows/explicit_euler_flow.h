@@ -77,11 +77,13 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
       const double decrease = held_any ? (dE.array() * (X - trial).array()).sum() : dt * slope;
       geometry.set_positions(trial);
       trial_energy = energy.value(geometry);
-      accepted = std::isfinite(trial_energy) && trial_energy <= E - options.armijo * decrease &&
-                 trial_energy < E && driver.guard_accepts(trial, geometry.faces());
+      const bool decreases =
+          std::isfinite(trial_energy) && trial_energy <= E - options.armijo * decrease && trial_energy < E;
+      accepted = decreases && driver.guard_accepts(trial, geometry.faces());
       if (!accepted) {
         ++result.rejected_steps;
-        if (holds < max_contact_holds && driver.hold_contact_vertices(held, geometry.faces())) {
+        // holds only for a trial the guard alone refused
+        if (decreases && holds < max_contact_holds && driver.hold_contact_vertices(held, geometry.faces())) {
           held_any = true;  // the same length again, the faces about to meet held still
           ++holds;
           --reductions;
