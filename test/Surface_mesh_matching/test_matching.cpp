@@ -391,3 +391,58 @@ TEST(MatchMeshes, PrecomputedGridEndsWhereTheExactOneSidedDistanceDoes) {
     EXPECT_LT(grid_gap, exact_gap + 0.005 * diagonal) << int(distance);
   }
 }
+
+TEST(MatchMeshes, PriorScheduleSwitchesToItsSecondPriorOnTheInputPair) {
+  // A sphere onto an ellipsoid, the quasi-rigid prior's stages cut short (20 steps each): alone
+  // it ends far off (Hausdorff 0.32), and a schedule that goes on under H1 fits the ellipsoid
+  // (0.08). Without final steps the schedule's match is the first prior's, bit for bit.
+  const fixtures::Matrices sphere = fixtures::icosphere(2);
+  const fixtures::Matrices target_matrices = ellipsoid(3);
+  const fixtures::Mesh target = fixtures::to_mesh(target_matrices);
+  SMM::Matching_options options;
+  options.levels = 1;
+  options.iterations_per_stage = 20;
+  auto match = [&](auto& prior, const SMM::Matching_options& o) {
+    fixtures::Mesh m = fixtures::to_mesh(sphere);
+    int steps = 0;
+    const SMM::Matching_result r = SMM::match_meshes(
+        m, target, prior, o, CGAL::parameters::visitor([&](const SMF::Flow_step&) { ++steps; return true; }));
+    EXPECT_EQ(steps, r.iterations);
+    return std::make_pair(r, SMF::Discrete_geometry::from_mesh(m).positions());
+  };
+  SMF::Quasi_rigid_prior rigid;
+  SMF::Sobolev_prior<> h1(1e-2);
+  const auto [alone, alone_positions] = match(rigid, options);
+  ASSERT_TRUE(alone.ok());
+  EXPECT_EQ(alone.final_phase.iterations, 0);
+
+  SMM::Prior_schedule schedule(rigid, h1);
+  SMM::Matching_options no_final = options;
+  no_final.final_iterations = no_final.final_implicit_iterations = 0;
+  const auto [same, same_positions] = match(schedule, no_final);
+  EXPECT_EQ(same_positions, alone_positions);
+  EXPECT_EQ(same.final_phase.iterations, 0);
+
+  options.final_iterations = 300;
+  const auto [scheduled, scheduled_positions] = match(schedule, options);
+  ASSERT_TRUE(scheduled.ok()) << SMF::to_string(scheduled.status);
+  EXPECT_GT(scheduled.final_phase.iterations, 0);
+  EXPECT_EQ(scheduled.iterations, alone.iterations + scheduled.final_phase.iterations);
+  // the final phase's flows (the last two stages) each decrease the energy
+  ASSERT_GE(scheduled.stages.size(), 2u);
+  for (std::size_t k = scheduled.stages.size() - 2; k < scheduled.stages.size(); ++k)
+    EXPECT_LE(scheduled.stages[k].final_energy, scheduled.stages[k].initial_energy);
+  EXPECT_LT(scheduled.final_distance, alone.final_distance);
+  auto hausdorff = [&](const Vertex_matrix& X) {
+    fixtures::Matrices m = sphere;
+    m.V = X;
+    return CGAL::Polygon_mesh_processing::bounded_error_symmetric_Hausdorff_distance<CGAL::Sequential_tag>(
+        fixtures::to_mesh(m), target, 1e-4);
+  };
+  EXPECT_LT(hausdorff(scheduled_positions), 0.5 * hausdorff(alone_positions));
+
+  SMM::Matching_options negative = options;
+  negative.final_iterations = -1;
+  fixtures::Mesh m = fixtures::to_mesh(sphere);
+  EXPECT_THROW(SMM::match_meshes(m, target, schedule, negative), SMF::Invalid_input);
+}

@@ -9,6 +9,7 @@
 #include <CGAL/Surface_mesh_matching/Curve_constraint_energy.h>
 #include <CGAL/Surface_mesh_matching/Mesh_hierarchy.h>
 #include <CGAL/Surface_mesh_matching/Prior_on_levels.h>
+#include <CGAL/Surface_mesh_matching/Prior_schedule.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_L2_energy.h>
 #include <CGAL/Surface_mesh_matching/Pseudo_hausdorff_energy.h>
 #include <CGAL/Surface_mesh_matching/internal/parallel_for.h>
@@ -106,6 +107,10 @@ struct Matching_options {
   /// ended within 0.02% of the diagonal of where 50 did (correspondence RMS), in 25% more time.
   int refinement_iterations = 50;
   double relative_energy_tolerance = 1e-7;
+  /// With a `Prior_schedule`: explicit, then implicit steps at most under its second prior on
+  /// the input pair, after the levels (without a schedule they are not used).
+  int final_iterations = 30;
+  int final_implicit_iterations = 5;
   /// Implicit steps after the last stage on the coarsest level (the only one of a single-level
   /// match), with the distance linearized: fast convergence near the minimum, with a step of
   /// 10 times the last explicit one. Finer levels have none: on the armadillo, man and camel
@@ -190,6 +195,7 @@ struct Matching_result {
   SMF::Flow_status status = SMF::Flow_status::max_iterations;
   std::vector<SMF::Flow_result> stages;  ///< per level: one per stage (then the coarsest level's implicit refinement)
   std::vector<Matching_level> levels;    ///< coarsest first; the last one is the input pair
+  Matching_level final_phase;            ///< a `Prior_schedule`'s second prior on the input pair (0 iterations without)
   int iterations = 0;                    ///< accepted steps over all stages and levels
   double initial_distance = 0;           ///< the distance with the last stage's parameters, before
   double final_distance = 0;             ///< ... and after the flow
@@ -509,7 +515,8 @@ inline SMF::Vertex_matrix spectral_start_positions(const SMF::Discrete_geometry&
 /// \tparam TriangleMesh a model of `FaceListGraph` (triangles); the template also of
 ///         `MutableFaceGraph` for the positions
 /// \tparam Prior a model of `FlowPrior` (for the implicit refinement: with `metric_matrix`,
-///         `inverse_matrix` or `apply`), carried to the coarse levels by `Prior_on_levels`
+///         `inverse_matrix` or `apply`), carried to the coarse levels by `Prior_on_levels`;
+///         or a `Prior_schedule` of two such priors (the second after the levels, on the input pair)
 /// \param np1 for the template: `vertex_point_map`, `vertex_index_map`, `visitor` (called at
 ///        each accepted step of every stage and level; on a coarse level `Flow_step::positions`
 ///        has that level's rows), `do_self_intersection_tests` (false; true also smooths out
@@ -531,6 +538,8 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
                              const NamedParameters1& np1 = parameters::default_values(),
                              const NamedParameters2& np2 = parameters::default_values()) {
   if (options.stages.empty()) throw SMF::Invalid_input("match_meshes: no continuation stage");
+  if (options.final_iterations < 0 || options.final_implicit_iterations < 0)
+    throw SMF::Invalid_input("match_meshes: final_iterations and final_implicit_iterations must be >= 0");
   if (options.precomputed_grid && !internal::is_one_sided_onto_target(options.distance))
     throw SMF::Invalid_input("match_meshes: the precomputed grid serves the one-sided distances only "
                              "(pseudo_l2_one_sided, pseudo_hausdorff_one_sided)");
@@ -566,7 +575,9 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
   const SMF::Discrete_geometry rest = g;
-  const std::vector<int> labels = Prior_on_levels<Prior>::labels(prior);
+  auto& levels_prior = internal::levels_prior(prior);
+  using Levels_prior = std::remove_reference_t<decltype(levels_prior)>;
+  const std::vector<int> labels = Prior_on_levels<Levels_prior>::labels(levels_prior);
   const auto [template_levels, target_levels] = internal::matching_hierarchies(
       g, target_geometry, options, labels, [&] {
         if (options.evaluate_result) result.initial_distance = distance_to_target(rest, rest);
@@ -622,12 +633,26 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
                            k == coarsest ? options.implicit_iterations : 0, constraints, np1, result);
     };
     if (k == 0)
-      run(prior);
+      run(levels_prior);
     else
-      Prior_on_levels<Prior>::on_level(prior, template_levels, k, level_reference, run);
+      Prior_on_levels<Levels_prior>::on_level(levels_prior, template_levels, k, level_reference, run);
     result.levels.push_back({level.number_of_vertices(), level_target.number_of_vertices(),
                              result.iterations - iterations_before, seconds_since(start)});
     if (result.failed()) return result;
+    if constexpr (internal::is_prior_schedule<Prior>::value) {
+      if (k == 0 && (options.final_iterations > 0 || options.final_implicit_iterations > 0)) {
+        const auto final_start = std::chrono::steady_clock::now();
+        const int before = result.iterations;
+        const SMF::Flow_status status = result.status;
+        internal::run_stages(level, level_reference, level_target, prior.then, options, {stages.back()},
+                             options.final_iterations, options.final_implicit_iterations, constraints, np1, result);
+        result.final_phase = {level.number_of_vertices(), level_target.number_of_vertices(),
+                              result.iterations - before, seconds_since(final_start)};
+        if (result.failed()) return result;
+        // a final phase that stalls ends at its last accepted state; the match's outcome stands
+        if (result.status == SMF::Flow_status::stalled) result.status = status;
+      }
+    }
     X = k > 0 ? template_levels.refine(k, level.positions()) : level.positions();
     if (k > 0 && guarded) {  // the refinement is no flow step: its new intersections are smoothed out
       const SMF::Vertex_matrix& finer_rest = k > 1 ? template_levels.positions(k - 1) : rest.positions();
