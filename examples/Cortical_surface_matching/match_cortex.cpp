@@ -32,6 +32,12 @@ namespace SMM = CGAL::Surface_mesh_matching;
 using namespace command_line;
 
 namespace {
+// A default for --help, as short as it reads (1e-4, not 0.000100).
+std::string number(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
 
 struct Surface {
   std::string name;
@@ -204,6 +210,9 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
   report["template_vertices"] = S.V.rows();
   report["subject_vertices"] = T.V.rows();
   report["flatten"] = settings.options.flatten;
+  report["rigid_penalty"] = settings.options.rigid_penalty;
+  report["smoothness"] = settings.options.smoothness;
+  report["refinement_smoothness"] = settings.options.refinement_smoothness;
   report["status"] = SMF::to_string(match.status);
   report["iterations"] = match.iterations;
   report["seconds"] = {{"flattening", match.flattening_seconds},
@@ -218,7 +227,7 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
                       {"iterations", l.iterations}, {"seconds", l.seconds}});
   report["matching_stages"] = {{"hierarchies_seconds", match.matching.preparation_seconds},
                                {"levels", levels},
-                               {"refinement_iterations", match.refinement.iterations + match.implicit_refinement.iterations}};
+                               {"refinement_iterations", match.matching.final_phase.iterations}};
   const CSM::Surface_distances before = CSM::surface_distances(S.V, S.F, T.V, T.F);
   const CSM::Surface_distances after = CSM::surface_distances(match.mapped, S.F, T.V, T.F);
   const CSM::Surface_distances flattened =
@@ -313,6 +322,14 @@ Settings settings_of(const Arguments& args) {
   const long level_iterations = args.get_int("level-iterations", o.matching.refinement_iterations);
   if (level_iterations < 0) throw Bad_input("match_cortex: --level-iterations must be >= 0");
   o.matching.refinement_iterations = int(level_iterations);
+  auto positive = [&](const char* flag, double value) {
+    const double v = args.get_double(flag, value);
+    if (!(v > 0)) throw Bad_input(std::string("match_cortex: --") + flag + " must be positive");
+    return v;
+  };
+  o.rigid_penalty = positive("rigid-penalty", o.rigid_penalty);
+  o.smoothness = positive("smoothness", o.smoothness);
+  o.refinement_smoothness = positive("refinement-smoothness", o.refinement_smoothness);
   o.refactorization_tolerance = args.get_double("refactorization-tolerance", o.refactorization_tolerance);
   if (!(o.refactorization_tolerance >= 0)) throw Bad_input("match_cortex: --refactorization-tolerance must be >= 0");
   settings.self_intersection_tests = args.has("self-intersection-tests");
@@ -371,6 +388,9 @@ int main(int argc, char** argv) {
          {"level-iterations", "N", "explicit rigid + H1 steps on each finer level of the match (default " +
                                        std::to_string(CSM::Cortical_matching_options().matching.refinement_iterations) + ")"},
          {"refinement-iterations", "N", "explicit H1 steps on the full surfaces after the match (default 30)"},
+         {"rigid-penalty", "L", "lR of the match's rigid + H1 prior, < 1 favours rigid motion (default " + number(CSM::Cortical_matching_options().rigid_penalty) + ")"},
+         {"smoothness", "L", "lambda of the match's H1 part, relative to the area (default " + number(CSM::Cortical_matching_options().smoothness) + ")"},
+         {"refinement-smoothness", "L", "lambda of the refinement's H1 prior (default " + number(CSM::Cortical_matching_options().refinement_smoothness) + ")"},
          {"refactorization-tolerance", "R", "keep the priors' factored metric while it changes by at most R (default 0.05; 0: every step)"},
          {"self-intersection-tests", "", "refuse flow steps that make the flattened template self-intersect"},
          {"report", "FILE", "write the JSON report there too"},

@@ -51,5 +51,7 @@ add_tool_test(match_cortex_first_vertices_too_many match_cortex 1 "11 vertices a
 add_tool_test(match_cortex_bad_volume_control match_cortex 1 "must be in .0, 1." ${tri} ${tri} -o ${out} --volume-control 2)
 add_tool_test(match_cortex_negative_level_iterations match_cortex 1 "--level-iterations must be >= 0"
               ${tri} ${tri} -o ${out} --level-iterations -1)
+add_tool_test(match_cortex_zero_smoothness match_cortex 1 "--smoothness must be positive"
+              ${tri} ${tri} -o ${out} --smoothness 0)
 add_tool_test(match_cortex_transfer_to_subject_without_labels match_cortex 1 "--transfer-to-subject needs --template-labels"
               ${tri} ${tri} -o ${out} --transfer-to-subject ${CMAKE_CURRENT_BINARY_DIR}/to_subject.txt)

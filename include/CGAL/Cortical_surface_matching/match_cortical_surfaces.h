@@ -52,14 +52,24 @@ struct Cortical_matching_options {
   /// Defaults of `Matching_options` except `iterations_per_stage` = 100 and `evaluate_result` =
   /// false (the distances and closest points of the match are not needed here).
   Surface_mesh_matching::Matching_options matching = internal::cortical_matching_defaults();
-  double rigid_penalty = 1e-3;  ///< lR of the rigid + H1 prior (< 1 favours rigid motion)
-  double smoothness = 1e-2;     ///< lambda of the H1 part, relative to the template's area
+  /// lR of the rigid + H1 prior (< 1 favours rigid motion) and lambda of its H1 part (relative
+  /// to the template's area). 1e-4 and 5e-2 by measurement (doc/Cortical_surface_matching): with
+  /// 1e-3 and 1e-2 the mean Dice of the subject's labels carried to the template was 0.881
+  /// (fsaverage5 -> onavg) and 0.895 (-> HCP), now 0.888 and 0.901 (the other direction 0.885
+  /// and 0.889, now 0.893 and 0.895), and the known-answer error at 5 mm fell from 0.88 to 0.85 mm.
+  double rigid_penalty = 1e-4;
+  double smoothness = 5e-2;
+  /// lambda of the plain H1 prior of the refinement. A smaller one fits a brain of another
+  /// shape more tightly and carries labels less well (1e-2: CIVET's Hausdorff distance 9.0 ->
+  /// 5.3 mm, Dice 0.888 -> 0.883 on onavg).
+  double refinement_smoothness = 5e-2;
   /// The priors keep their factored metric while it changes by at most this fraction
   /// (`Sobolev_prior::set_refactorization_tolerance()`; 0 factors it at every step).
   double refactorization_tolerance = 0.05;
   /// After the coarse-to-fine match, the flow continues on the full-resolution pair under the
   /// plain H1 prior (the rigid component has vanished; text 4.3.2) with the curve constraints:
-  /// at most this many explicit steps, then `refinement_implicit_iterations` implicit ones.
+  /// at most this many explicit steps, then `refinement_implicit_iterations` implicit ones (the
+  /// second prior of a `Surface_mesh_matching::Prior_schedule`).
   int refinement_iterations = 30;
   int refinement_implicit_iterations = 5;
 };
@@ -74,8 +84,8 @@ struct Cortical_match {
   std::vector<Surface_point> on_subject;
   Surface_mesh_flows::Vertex_matrix flattened_template, flattened_subject;  ///< S', T'
   Surface_mesh_flows::Vertex_matrix deformed_template;  ///< S' after the flow (near T')
-  Surface_mesh_matching::Matching_result matching;       ///< the coarse-to-fine stage
-  Surface_mesh_flows::Flow_result refinement, implicit_refinement;  ///< the H1 stage with the curves
+  /// The coarse-to-fine match and its H1 refinement (`matching.final_phase`)
+  Surface_mesh_matching::Matching_result matching;
   Surface_mesh_flows::Flow_status status = Surface_mesh_flows::Flow_status::max_iterations;
   int iterations = 0;  ///< accepted flow steps, all stages
   double flattening_seconds = 0, matching_seconds = 0, mapping_seconds = 0;
@@ -175,42 +185,17 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
   }
   // on every level of the match, and in the refinement
   for (const Curve_pair& c : curves) matching.curves.push_back({c.template_vertices, to_flattened(c.subject_points), c.weight});
-  SMF::Rigid_sobolev_prior<> prior(options.rigid_penalty, options.smoothness);
-  prior.set_refactorization_tolerance(options.refactorization_tolerance);
-  result.matching = SMM::match_meshes(S, T, prior, matching, np);
+  SMF::Rigid_sobolev_prior<> rigid_h1(options.rigid_penalty, options.smoothness);
+  rigid_h1.set_refactorization_tolerance(options.refactorization_tolerance);
+  SMF::Sobolev_prior<> h1(options.refinement_smoothness);
+  h1.set_refactorization_tolerance(options.refactorization_tolerance);
+  SMM::Prior_schedule schedule(rigid_h1, h1);
+  matching.final_iterations = options.refinement_iterations;
+  matching.final_implicit_iterations = options.refinement_implicit_iterations;
+  result.matching = SMM::match_meshes(S, T, schedule, matching, np);
   result.iterations = result.matching.iterations;
   result.status = result.matching.status;
-  SMF::Discrete_geometry g = SMF::Discrete_geometry::from_mesh(S);
-
-  if (!result.matching.failed() && (options.refinement_iterations > 0 || options.refinement_implicit_iterations > 0)) {
-    const SMF::Discrete_geometry reference(result.flattened_template, FS);
-    const SMF::Discrete_geometry target(result.flattened_subject, FT);
-    const double s = target.bounding_box_diagonal();
-    const SMM::Pseudo_hausdorff_energy distance(
-        target, reference, SMM::internal::distance_options(matching, VS.rows(), VT.rows(), matching.stages.back()));
-    const SMM::internal::Level_constraints constraints{matching.landmarks, matching.curves, matching.curve_epsilon * s};
-    constraints.with_energy(matching, s, [&](const auto& constraint_energy) {
-      const SMF::Energy_sum<SMM::Pseudo_hausdorff_energy, std::decay_t<decltype(constraint_energy)>> energy(distance, constraint_energy);
-      SMF::Sobolev_prior<> h1(options.smoothness);
-      h1.set_refactorization_tolerance(options.refactorization_tolerance);
-      SMF::Flow_options flow;
-      flow.relative_energy_tolerance = matching.relative_energy_tolerance;
-      result.refinement = SMF::explicit_euler_flow(g, energy, h1, flow, np.number_of_iterations(options.refinement_iterations));
-      result.iterations += result.refinement.iterations;
-      const bool refinement_failed = result.refinement.status == SMF::Flow_status::diverged ||
-                                     result.refinement.status == SMF::Flow_status::solver_failed;
-      // a refinement that stalls ends at its last accepted state; the match's outcome stands
-      if (refinement_failed) result.status = result.refinement.status;
-      if (result.refinement.iterations > 0 && options.refinement_implicit_iterations > 0 && !refinement_failed) {
-        SMF::Flow_options implicit = flow;
-        implicit.time_step = 10 * result.refinement.time / result.refinement.iterations;
-        result.implicit_refinement =
-            SMF::implicit_euler_flow(g, energy, h1, implicit, np.number_of_iterations(options.refinement_implicit_iterations));
-        result.iterations += result.implicit_refinement.iterations;
-        // as in match_meshes: an implicit refinement that cannot go on ends at its last state
-      }
-    });
-  }
+  const SMF::Discrete_geometry g = SMF::Discrete_geometry::from_mesh(S);
   result.deformed_template = g.positions();
   result.matching_seconds = seconds_since(start);
 
