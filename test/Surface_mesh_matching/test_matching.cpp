@@ -1,6 +1,6 @@
 // The matcher: recovery of known motions between differently sampled shapes, single level and
-// coarse to fine, monotone stages, correspondences on the target, priors and curves on coarse levels, bad
-// input.
+// coarse to fine, monotone stages, correspondences on the target (as its point map sees it, on a
+// Polyhedron_3), priors and curves on coarse levels, bad input.
 #include <CGAL/Surface_mesh_flows/L2_prior.h>
 #include <CGAL/Surface_mesh_flows/Quasi_articulated_prior.h>
 #include <CGAL/Surface_mesh_flows/Quasi_rigid_prior.h>
@@ -42,6 +42,16 @@ fixtures::Matrices spheroid(int levels) {
 double rms(const Vertex_matrix& a, const Vertex_matrix& b) {
   return std::sqrt((a - b).rowwise().squaredNorm().mean());
 }
+
+// The points of a Polyhedron_3 moved by a fixed offset: a target seen elsewhere than it is stored.
+struct Translated_point_map {
+  using key_type = boost::graph_traits<fixtures::Polyhedron>::vertex_descriptor;
+  using value_type = fixtures::Point;
+  using reference = fixtures::Point;
+  using category = boost::readable_property_map_tag;
+  fixtures::Kernel::Vector_3 offset;
+  friend fixtures::Point get(const Translated_point_map& map, key_type v) { return v->point() + map.offset; }
+};
 
 }  // namespace
 
@@ -106,6 +116,43 @@ TEST(MatchMeshes, RigidPriorRecoversARigidMotionBetweenDifferentSamplings) {
   EXPECT_TRUE(u.correspondence.empty());
   EXPECT_EQ(u.initial_distance, 0);
   EXPECT_EQ(u.final_distance, 0);
+}
+
+TEST(MatchMeshes, CorrespondenceLiesOnThePolyhedronTargetItsPointMapGives) {
+  // The target's points read through its vertex_point_map (stored points shifted by 0.3, 7% of
+  // the diagonal): the closest points are taken on the shifted target the flow went to.
+  const fixtures::Matrices rest = ellipsoid(1);
+  fixtures::Matrices stored = ellipsoid(2);
+  stored.V = fixtures::rigidly_moved(stored.V, fixtures::rotation(10, {0, 1, 0}), Eigen::RowVector3d::Zero());
+  fixtures::Polyhedron template_mesh = fixtures::to_mesh<fixtures::Polyhedron>(rest);
+  const fixtures::Polyhedron target_mesh = fixtures::to_mesh<fixtures::Polyhedron>(stored);
+  const Translated_point_map seen{fixtures::Kernel::Vector_3(0.2, -0.2, 0.1)};
+  SMF::Quasi_rigid_prior prior;
+  const SMM::Matching_result r = SMM::match_meshes(template_mesh, target_mesh, prior, SMM::Matching_options(),
+                                                   CGAL::parameters::default_values(),
+                                                   CGAL::parameters::vertex_point_map(seen));
+  ASSERT_TRUE(r.ok()) << SMF::to_string(r.status);
+  EXPECT_LT(r.final_distance, r.initial_distance);  // 0.56 -> 0.39: the samplings differ (42 and 162 vertices)
+  const Vertex_matrix result = SMF::Discrete_geometry::from_mesh(template_mesh).positions();
+  const double diagonal = SMF::Discrete_geometry(stored.V, stored.F).bounding_box_diagonal();
+  const auto face_index = CGAL::get_initialized_face_index_map(target_mesh);
+  std::vector<boost::graph_traits<fixtures::Polyhedron>::face_descriptor> face_of_index(num_faces(target_mesh));
+  for (auto f : faces(target_mesh)) face_of_index[get(face_index, f)] = f;
+  auto seen_at = [&](boost::graph_traits<fixtures::Polyhedron>::vertex_descriptor v) {
+    const fixtures::Point p = get(seen, v);
+    return Eigen::RowVector3d(p.x(), p.y(), p.z());
+  };
+  ASSERT_EQ(r.correspondence.size(), std::size_t(rest.V.rows()));
+  for (std::size_t i = 0; i < r.correspondence.size(); ++i) {
+    const SMM::Surface_location& c = r.correspondence[i];
+    ASSERT_LT(c.face, face_of_index.size());
+    const auto h = halfedge(face_of_index[c.face], target_mesh);
+    const Eigen::RowVector3d on_face = c.barycentric[0] * seen_at(source(h, target_mesh)) +
+                                       c.barycentric[1] * seen_at(target(h, target_mesh)) +
+                                       c.barycentric[2] * seen_at(target(next(h, target_mesh), target_mesh));
+    EXPECT_LT((c.point - on_face).norm(), 1e-9 * diagonal) << "vertex " << i;
+    EXPECT_LT((c.point - result.row(Eigen::Index(i))).norm(), 0.02 * diagonal) << "vertex " << i;
+  }
 }
 
 TEST(MatchMeshes, EveryStageDecreasesTheEnergyAndTheVisitorSeesEachStep) {

@@ -642,20 +642,21 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
   if (!options.evaluate_result) return result;
   result.final_distance = distance_to_target(g, rest);
 
-  // Closest target points, through an AABB tree of the target.
-  using Point = typename boost::property_traits<
-      typename GetVertexPointMap<TriangleMesh, NamedParameters2>::const_type>::value_type;
-  using Kernel = typename Kernel_traits<Point>::Kernel;
-  using Primitive = AABB_face_graph_triangle_primitive<TriangleMesh>;
+  // Closest target points, through an AABB tree of the target as its vertex point map gives it
+  // (the positions the flow matched against).
+  using Target_point_map = typename GetVertexPointMap<TriangleMesh, NamedParameters2>::const_type;
+  using Point = typename boost::property_traits<Target_point_map>::value_type;
+  using Kernel = typename GetGeomTraits<TriangleMesh, NamedParameters2>::type;
+  using Primitive = AABB_face_graph_triangle_primitive<TriangleMesh, Target_point_map>;
   using Tree = AABB_tree<AABB_traits<Kernel, Primitive>>;
   Tree tree;
-  Polygon_mesh_processing::build_AABB_tree(target, tree);
+  Polygon_mesh_processing::build_AABB_tree(target, tree, np2);
   auto fim = CGAL::get_initialized_face_index_map(target, np2);
   result.correspondence.resize(static_cast<std::size_t>(g.number_of_vertices()));
   for (Eigen::Index i = 0; i < g.number_of_vertices(); ++i) {
     const Point p(g.positions()(i, 0), g.positions()(i, 1), g.positions()(i, 2));
-    const auto location = Polygon_mesh_processing::locate_with_AABB_tree(p, tree, target);
-    const Point q = Polygon_mesh_processing::construct_point(location, target);
+    const auto location = Polygon_mesh_processing::locate_with_AABB_tree(p, tree, target, np2);
+    const Point q = Polygon_mesh_processing::construct_point(location, target, np2);
     result.correspondence[std::size_t(i)] = {
         std::size_t(get(fim, location.first)),
         {CGAL::to_double(location.second[0]), CGAL::to_double(location.second[1]), CGAL::to_double(location.second[2])},
