@@ -499,9 +499,10 @@ int main(int argc, char** argv) {
                   "over downsampled distances where that fails (default), or the predictive one alone"},
                  {"search-radius", "R", "mp: motion search range in voxels per axis (default 32, at most 64)"},
                  {"motion", "affine|translation",
-                  "mp: P-frame block motion: leaves of 8^3 voxels or more also affine where the rate model "
-                  "prefers it, each P-frame also coded with translations only and the smaller coding kept "
-                  "(default affine; about twice the P-frame encoding time), or translations only"},
+                  "mp: P- and B-frame block motion: leaves of 8^3 voxels or more also affine where the rate "
+                  "model prefers it, each P- and B-frame also coded with translations only and the smaller "
+                  "coding kept (default affine; about twice the P- and B-frame encoding time), or translations "
+                  "only"},
                  {"vertex-prediction", "full|normal",
                   "mp: predict every component of a vertex (default), or the normal one only as in the text"},
                  {"sequence", "NAME", "demo: moving, merging (default), splitting, advected, deforming-2, deforming-4 or deforming-8"},

@@ -657,10 +657,10 @@ TEST(Stream, CorruptionsAreRejected) {
 }
 
 TEST(Stream, OlderVersionsAreRefusedWithTheirVersion) {
-  // A valid stream relabelled as version 4 (fixed-size motion blocks), 5 (no B-frames) or 6
-  // (the predicted tangential residuals in the static contexts): refused, and the message
-  // names both versions.
-  for (const std::uint16_t old : {4, 5, 6}) {
+  // A valid stream relabelled as version 4 (fixed-size motion blocks), 5 (no B-frames), 6
+  // (the predicted tangential residuals in the static contexts) or 7 (B-frames without affine
+  // leaves): refused, and the message names both versions.
+  for (const std::uint16_t old : {4, 5, 6, 7}) {
     auto bytes = small_stream();
     std::memcpy(bytes.data() + 4, &old, 2);
     fix_checksum(bytes);
@@ -670,7 +670,7 @@ TEST(Stream, OlderVersionsAreRefusedWithTheirVersion) {
     } catch (const ic::Corrupt_stream& e) {
       EXPECT_NE(std::string(e.what()).find("unsupported stream version " + std::to_string(old)), std::string::npos)
           << e.what();
-      EXPECT_NE(std::string(e.what()).find("reads version 7"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("reads version 8"), std::string::npos) << e.what();
     }
   }
 }

@@ -257,18 +257,20 @@ TEST(MotionCoder, RandomFieldsRoundTrip) {
 }
 
 TEST(MotionCoder, AffineLeavesRoundTrip) {
-  // P-frame fields over random octree partitions (1 and 2 split levels) whose leaves of two
-  // units or more carry a random affine part or none: the decoder recovers every unit's vector,
-  // affine part and leaf level; leaves of one unit and leaves without a vector have none.
+  // P- and B-frame fields over random octree partitions (1 and 2 split levels) whose leaves of
+  // two units or more carry, per reference they have a vector for, a random affine part or
+  // none: the decoder recovers every unit's vectors, affine parts and leaf level; leaves of
+  // one unit and references without a vector have none.
   std::mt19937 rng(5);
-  for (int trial = 0; trial < 30; ++trial) {
-    const unsigned split_levels = 1 + unsigned(trial % 2);
+  for (int trial = 0; trial < 40; ++trial) {
+    const unsigned split_levels = 1 + unsigned(trial % 2), references = 1 + unsigned(trial / 20);
     std::vector<ic::Cell_key> blocks;
     for (std::uint32_t z = 0; z < 8; ++z)
       for (std::uint32_t y = 0; y < 8; ++y)
         for (std::uint32_t x = 0; x < 8; ++x)
           if (rng() % 2 == 0) blocks.push_back(ic::cell_key(x, y, z));
-    std::map<std::array<std::uint32_t, 4>, std::pair<ic::internal::Block_vectors, ic::internal::Quantized_gradient>> leaves;
+    std::map<std::array<std::uint32_t, 4>, std::pair<ic::internal::Block_vectors, ic::internal::Block_affine_parts>>
+        leaves;
     std::map<std::array<std::uint32_t, 4>, bool> leaf_here;
     std::uniform_int_distribution<std::int32_t> c(-300, 300);
     std::vector<ic::internal::Block_vectors> motion(blocks.size());
@@ -284,12 +286,13 @@ TEST(MotionCoder, AffineLeavesRoundTrip) {
       }
       const std::array<std::uint32_t, 4> node{{u[0] >> level, u[1] >> level, u[2] >> level, level}};
       auto [it, inserted] = leaves.try_emplace(node);
-      if (inserted && rng() % 4 != 0) {
-        it->second.first[0] = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
+      for (unsigned r = 0; r < references && inserted; ++r) {
+        if (rng() % 4 == 0) continue;
+        it->second.first[r] = std::array<std::int32_t, 3>{{c(rng), c(rng), c(rng)}};
         if (level > 0 && rng() % 2 == 0) {
           std::array<std::int32_t, 9> g;
           for (auto& x : g) x = c(rng);
-          it->second.second = g;
+          it->second.second[r] = g;
         }
       }
       motion[i] = it->second.first;
@@ -297,20 +300,23 @@ TEST(MotionCoder, AffineLeavesRoundTrip) {
       levels[i] = std::uint8_t(level);
     }
     ic::internal::Block_gradients coded = gradients;
-    const auto bytes = ic::internal::encode_motion(blocks, split_levels, 1, motion, levels, 1000, &coded);
+    const auto bytes = ic::internal::encode_motion(blocks, split_levels, references, motion, levels, 1000, &coded);
     ic::internal::Block_gradients decoded;
-    EXPECT_EQ(ic::internal::decode_motion(bytes, blocks, split_levels, 1, 1000, &decoded), motion);
+    EXPECT_EQ(ic::internal::decode_motion(bytes, blocks, split_levels, references, 1000, &decoded), motion);
     EXPECT_EQ(decoded.gradient, coded.gradient);
     EXPECT_EQ(decoded.leaf_level, coded.leaf_level);
-    std::size_t affine = 0;
-    for (std::size_t i = 0; i < blocks.size(); ++i) {
-      affine += decoded.gradient[i].has_value();
-      if (decoded.gradient[i]) {
-        EXPECT_GT(decoded.leaf_level[i], 0) << "a unit leaf is never affine";
-        EXPECT_TRUE(motion[i][0].has_value());
+    std::array<std::size_t, 2> affine{{0, 0}};
+    for (std::size_t i = 0; i < blocks.size(); ++i)
+      for (unsigned r = 0; r < 2; ++r) {
+        affine[r] += decoded.gradient[i][r].has_value();
+        if (decoded.gradient[i][r]) {
+          EXPECT_GT(decoded.leaf_level[i], 0) << "a unit leaf is never affine";
+          EXPECT_TRUE(motion[i][r].has_value());
+        }
       }
-    }
-    EXPECT_GT(affine, 0u);
+    EXPECT_GT(affine[0], 0u);
+    if (references == 2) EXPECT_GT(affine[1], 0u);
+    if (references == 1) EXPECT_EQ(affine[1], 0u);
   }
 }
 
@@ -438,13 +444,11 @@ TEST(TimeVarying, ConnectivityBitExactAndGeometryWithinTheBoundEveryFrame) {
   }
 }
 
-TEST(TimeVarying, AffineLeavesRoundTripOnAShearedShapeAndBeatTranslations) {
-  // A ball sheared and stretched a little more in every frame (x' = x + 0.06 t y, z' = (1 +
-  // 0.05 t) z about the centre): P-frames use affine leaves, every frame's connectivity is
-  // bit-exact and its geometry within the bound, and the stream is smaller than with
-  // translations only.
+// A ball sheared and stretched a little more in every frame (x' = x + 0.06 t y, z' = (1 +
+// 0.05 t) z about the centre), 65^3.
+isocodec::Generated_sequence sheared_ball(int frames) {
   isocodec::Generated_sequence seq{"sheared", {}, 0, ic::Inside::below};
-  const int n = 65, frames = 5;
+  const int n = 65;
   for (int t = 0; t < frames; ++t) {
     ic::Scalar_grid g;
     g.dims = {{std::size_t(n), std::size_t(n), std::size_t(n)}};
@@ -460,6 +464,14 @@ TEST(TimeVarying, AffineLeavesRoundTripOnAShearedShapeAndBeatTranslations) {
         }
     seq.volumes.push_back(std::move(g));
   }
+  return seq;
+}
+
+TEST(TimeVarying, AffineLeavesRoundTripOnAShearedShapeAndBeatTranslations) {
+  // The sheared ball: P-frames use affine leaves, every frame's connectivity is
+  // bit-exact and its geometry within the bound, and the stream is smaller than with
+  // translations only.
+  const auto seq = sheared_ball(5);
   ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction);
   const ic::Encoded_stream s = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
   const auto decoded = decode_all(s.bytes);
@@ -521,6 +533,54 @@ TEST(BFrames, RoundTripInDisplayOrderBitExactAndWithinTheBound) {
         expect_exact_connectivity_and_bounded_geometry(seq, i, decoded[i], *shown[i]);
       }
     }
+}
+
+TEST(BFrames, AffineLeavesRoundTripOnAShearedShape) {
+  // 1 and 2 B-frames on the sheared ball: B-frames use affine leaves, and every frame, decoded
+  // in display order, has the exact connectivity and triangles and its vertices within their
+  // quantization bound.
+  const auto seq = sheared_ball(7);
+  for (std::size_t b : {1, 2}) {
+    SCOPED_TRACE(std::to_string(b) + " B-frames");
+    ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction);
+    options.b_frames = b;
+    const ic::Encoded_stream s = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+    std::vector<const ic::Frame_statistics*> shown(seq.volumes.size());
+    std::size_t affine = 0;
+    for (const ic::Frame_statistics& f : s.frames) {
+      shown[f.display_index] = &f;
+      if (f.type == ic::Frame_type::bidirectional) affine += f.affine_blocks;
+    }
+    EXPECT_GT(affine, 0u) << "no affine leaf in the B-frames of a sheared shape";
+    const auto decoded = decode_displayed(s.bytes);
+    ASSERT_EQ(decoded.size(), seq.volumes.size());
+    for (std::size_t i = 0; i < decoded.size(); ++i) {
+      SCOPED_TRACE("frame " + std::to_string(i));
+      expect_exact_connectivity_and_bounded_geometry(seq, i, decoded[i], *shown[i]);
+    }
+  }
+}
+
+TEST(BFrames, AffineLeavesNeverEnlargeADeformingSequence) {
+  // The deforming metaballs at 8 voxels per frame with one B-frame between references: with
+  // affine leaves (each P- and B-frame also coded with translations only, the smaller kept)
+  // the stream is no larger than with translations only, and its B-frames are no larger.
+  const auto seq = isocodec::generate_sequence("deforming-8", 65, 7);
+  ic::Encoder_options options = mode(ic::Coding_mode::motion_prediction);
+  options.b_frames = 1;
+  const ic::Encoded_stream affine = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+  options.motion.affine_motion = false;
+  const ic::Encoded_stream translations = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
+  auto b_frame_bytes = [](const ic::Encoded_stream& s) {
+    std::size_t bytes = 0, count = 0;
+    for (const ic::Frame_statistics& f : s.frames)
+      if (!f.reference) bytes += f.section_bytes(), ++count;
+    EXPECT_GE(count, 2u);
+    return bytes;
+  };
+  EXPECT_LE(affine.bytes.size(), translations.bytes.size());
+  EXPECT_LE(b_frame_bytes(affine), b_frame_bytes(translations));
+  for (const auto& f : translations.frames) EXPECT_EQ(f.affine_blocks, 0u);
 }
 
 TEST(BFrames, DecodingFromAnIFrameSkipsTheBFramesDisplayedBeforeIt) {
@@ -636,15 +696,17 @@ TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   // blocks, the predictive search, normal-only vertex prediction and static P-frame
   // connectivity) were recorded before the codec's headers were split (version 5), again
   // at version 6 (B-frames), where they differed from version 5 in the version field only,
-  // and at version 7 (the predicted tangential residuals' own contexts, the encoder's rate
-  // model predicting motion as the motion coder does, affine leaves). A refactoring must keep them;
-  // change the constants only together with a stream_version bump (Stream.h).
+  // at version 7 (the predicted tangential residuals' own contexts, the encoder's rate
+  // model predicting motion as the motion coder does, affine leaves) and at version 8 (B-frames'
+  // affine leaves), where they differed from version 7 in the version field and the checksum
+  // only. A refactoring must keep them; change the constants only together with a
+  // stream_version bump (Stream.h).
   const auto seq = isocodec::generate_sequence("merging", 33, 4);
   ic::Encoder_options o;
   const auto s = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
   ASSERT_EQ(s.frames[1].type, ic::Frame_type::predicted);
   EXPECT_EQ(s.bytes.size(), 2211u);
-  EXPECT_EQ(fnv1a(s.bytes), 0x549003a91fa10f66ull);
+  EXPECT_EQ(fnv1a(s.bytes), 0xce57b40c25e8f2f6ull);
   o.normal_step = 1.0 / 16;
   o.motion.min_block_size = o.motion.block_size;
   o.motion.hierarchical_search = false;
@@ -653,7 +715,7 @@ TEST(TimeVarying, StreamsOfAGeneratedSequenceArePinned) {
   const auto variant = ic::encode_isosurfaces(frames_of(seq), seq.inside, o);
   ASSERT_EQ(variant.frames[3].type, ic::Frame_type::predicted);
   EXPECT_EQ(variant.bytes.size(), 1624u);
-  EXPECT_EQ(fnv1a(variant.bytes), 0xf0be9cfc1171f2a2ull);
+  EXPECT_EQ(fnv1a(variant.bytes), 0xa619206709406c3eull);
 }
 
 TEST(TimeVarying, TheStaticDecoderDecodesIFramesAsDecodeFrameAndRefusesPFrames) {

@@ -9,7 +9,8 @@
 // costs). Frame order: every (b_frames + 1)-th frame, the last and each forced I-frame (an
 // I-frame every `gop` frames, where a decoder can enter the stream) are reference frames;
 // each is coded before the frames displayed between it and the reference frame before
-// (Stream.h), so those are predicted from both.
+// (Stream.h), so those are predicted from both. With affine motion (Motion_options), each
+// P- and B-frame is coded with and without affine leaves and the smaller coding kept.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_ENCODER_H
 #define CGAL_ISOSURFACE_COMPRESSION_ENCODER_H
 
@@ -21,6 +22,7 @@
 #include <CGAL/Isosurface_compression/Stream.h>
 #include <CGAL/Isosurface_compression/internal/Predicted_coding.h>
 
+#include <array>
 #include <map>
 #include <memory>
 #include <optional>
@@ -95,34 +97,37 @@ Encoded_stream encode_isosurfaces(const std::vector<Volume_frame>& frames, Insid
     Encoded_frame f = internal::encode_intra(a, frames[i].isovalue, options);
     const bool reference = is_reference_frame(i, frames.size(), options);
     const bool forced_intra = options.gop > 0 && i % options.gop == 0;
+    // With affine leaves allowed, a P- or B-frame is also coded with translations only and
+    // the smaller coding kept: the rate model prices an affine leaf by its vertices' distances
+    // to the references, which do not see how well the map matches the surface along it.
+    auto encode_predicted = [&](std::array<const Reference_surface*, 2> references,
+                                const std::vector<internal::Motion_reference>& motion_references,
+                                std::map<Cell_key, internal::Block_motion>* estimated_field) {
+      Encoded_frame best =
+          internal::encode_predicted(a, frames[i].isovalue, options, references, motion_references, estimated_field);
+      if (!options.motion.affine_motion) return best;
+      Encoder_options translations = options;
+      translations.motion.affine_motion = false;
+      std::map<Cell_key, internal::Block_motion> translation_field;
+      Encoded_frame t = internal::encode_predicted(a, frames[i].isovalue, translations, references, motion_references,
+                                                   estimated_field ? &translation_field : nullptr);
+      if (t.statistics.section_bytes() > best.statistics.section_bytes()) return best;
+      if (estimated_field) *estimated_field = std::move(translation_field);
+      return t;
+    };
     std::optional<Encoded_frame> p;
     if (predictive && reference && !forced_intra && latest) {
-      // With affine leaves allowed, the P-frame is also coded with translations only and the
-      // smaller coding kept: the rate model prices an affine leaf by its vertices' distances
-      // to the reference, which do not see how well the map matches the surface along it.
       std::map<Cell_key, internal::Block_motion> field;
-      p = internal::encode_predicted(a, frames[i].isovalue, options, {{&latest->surface, nullptr}},
-                                     {internal::Motion_reference{&latest->distance, &motion_field, 1}}, &field);
-      if (options.motion.affine_motion) {
-        Encoder_options translations = options;
-        translations.motion.affine_motion = false;
-        std::map<Cell_key, internal::Block_motion> translation_field;
-        Encoded_frame t = internal::encode_predicted(
-            a, frames[i].isovalue, translations, {{&latest->surface, nullptr}},
-            {internal::Motion_reference{&latest->distance, &motion_field, 1}}, &translation_field);
-        if (t.statistics.section_bytes() <= p->statistics.section_bytes()) {
-          p = std::move(t);
-          field = std::move(translation_field);
-        }
-      }
+      p = encode_predicted({{&latest->surface, nullptr}},
+                           {internal::Motion_reference{&latest->distance, &motion_field, 1}}, &field);
       motion_field = std::move(field);
     } else if (!reference) {
       // The B-frame's share of the distance between its references scales the P-frame's field.
       const double share = double(i - earlier->display_index) / double(latest->display_index - earlier->display_index);
-      p = internal::encode_predicted(a, frames[i].isovalue, options, {{&earlier->surface, &latest->surface}},
-                                     {internal::Motion_reference{&earlier->distance, &motion_field, share},
-                                      internal::Motion_reference{&latest->distance, &motion_field, share - 1}},
-                                     nullptr);
+      p = encode_predicted({{&earlier->surface, &latest->surface}},
+                           {internal::Motion_reference{&earlier->distance, &motion_field, share},
+                            internal::Motion_reference{&latest->distance, &motion_field, share - 1}},
+                           nullptr);
     }
     if (p) {
       const std::size_t intra_bytes = f.statistics.section_bytes(), predicted_bytes = p->statistics.section_bytes();

@@ -38,9 +38,10 @@ struct Motion_options {
   int max_iterations = 20;
   /// RMS registration error (voxels) above which a block gets no motion vector.
   double max_registration_error = 0.25;
-  /// P-frames: leaves of 8^3 voxels or more may move by an affine map (a vector and a 3 x 3
-  /// matrix) where the rate model finds that cheaper than translations; false: translations
-  /// only.
+  /// P- and B-frames: leaves of 8^3 voxels or more may move by an affine map (a vector and a
+  /// 3 x 3 matrix, per reference) where the rate model finds that cheaper than translations,
+  /// and each P- and B-frame is also coded with translations only and the smaller coding kept;
+  /// false: translations only.
   bool affine_motion = true;
 };
 

@@ -25,7 +25,7 @@ struct Frame_statistics {
   std::size_t parameter_bytes = 0, motion_bytes = 0, predicted_geometry_bytes = 0;
   /// P- and B-frames: blocks holding vertices, those with a motion vector, predicted vertices.
   std::size_t blocks = 0, predicted_blocks = 0, predicted_vertices = 0;
-  /// P-frames: the predicted unit blocks of affine leaves.
+  /// P- and B-frames: the predicted unit blocks of affine leaves (towards either reference).
   std::size_t affine_blocks = 0;
   /// B-frames: the predicted blocks with a vector to the next reference only and with both,
   /// the vertices predicted from both.

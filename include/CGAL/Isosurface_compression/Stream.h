@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: LGPL-3.0-or-later
 // The stream container of the isosurface codec (all integers little-endian).
 //
-//   header   "ISOC"  u16 version (7)  u8 grid exponent n  u8 inside (0 above, 1 below)
+//   header   "ISOC"  u16 version (8)  u8 grid exponent n  u8 inside (0 above, 1 below)
 //            u32 nx, ny, nz (volume samples)  f64 spacing x, y, z  u32 frame count
 //   frame    u8 type (0 = I-frame: coded statically, 1 = P-frame: predicted from the
 //            previous reference frame, 2 = B-frame: predicted from the two last reference
@@ -40,6 +40,9 @@
 // (internal/Geometry_coder.h) and a P-frame's affine leaves (in its motion section, per leaf of
 // two unit blocks or more with a vector an affine bit and, if set, the matrix's nine entries:
 // internal/Motion_coder.h); the layout is version 6's.
+// Version 8 gives B-frames affine leaves too (per leaf of two unit blocks or more and per
+// reference it has a vector for, an affine bit and, if set, the matrix's nine entries);
+// P-frames are coded as in version 7.
 // Streams of other versions are refused with a message naming both versions. Every read is
 // bounds-checked; sizes are validated before any allocation that depends on them.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_STREAM_H
@@ -63,7 +66,7 @@
 namespace CGAL {
 namespace Isosurface_compression {
 
-constexpr std::uint16_t stream_version = 7;
+constexpr std::uint16_t stream_version = 8;
 
 enum class Frame_type : std::uint8_t { intra = 0, predicted = 1, bidirectional = 2 };
 

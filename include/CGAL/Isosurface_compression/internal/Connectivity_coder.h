@@ -43,14 +43,14 @@ struct Predicted_sign {
 /// next reference (voxels; none: that reference is not used; neither: the first reference
 /// unmoved).
 struct Compensating_motion : std::array<std::optional<Vec3>, 2> {
-  /// A P-frame's affine block: the motion at lattice point q is (*this)[0] + M (q - c), M
-  /// (row by row) and c the first 9 and last 3 entries.
-  std::optional<std::array<double, 12>> affine;
+  /// An affine block towards reference r: the motion at lattice point q is (*this)[r] +
+  /// M (q - c), M (row by row) and c the first 9 and last 3 entries of affine[r].
+  std::array<std::optional<std::array<double, 12>>, 2> affine;
   std::optional<Vec3> at(int r, const std::array<std::uint32_t, 3>& q) const {
-    if (r != 0 || !affine || !(*this)[0]) return (*this)[r];
-    const auto& a = *affine;
+    if (!affine[r] || !(*this)[r]) return (*this)[r];
+    const auto& a = *affine[r];
     const Vec3 d{{q[0] - a[9], q[1] - a[10], q[2] - a[11]}};
-    Vec3 T = *(*this)[0];
+    Vec3 T = *(*this)[r];
     for (int k = 0; k < 3; ++k) T[k] += a[3 * k] * d[0] + a[3 * k + 1] * d[1] + a[3 * k + 2] * d[2];
     return T;
   }

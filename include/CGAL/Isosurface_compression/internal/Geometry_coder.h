@@ -69,12 +69,6 @@ struct Quantization {
   double tangential_step = 1.0 / 8;
 };
 
-/// A vertex prediction (a P- or B-frame's, Vertex_prediction.h): the previous vertex x2 it
-/// rests on, the block's motion T and the predicted position x1 in the new frame, whose
-/// tangential components the residuals are relative to (none: the tangential components are
-/// coded statically, as in the text). `reference`: the reference surface of x2 (a B-frame's
-/// 0 = previous, 1 = next); `next`: in a bidirectional block, x2 and T of the prediction from
-/// the next reference, averaged with this one (internal/Predicted_coding.h).
 /// An affine block motion: the point x moves by translation + matrix (x - centre) (matrix row
 /// by row).
 struct Affine_motion {
@@ -89,12 +83,25 @@ struct Affine_motion {
   }
 };
 
+/// The prediction from the next reference in a bidirectional block: its x2, T and affine map.
+struct Next_reference_match {
+  std::uint32_t previous_vertex;
+  Vec3 motion;
+  std::optional<Affine_motion> affine;
+};
+
+/// A vertex prediction (a P- or B-frame's, Vertex_prediction.h): the previous vertex x2 it
+/// rests on, the block's motion T and the predicted position x1 in the new frame, whose
+/// tangential components the residuals are relative to (none: the tangential components are
+/// coded statically, as in the text). `reference`: the reference surface of x2 (a B-frame's
+/// 0 = previous, 1 = next); `next`: in a bidirectional block, x2, T and the affine map of the
+/// prediction from the next reference, averaged with this one (internal/Predicted_coding.h).
 struct Vertex_prediction {
   std::uint32_t previous_vertex;
   Vec3 motion;
   std::optional<Vec3> position;
   unsigned reference = 0;
-  std::optional<std::pair<std::uint32_t, Vec3>> next;
+  std::optional<Next_reference_match> next;
   /// An affine block's motion (`motion` is then its value at the cell's centre).
   std::optional<Affine_motion> affine;
 };

@@ -20,6 +20,9 @@
 // own (and of the first one's bit: 20 contexts), its components predicted from the
 // neighbours' vectors to the same reference in context sets of their own; a P-frame's
 // coding is the first reference's alone.
+// Affine leaves: after its vectors, a leaf of two unit blocks or more codes, per reference it
+// has a vector for, an affine bit (a context per reference and level) and, if set, the
+// matrix's nine entries, each in a context set per reference and entry, predicted by 0.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_CODER_H
 #define CGAL_ISOSURFACE_COMPRESSION_INTERNAL_MOTION_CODER_H
 
@@ -45,37 +48,36 @@ using Quantized_motion = std::optional<std::array<std::int32_t, 3>>;
 /// previous and next reference frame. Neither: a static block.
 using Block_vectors = std::array<Quantized_motion, 2>;
 
-/// A P-frame leaf's affine part (units: the motion step over the leaf's edge B, so that the
-/// displacement it adds at the leaf's faces is in half motion steps): the leaf moves the point
-/// x by T + G (x - c), c its centre, T its vector, G_ij = g[3 i + j] motion_step / B. None: a
-/// translation.
+/// A leaf's affine part towards one reference (units: the motion step over the leaf's edge B,
+/// so that the displacement it adds at the leaf's faces is in half motion steps): the leaf
+/// moves the point x by T + G (x - c), c its centre, T its vector, G_ij = g[3 i + j]
+/// motion_step / B. None: a translation.
 using Quantized_gradient = std::optional<std::array<std::int32_t, 9>>;
 
-/// The affine parts of a P-frame's leaves, by unit block (the units of a leaf share theirs),
-/// and the leaves' levels (edge 2^level unit blocks), which place their centres.
+/// A leaf's affine parts towards each reference, as Block_vectors.
+using Block_affine_parts = std::array<Quantized_gradient, 2>;
+
+/// The affine parts of a P- or B-frame's leaves, by unit block (the units of a leaf share
+/// theirs), and the leaves' levels (edge 2^level unit blocks), which place their centres.
 struct Block_gradients {
-  std::vector<Quantized_gradient> gradient;
+  std::vector<Block_affine_parts> gradient;
   std::vector<std::uint8_t> leaf_level;
   unsigned unit_size = 4;
   double motion_step = 1.0 / 64;
 
   bool empty() const { return gradient.empty(); }
-  /// The affine motion of unit i (origin `unit`, in units) with leaf vector T; none for a
-  /// translation.
-  std::optional<Affine_motion> affine(std::size_t i, const std::array<std::uint32_t, 3>& unit, const Vec3& T) const {
-    if (gradient.empty() || !gradient[i]) return std::nullopt;
+  /// The affine motion towards reference r of unit i (origin `unit`, in units) with leaf
+  /// vector T; none for a translation.
+  std::optional<Affine_motion> affine(std::size_t i, unsigned r, const std::array<std::uint32_t, 3>& unit,
+                                      const Vec3& T) const {
+    if (gradient.empty() || !gradient[i][r]) return std::nullopt;
     const unsigned level = leaf_level[i];
     const double edge = double(unit_size << level), scale = motion_step / edge;
     Affine_motion out;
     out.translation = T;
     for (int a = 0; a < 3; ++a) out.centre[a] = double((unit[a] >> level) << level) * unit_size + 0.5 * edge;
-    for (int k = 0; k < 9; ++k) out.matrix[k] = scale * (*gradient[i])[k];
+    for (int k = 0; k < 9; ++k) out.matrix[k] = scale * (*gradient[i][r])[k];
     return out;
-  }
-  /// The translation at point x (voxels) of unit i (origin `unit`, in units) with leaf vector T.
-  Vec3 at(std::size_t i, const std::array<std::uint32_t, 3>& unit, const Vec3& T, const Vec3& x) const {
-    const std::optional<Affine_motion> a = affine(i, unit, T);
-    return a ? a->at(x) : T;
   }
 };
 
@@ -84,14 +86,16 @@ struct Block_gradients {
 /// 2^split_levels units, with `references` (1: P-frame, 2: B-frame) vectors per block. The
 /// encoder's leaf levels must describe an octree partition whose leaves have one motion each;
 /// they are rewritten to the coded (canonical) ones. Decoded components beyond `limit` in
-/// magnitude throw Corrupt_stream.
+/// magnitude throw Corrupt_stream. `gradient`: the leaves' affine parts by unit (the encoder's
+/// rewritten to the coded ones); none: every leaf a translation, no affine bits.
 template <class Coder>
 void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned split_levels, unsigned references,
                  std::vector<Block_vectors>& motion, std::vector<std::uint8_t>& leaf_level, std::int32_t limit,
-                 std::vector<Quantized_gradient>* gradient = nullptr) {
+                 std::vector<Block_affine_parts>* gradient = nullptr) {
   std::array<std::array<Adaptive_bit_model, 20>, 2> flag;
-  std::vector<Adaptive_bit_model> affine_flag(split_levels + 1);
-  std::array<Integer_models, 9> affine_component;
+  std::array<std::vector<Adaptive_bit_model>, 2> affine_flag{
+      {std::vector<Adaptive_bit_model>(split_levels + 1), std::vector<Adaptive_bit_model>(split_levels + 1)}};
+  std::array<std::array<Integer_models, 9>, 2> affine_component;
   if (gradient) gradient->resize(units.size());
   std::array<std::array<std::array<Integer_models, 4>, 3>, 2> component;
   std::vector<std::array<Adaptive_bit_model, 4>> split(split_levels);
@@ -138,17 +142,17 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
       }
       value[r] = v;
     }
-    Quantized_gradient g;
-    if (gradient && references == 1 && level > 0 && value[0]) {
-      const Quantized_gradient& e = (*gradient)[list.front()];
-      if (coder.code(e.has_value(), affine_flag[level])) {
-        std::array<std::int32_t, 9> c{};
-        for (int k = 0; k < 9; ++k) {
-          c[k] = code_integer(coder, e ? (*e)[k] : 0, affine_component[k]);
-          if (c[k] > limit || c[k] < -limit) throw Corrupt_stream("an affine motion component exceeds the grid");
-        }
-        g = c;
+    Block_affine_parts g;
+    for (unsigned r = 0; r < references && gradient && level > 0; ++r) {
+      if (!value[r]) continue;
+      const Quantized_gradient& e = (*gradient)[list.front()][r];
+      if (!coder.code(e.has_value(), affine_flag[r][level])) continue;
+      std::array<std::int32_t, 9> c{};
+      for (int k = 0; k < 9; ++k) {
+        c[k] = code_integer(coder, e ? (*e)[k] : 0, affine_component[r][k]);
+        if (c[k] > limit || c[k] < -limit) throw Corrupt_stream("an affine motion component exceeds the grid");
       }
+      g[r] = c;
     }
     for (std::size_t i : list) {
       if (gradient) (*gradient)[i] = g;
@@ -196,21 +200,21 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
 
 /// The motion section of the unit blocks `units` (sorted keys) in macroblocks of
 /// 2^split_levels units, each unit's leaf edge 2^leaf_level units, `references` vectors each.
-/// `gradients` (P-frames): the leaves' affine parts by unit, none = translations; rewritten to
-/// the coded ones (B-frames: ignored).
+/// `gradients`: the leaves' affine parts by unit, none = translations; rewritten to the coded
+/// ones, with the coded leaf levels.
 inline std::vector<std::uint8_t> encode_motion(const std::vector<Cell_key>& units, unsigned split_levels,
                                                unsigned references, std::vector<Block_vectors> motion,
                                                std::vector<std::uint8_t> leaf_level, std::int32_t limit,
                                                Block_gradients* gradients = nullptr) {
   Bit_encoder coder;
-  std::vector<Quantized_gradient> translations;  // without `gradients`: every leaf a translation
+  std::vector<Block_affine_parts> translations;  // without `gradients`: every leaf a translation
   code_motion(coder, units, split_levels, references, motion, leaf_level, limit,
-              references != 1 ? nullptr : gradients ? &gradients->gradient : &translations);
-  if (gradients && references == 1) gradients->leaf_level = leaf_level;
+              gradients ? &gradients->gradient : &translations);
+  if (gradients) gradients->leaf_level = leaf_level;
   return coder.coder.finish();
 }
 
-/// The motion of the units; a P-frame's affine parts and leaf levels go to `gradients`.
+/// The motion of the units; the affine parts and leaf levels go to `gradients`.
 inline std::vector<Block_vectors> decode_motion(const std::vector<std::uint8_t>& bytes,
                                                 const std::vector<Cell_key>& units, unsigned split_levels,
                                                 unsigned references, std::int32_t limit,
@@ -218,9 +222,9 @@ inline std::vector<Block_vectors> decode_motion(const std::vector<std::uint8_t>&
   std::vector<Block_vectors> motion(units.size());
   std::vector<std::uint8_t> leaf_level(units.size(), 0);
   Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
-  std::vector<Quantized_gradient> gradient;
-  code_motion(coder, units, split_levels, references, motion, leaf_level, limit, references == 1 ? &gradient : nullptr);
-  if (gradients && references == 1) {
+  std::vector<Block_affine_parts> gradient;
+  code_motion(coder, units, split_levels, references, motion, leaf_level, limit, &gradient);
+  if (gradients) {
     gradients->gradient = std::move(gradient);
     gradients->leaf_level = std::move(leaf_level);
   }

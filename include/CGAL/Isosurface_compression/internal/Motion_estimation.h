@@ -55,13 +55,16 @@
 // in the residual term); each mode codes one motion bit per reference. The previous P-frame's
 // field, scaled by the B-frame's share of the distance between the references (negated
 // towards the next one), adds search candidates.
-// Affine leaves (P-frames, affine_motion): a leaf of 8^3 or more with at least 12 vertices is
-// also registered by an affine map y = p + t + M (p - c) (c the leaf's centre; Gauss-Newton
-// over the 12 parameters from the translation, J = dy/d(t, M), the same damping); its bits are
-// the translation's with the vector t, plus M's 9 entries priced as components in units of
-// motion_step / B (B the leaf's edge: the displacement M adds at the leaf's faces, in half motion
-// steps), plus a flag bit that every leaf of 8^3 or more with a vector pays; where its RMS
-// distance passes max_registration_error and its bits are fewer, the leaf is affine. (A scale
+// Affine leaves (affine_motion): a leaf of 8^3 or more with at least 12 vertices is also
+// registered by an affine map y = p + t + M (p - c) to each reference it registered to by a
+// translation (c the leaf's centre; Gauss-Newton over the 12 parameters from the translation,
+// J = dy/d(t, M), the same damping); its bits are the translation's with the vector t, plus
+// M's 9 entries priced as components in units of motion_step / B (B the leaf's edge: the
+// displacement M adds at the leaf's faces, in half motion steps), plus a flag bit that every
+// leaf of 8^3 or more with a vector towards that reference pays; where its RMS distance passes
+// max_registration_error it is one more alternative for that reference, and the modes above
+// take, per reference they use, the translation or the affine map, whichever gives the
+// fewest bits (a B-frame's bidirectional mode may thus mix the two). (A scale
 // per block, M = s I or diagonal, registered worse and made P-frames larger than I-frames on
 // the deforming metaballs; affine leaves at 16^3 only gained half of what 8^3 and 16^3 gain
 // on the Enright frames.)
@@ -389,17 +392,28 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
                    const Parents& parents) -> Choice {
     std::vector<std::uint32_t> node_points;
     for (Cell_key u : list) node_points.insert(node_points.end(), members[u].begin(), members[u].end());
+    // Each reference's alternatives: the translation and, on a leaf of 8^3 or more with at
+    // least 12 vertices, an affine map (one flag bit for every such leaf with a vector towards
+    // that reference; the matrix's entries priced as vector components in units of
+    // motion_step over the leaf's edge).
+    struct Alternative {
+      bool usable = false;
+      std::vector<double> errors;
+      double motion_bits = 0;
+      Eigen::Vector3d translation;
+      std::optional<Eigen::Matrix3d> gradient;
+    };
+    std::array<std::array<Alternative, 2>, 2> alternatives;  // [reference][0 translation, 1 affine]
+    std::array<double, 2> affine_flag{{0, 0}};
     std::array<Block_motion, 2> m;
-    std::array<std::vector<double>, 2> errors;
-    std::array<std::array<double, 3>, 2> motion_bits{};  // per component
-    std::array<bool, 2> usable{{false, false}};
-    std::array<Eigen::Vector3d, 2> predicted_of{{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}};
+    const double B = double(b << level);
+    const Eigen::Vector3d centre(o[0] * double(b) + B / 2, o[1] * double(b) + B / 2, o[2] * double(b) + B / 2);
     for (std::size_t r = 0; r < count; ++r) {
       m[r].size = b << level;
       if (references[r].distance->empty()) continue;
       Block_registration registration(*references[r].distance, points, node_points, options);
       std::vector<Eigen::Vector3d> candidates = neighbours(o, r);
-      Eigen::Vector3d& predicted = predicted_of[r];  // what the motion coder predicts from
+      Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  // what the motion coder predicts from
       if (!candidates.empty()) {
         for (int a = 0; a < 3; ++a) {
           std::vector<double> c;
@@ -417,51 +431,56 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
       }
       m[r].translation = registration.gauss_newton(registration.integer_search(candidates));
       m[r].rms_error = registration.rms_error(m[r].translation);
-      usable[r] = m[r].rms_error <= options.max_registration_error;
-      errors[r] = registration.errors(m[r].translation);
+      Alternative& t = alternatives[r][0];
+      t.usable = m[r].rms_error <= options.max_registration_error;
+      t.errors = registration.errors(m[r].translation);
+      t.translation = m[r].translation;
       for (int a = 0; a < 3; ++a)
-        motion_bits[r][a] = 1 + 2 * std::log2(1 + std::abs(m[r].translation[a] - predicted[a]) / rate.motion_step);
+        t.motion_bits += 1 + 2 * std::log2(1 + std::abs(t.translation[a] - predicted[a]) / rate.motion_step);
+      if (!options.affine_motion || level == 0 || !t.usable || node_points.size() < 12) continue;
+      affine_flag[r] = 1;
+      const Block_registration::Theta th = registration.affine(m[r].translation, centre);
+      Alternative& a = alternatives[r][1];
+      a.errors = registration.errors_affine(th, centre);
+      double square = 0;
+      for (double x : a.errors) square += x * x;
+      a.usable = std::sqrt(square / double(a.errors.size())) <= options.max_registration_error;
+      for (int k = 0; k < 3; ++k)
+        a.motion_bits += 1 + 2 * std::log2(1 + std::abs(th[k] - predicted[k]) / rate.motion_step);
+      for (int k = 3; k < 12; ++k) a.motion_bits += 1 + 2 * std::log2(1 + std::abs(th[k]) * B / rate.motion_step);
+      a.translation = th.head<3>();
+      Eigen::Matrix3d M;
+      M << th[3], th[4], th[5], th[6], th[7], th[8], th[9], th[10], th[11];
+      a.gradient = M;
     }
-    // The modes: bit r of `mode` set = predicted from reference r; 0 = static.
+    // The modes: bit r of `mode` set = predicted from reference r; 0 = static; bit r of
+    // `affine` set = by reference r's affine alternative.
     const double flags = double(count);
     double best_bits = flags + Block_registration::static_vertex_bits * double(node_points.size());
-    unsigned best_mode = 0;
-    for (unsigned mode = 1; mode < (1u << count); ++mode) {
-      if (((mode & 1) && !usable[0]) || ((mode & 2) && !usable[1])) continue;
-      std::vector<double> e = errors[mode == 2];
-      if (mode == 3)
-        for (std::size_t p = 0; p < e.size(); ++p) e[p] = 0.5 * std::sqrt(e[p] * e[p] + errors[1][p] * errors[1][p]);
-      double bits = flags + residual_bits(e, rate.normal_step);
-      for (std::size_t r = 0; r < count; ++r)
-        if ((mode >> r) & 1u)
-          for (double x : motion_bits[r]) bits += x;
-      if (bits < best_bits) std::tie(best_bits, best_mode) = std::make_pair(bits, mode);
-    }
-    // A P-frame's leaf of 8^3 or more: an affine motion where its bits are fewer (one flag bit
-    // for every leaf with a vector; the matrix's entries priced as vector components in units
-    // of motion_step over the leaf's edge).
-    if (options.affine_motion && count == 1 && level > 0 && usable[0] && node_points.size() >= 12) {
-      Block_registration registration(*references[0].distance, points, node_points, options);
-      const double B = double(b << level);
-      const Eigen::Vector3d c(o[0] * double(b) + B / 2, o[1] * double(b) + B / 2, o[2] * double(b) + B / 2);
-      const Block_registration::Theta th = registration.affine(m[0].translation, c);
-      const std::vector<double> e = registration.errors_affine(th, c);
-      double square = 0;
-      for (double x : e) square += x * x;
-      double bits = flags + 1 + residual_bits(e, rate.normal_step);
-      for (int a = 0; a < 3; ++a) bits += 1 + 2 * std::log2(1 + std::abs(th[a] - predicted_of[0][a]) / rate.motion_step);
-      for (int k = 3; k < 12; ++k) bits += 1 + 2 * std::log2(1 + std::abs(th[k]) * B / rate.motion_step);
-      if (best_mode != 0) best_bits += 1;
-      if (std::sqrt(square / double(e.size())) <= options.max_registration_error && bits < best_bits) {
-        best_bits = bits;
-        best_mode = 1;
-        m[0].translation = th.head<3>();
-        Eigen::Matrix3d M;
-        M << th[3], th[4], th[5], th[6], th[7], th[8], th[9], th[10], th[11];
-        m[0].gradient = M;
+    unsigned best_mode = 0, best_affine = 0;
+    for (unsigned mode = 1; mode < (1u << count); ++mode)
+      for (unsigned affine = 0; affine < (1u << count); ++affine) {
+        if ((affine & ~mode) != 0) continue;
+        auto chosen_of = [&](std::size_t r) -> const Alternative& { return alternatives[r][(affine >> r) & 1u]; };
+        if (((mode & 1) && !chosen_of(0).usable) || ((mode & 2) && !chosen_of(1).usable)) continue;
+        std::vector<double> e = chosen_of(mode == 2).errors;
+        if (mode == 3)
+          for (std::size_t p = 0; p < e.size(); ++p) {
+            const double e1 = chosen_of(1).errors[p];
+            e[p] = 0.5 * std::sqrt(e[p] * e[p] + e1 * e1);
+          }
+        double bits = flags + residual_bits(e, rate.normal_step);
+        for (std::size_t r = 0; r < count; ++r)
+          if ((mode >> r) & 1u) bits += affine_flag[r] + chosen_of(r).motion_bits;
+        if (bits < best_bits) std::tie(best_bits, best_mode, best_affine) = std::make_tuple(bits, mode, affine);
       }
+    for (std::size_t r = 0; r < count; ++r) {
+      m[r].has_motion = (best_mode >> r) & 1u;
+      if (!m[r].has_motion) continue;
+      const Alternative& chosen = alternatives[r][(best_affine >> r) & 1u];
+      m[r].translation = chosen.translation;
+      m[r].gradient = chosen.gradient;
     }
-    for (std::size_t r = 0; r < count; ++r) m[r].has_motion = (best_mode >> r) & 1u;
     const bool splittable = level > 0 && list.size() > 1;
     Choice leaf;
     leaf.bits = best_bits + (splittable ? 1 : 0);

@@ -83,7 +83,7 @@ public:
       if (!m[r]) continue;
       Vec3 T{{(*m[r])[0] * motion_step_, (*m[r])[1] * motion_step_, (*m[r])[2] * motion_step_}};
       std::optional<Affine_motion> affine;
-      if (r == 0 && gradients_ && !gradients_->empty()) affine = gradients_->affine(index, cell_origin(key), T);
+      if (gradients_ && !gradients_->empty()) affine = gradients_->affine(index, r, cell_origin(key), T);
       if (affine) T = affine->at(Vec3{{o[0] + 0.5, o[1] + 0.5, o[2] + 0.5}});
       by_reference[r] = predictors_[r]->predict(o, config, patch, T, affine ? &*affine : nullptr);
       if (by_reference[r]) by_reference[r]->reference = r;
@@ -91,7 +91,7 @@ public:
     std::optional<Vertex_prediction> prediction = by_reference[0] ? by_reference[0] : by_reference[1];
     if (by_reference[0] && by_reference[1]) {
       const Vertex_prediction& next = *by_reference[1];
-      prediction->next.emplace(next.previous_vertex, next.motion);
+      prediction->next = Next_reference_match{next.previous_vertex, next.motion, next.affine};
       for (int k = 0; k < 3; ++k) (*prediction->position)[k] = 0.5 * ((*prediction->position)[k] + (*next.position)[k]);
       ++bidirectional_;
     }
@@ -102,7 +102,7 @@ public:
   double normal_coordinate(const Vertex_prediction& p, const Vec3& b, const Vec3& n) const {
     const double s = predictors_[p.reference]->normal_coordinate(p, b, n);
     if (!p.next) return s;
-    const Vertex_prediction next{p.next->first, p.next->second, std::nullopt, 1, std::nullopt};
+    const Vertex_prediction next{p.next->previous_vertex, p.next->motion, std::nullopt, 1, std::nullopt, p.next->affine};
     return 0.5 * (s + predictors_[1]->normal_coordinate(next, b, n));
   }
   std::size_t predicted() const { return predicted_; }
@@ -152,21 +152,20 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
       motion[i][r] = v;
     }
   }
-  Block_gradients gradients{std::vector<Quantized_gradient>(blocks.size()), leaf_level, p.block_size, p.motion_step};
-  if (count == 1)
-    for (std::size_t i = 0; i < blocks.size(); ++i) {
-      const Block_motion& m = estimated[0].at(blocks[i]);
+  Block_gradients gradients{std::vector<Block_affine_parts>(blocks.size()), leaf_level, p.block_size, p.motion_step};
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    for (unsigned r = 0; r < count; ++r) {
+      const Block_motion& m = estimated[r].at(blocks[i]);
       if (!m.has_motion || !m.gradient) continue;
       std::array<std::int32_t, 3 * 3> g;
       for (int k = 0; k < 9; ++k)
         g[k] = std::int32_t(std::clamp<double>(std::round((*m.gradient)(k / 3, k % 3) * m.size / p.motion_step),
                                                -limit, limit));
-      gradients.gradient[i] = g;
+      gradients.gradient[i][r] = g;
     }
   if (estimated_field) *estimated_field = estimated[0];
   std::vector<std::uint8_t> motion_bytes =
       encode_motion(blocks, p.split_levels(), count, motion, leaf_level, limit, &gradients);
-  if (count != 1) gradients = Block_gradients{};
   Connectivity_streams connectivity = a.connectivity;
   if (p.predicted_sign_contexts) {
     const Motion_compensated_signs prediction(references, p.block_size, p.motion_step, blocks, motion, gradients);
@@ -210,7 +209,7 @@ inline Encoded_frame encode_predicted(const Frame_analysis& a, double isovalue, 
     s.backward_blocks += !m[0] && m[1];
     s.bidirectional_blocks += m[0] && m[1];
   }
-  for (const Quantized_gradient& g : gradients.gradient) s.affine_blocks += g.has_value();
+  for (const Block_affine_parts& g : gradients.gradient) s.affine_blocks += g[0] || g[1];
   s.predicted_vertices = predict.predicted();
   s.bidirectional_vertices = predict.bidirectional();
   out.record.sections = {std::move(connectivity.points), std::move(connectivity.leaf_bits), std::move(parameters),

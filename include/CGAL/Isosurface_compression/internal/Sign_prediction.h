@@ -15,7 +15,8 @@
 // are the lattice one. (The 27 cells around y give the same bytes on the generated sequences,
 // 1% more on the real ones, and more than double what the prediction adds to the decoding
 // time: +48% instead of +21% on the moving blobs at 129^3.)
-// In an affine block (internal/Motion_coder.h) T is the map's value at q.
+// In an affine block (internal/Motion_coder.h; a B-frame's towards either reference) T is the
+// map's value at q.
 // A block without motion vector is predicted by the previous frame unmoved (the previous
 // sign at q), which is what an isovalue sweep or a slowly evolving volume needs (predicting
 // nothing there costs 12-27% more connectivity on them).
@@ -97,13 +98,14 @@ public:
     for (int r = 0; r < 2; ++r)
       if (const Quantized_motion& m = motion_[i][r])
         out[r] = Vec3{{(*m)[0] * motion_step_, (*m)[1] * motion_step_, (*m)[2] * motion_step_}};
-    if (out[0] && !gradients_.empty())
-      if (const std::optional<Affine_motion> a = gradients_.affine(i, cell_origin(b), *out[0])) {
-        std::array<double, 12> linear;
-        std::copy(a->matrix.begin(), a->matrix.end(), linear.begin());
-        std::copy(a->centre.begin(), a->centre.end(), linear.begin() + 9);
-        out.affine = linear;
-      }
+    for (unsigned r = 0; r < 2; ++r)
+      if (out[r] && !gradients_.empty())
+        if (const std::optional<Affine_motion> a = gradients_.affine(i, r, cell_origin(b), *out[r])) {
+          std::array<double, 12> linear;
+          std::copy(a->matrix.begin(), a->matrix.end(), linear.begin());
+          std::copy(a->centre.begin(), a->centre.end(), linear.begin() + 9);
+          out.affine[r] = linear;
+        }
     return out;
   }
 
@@ -118,8 +120,8 @@ public:
       const Reference_sign s = compensated(*references_[r], q, *motion.at(r, q));
       return {s.distance < 0, s.lattice};
     }
-    const Reference_sign a = compensated(*references_[0], q, *motion[0]);
-    const Reference_sign b = compensated(*references_[1], q, *motion[1]);
+    const Reference_sign a = compensated(*references_[0], q, *motion.at(0, q));
+    const Reference_sign b = compensated(*references_[1], q, *motion.at(1, q));
     const bool surface = a.distance + b.distance < 0;
     return {surface, a.lattice == b.lattice ? a.lattice : surface};
   }

@@ -32,7 +32,7 @@
 //    full Phong surface lies outside as much (the tangent plane alone is off by
 //    curvature * distance^2 / 2); on a translated sphere of radius 12 voxels the residual
 //    RMS is 0.63, 0.56 and 0.63 normal steps (1/32) for a lift of 0, 1/2 and 1.
-// In an affine block (a P-frame leaf moving x by T(x) = t + M (x - c)), T is the map's value
+// In an affine block (a P- or B-frame leaf moving x by T(x) = t + M (x - c)), T is the map's value
 // at the cell's centre for the candidates, and each corner c, the mass point x1 and the decoded
 // position b move by the map's value there.
 // Cost: 27 cell look-ups in a two-level table and O(candidates + one ring) work per vertex.
