@@ -15,7 +15,8 @@
 // over frames of each frame's symmetric RMS distance to its uncompressed surface, relative
 // to the first frame's bounding-box diagonal (the text's figure 2.8 measure); times per frame
 // (decoding: the fastest of three runs). With --b-frames, MP with 0, 1, 2 and 3 B-frames at
-// three steps around the median one (bytes at equal distortion: make_report.py).
+// three steps around the median one (bytes at equal distortion: make_report.py); with
+// --b-frame-motion, one B-frame with affine leaves against translations only.
 #include "Analytic_volumes.h"
 #include "Command_line.h"
 #include "Draco_peer.h"
@@ -281,7 +282,7 @@ struct Sequence {
 struct Sequence_point {
   Json step;  // the normal step, or Draco's quantization bits
   std::size_t bytes = 0, motion_bytes = 0, connectivity_bytes = 0, p_frames = 0, b_frames = 0, predicted_vertices = 0;
-  std::size_t p_frame_connectivity_bytes = 0, p_frame_bytes = 0;
+  std::size_t p_frame_connectivity_bytes = 0, p_frame_bytes = 0, b_frame_bytes = 0, b_frame_affine_blocks = 0;
   double rms = 0, encode_seconds_per_frame = 0, decode_seconds_per_frame = 0;
 };
 
@@ -332,7 +333,11 @@ Sequence_point sequence_point(const Sequence& s, const Sequence_references& r, c
       p.p_frame_connectivity_bytes += f.connectivity_bytes();
       p.p_frame_bytes += f.section_bytes();
     }
-    p.b_frames += f.type == ic::Frame_type::bidirectional;
+    if (f.type == ic::Frame_type::bidirectional) {
+      ++p.b_frames;
+      p.b_frame_bytes += f.section_bytes();
+      p.b_frame_affine_blocks += f.affine_blocks;
+    }
     p.predicted_vertices += f.predicted_vertices;
   }
   p.rms = r.rms(decoded);
@@ -367,6 +372,8 @@ Json sequence_points_json(const std::string& name, const std::vector<Sequence_po
                    {"predicted_vertices", p.predicted_vertices},
                    {"p_frame_connectivity_bytes", p.p_frame_connectivity_bytes},
                    {"p_frame_section_bytes", p.p_frame_bytes},
+                   {"b_frame_section_bytes", p.b_frame_bytes},
+                   {"b_frame_affine_blocks", p.b_frame_affine_blocks},
                    {"rms", p.rms},
                    {"encode_seconds_per_frame", p.encode_seconds_per_frame},
                    {"decode_seconds_per_frame", p.decode_seconds_per_frame}});
@@ -377,7 +384,7 @@ Json sequence_points_json(const std::string& name, const std::vector<Sequence_po
 Json sequence_json(const Sequence& s, const Sequence_references& r) {
   const auto& d = s.volumes[0].dims;
   return {{"name", s.name}, {"kind", s.kind}, {"dims", {d[0], d[1], d[2]}}, {"frames", s.volumes.size()},
-          {"vertices", r.vertices}};
+          {"vertices", r.vertices}, {"stream_version", ic::stream_version}};
 }
 
 // The q-quantile of a volume's values (isovalues of the real sequences).
@@ -589,6 +596,39 @@ int run_b_frames(const std::string& shared, const std::string& filter, std::size
   return 0;
 }
 
+// One B-frame between the reference frames at step 1/32, with affine leaves (the default) and
+// with translations only, against 0 B-frames and FF (also at steps 1/24 and 1/48, for the gains
+// at equal RMS), on the deforming metaballs and the real sequences (`filter`); generated
+// sequences of `frames` frames.
+int run_b_frame_motion(const std::string& shared, const std::string& filter, std::size_t frames,
+                       const std::string& path) {
+  Json results = {{"normal_step", 1.0 / 32}, {"b_frame_motion", Json::array()}};
+  command_line::write_json(path, results);
+  for (const Sequence& s : sequences(shared, false, filter, frames)) {
+    std::cerr << "benchmark: B-frame motion on " << s.name << "\n";
+    const Sequence_references r(s);
+    Json entry = sequence_json(s, r);
+    ic::Encoder_options o;
+    o.mode = ic::Coding_mode::frame_by_frame;
+    std::vector<Sequence_point> ff;
+    for (double step : {1.0 / 24, 1.0 / 32, 1.0 / 48}) {
+      o.normal_step = step;
+      ff.push_back(sequence_point(s, r, o));
+    }
+    entry["ff_steps"] = sequence_points_json("ff_steps", ff);
+    o = ic::Encoder_options();
+    entry["mp_b0"] = sequence_points_json("mp_b0", {sequence_point(s, r, o)});
+    o.b_frames = 1;
+    o.motion.affine_motion = false;
+    entry["mp_b1_translation"] = sequence_points_json("mp_b1_translation", {sequence_point(s, r, o)});
+    o.motion.affine_motion = true;
+    entry["mp_b1"] = sequence_points_json("mp_b1", {sequence_point(s, r, o)});
+    results["b_frame_motion"].push_back(entry);
+    command_line::write_json(path, results);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -601,7 +641,12 @@ int main(int argc, char** argv) {
                                 "benchmark the motion models (fixed and variable blocks, predictive and "
                                 "hierarchical search) at step 1/32 on the --sequence selection instead"},
                                {"b-frames", "", "benchmark MP with 0 .. 3 B-frames instead"},
-                               {"frames", "F", "motion models, B-frames: frames of the generated sequences (default 10)"},
+                               {"b-frame-motion", "",
+                                "benchmark one B-frame with affine leaves against translations only at step "
+                                "1/32 on the --sequence selection instead"},
+                               {"frames", "F",
+                                "motion models, B-frames, B-frame motion: frames of the generated sequences "
+                                "(default 10)"},
                                {"dataset", "TEXT", "only the static datasets whose name contains TEXT"},
                                {"sequence", "A,B", "only the sequences whose name contains A or B"},
                                {"codec-only", "",
@@ -622,6 +667,9 @@ int main(int argc, char** argv) {
     if (a.has("b-frames"))
       return run_b_frames(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "129^3"),
                           std::size_t(a.get_int("frames", 10)), output);
+    if (a.has("b-frame-motion"))
+      return run_b_frame_motion(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "deforming,Enright"),
+                                std::size_t(a.get_int("frames", 10)), output);
     if (a.has("motion-models"))
       return run_motion_models(a.get("shared", SHARED_DATA_DIR), a.get("sequence", "deforming,Enright"),
                                std::size_t(a.get_int("frames", 10)), output);

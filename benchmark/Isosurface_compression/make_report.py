@@ -4,6 +4,7 @@
 Usage: make_report.py RESULTS.json TABLE.md PLOT.png
        make_report.py B_FRAMES.json TABLE.md
        make_report.py MOTION_MODELS.json TABLE.md
+       make_report.py B_FRAME_MOTION.json TABLE.md
        make_report.py --merge-peers CODEC.json PEERS.json OUT.json
        make_report.py --factor-table PEERS.json RUN.json...
 --merge-peers completes a --codec-only run (CODEC.json) with the Draco and xz points of the
@@ -24,7 +25,10 @@ per frame. A --b-frames results file gives, per sequence and B-frame count, the 
 RMS at step 1/32, the bytes at the RMS of 0 B-frames at 1/32 (the curve of steps 1/24, 1/32,
 1/48 interpolated log-log there) against 0 B-frames, and the times. A --motion-models results
 file gives, per sequence and motion model, the bytes at step 1/32 and the gain over FF there
-and at equal RMS (FF's steps 1/24, 1/32, 1/48 interpolated log-log at the model's RMS). Without matplotlib (Debian: python3-matplotlib) the tables are written, the plots not."""
+and at equal RMS (FF's steps 1/24, 1/32, 1/48 interpolated log-log at the model's RMS). A
+--b-frame-motion results file gives, per sequence, one B-frame with affine leaves against
+translations only at step 1/32: bytes of the streams and of their B-frames, the ratios, the
+gains over FF and the encode and decode time ratios. Without matplotlib (Debian: python3-matplotlib) the tables are written, the plots not."""
 import json
 import math
 import os
@@ -100,12 +104,12 @@ def normal_prediction_column(s, f):
 
 def sequence_table(data):
     lines = [
-        "| sequence | frames | grid | vertices per frame | bytes FF | bytes MP | gain at step 1/32 | "
+        "| sequence | stream version | frames | grid | vertices per frame | bytes FF | bytes MP | gain at step 1/32 | "
         "MP gain at equal RMS (range over steps) | P-frames | predicted vertices | motion share of MP | "
         "RMS FF / MP at 1/32 | MP decode fps | MP encode s/frame | "
         "P-frame connectivity bytes static / contexts | bytes MP static connectivity (gain over FF) | "
         "gain of the contexts | bytes MP normal-only vertex prediction (gain over FF) |",
-        "|---|---:|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---|---:|---:|---:|---:|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|",
     ]
     for s in data["sequences"]:
         f = min(s["ff"], key=lambda p: abs(p["normal_step"] - 1 / 32))
@@ -113,7 +117,7 @@ def sequence_table(data):
         gains = [1 - 1 / r for r in ratios(s["mp"], s["ff"])]
         dims = "x".join(str(d) for d in s["dims"])
         lines.append(
-            f'| {s["name"]} | {s["frames"]} | {dims} | {s["vertices"] // s["frames"]} | {f["bytes"]} | '
+            f'| {s["name"]} | {s["stream_version"]} | {s["frames"]} | {dims} | {s["vertices"] // s["frames"]} | {f["bytes"]} | '
             f'{m["bytes"]} | {100 * (1 - m["bytes"] / f["bytes"]):.1f}% | '
             f'{fmt_range([100 * g for g in gains])}{"%" if gains else ""} | {m["p_frames"]} / {s["frames"] - 1} | '
             f'{100 * m["predicted_vertices"] / s["vertices"]:.0f}% | {100 * m["motion_bytes"] / m["bytes"]:.1f}% | '
@@ -141,9 +145,9 @@ one run, decoding the fastest of three), so only large differences in them mean 
 
 def b_frame_table(data):
     lines = [
-        "| sequence | frames | vertices per frame | B-frames | P / B-frames | bytes at 1/32 | RMS at 1/32 | "
+        "| sequence | stream version | frames | vertices per frame | B-frames | P / B-frames | bytes at 1/32 | RMS at 1/32 | "
         "bytes at the RMS of 0 B-frames | change | encode s/frame | decode fps |",
-        "|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|",
+        "|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|",
     ]
     for s in data["b_frame_runs"]:
         base = min(s["mp_b0"], key=lambda p: abs(p["normal_step"] - 1 / 32))
@@ -153,7 +157,7 @@ def b_frame_table(data):
             equal = interpolate(curve, base["rms"], "rms")
             change = f"{round(100 * (equal / base['bytes'] - 1), 1) + 0.0:+.1f}%" if equal else "-"  # no -0.0
             lines.append(
-                f'| {s["name"]} | {s["frames"]} | {s["vertices"] // s["frames"]} | {b} | '
+                f'| {s["name"]} | {s["stream_version"]} | {s["frames"]} | {s["vertices"] // s["frames"]} | {b} | '
                 f'{m["p_frames"]} / {m["b_frames"]} | {m["bytes"]} | {m["rms"]:.3e} | '
                 f'{f"{equal:.0f}" if equal else "-"} | {change} | {m["encode_seconds_per_frame"]:.2f} | '
                 f'{1 / m["decode_seconds_per_frame"]:.0f} |')
@@ -206,6 +210,52 @@ def motion_model_table(data):
             f'{100 * d["predicted_vertices"] / s["vertices"]:.0f} % | {100 * d["motion_bytes"] / d["bytes"]:.1f} % | '
             f'{f["rms"]:.3e} / {d["rms"]:.3e} | {d["encode_seconds_per_frame"]:.2f} | '
             f'{1 / f["decode_seconds_per_frame"]:.0f} / {1 / d["decode_seconds_per_frame"]:.0f} |')
+    return "\n".join(lines) + "\n"
+
+
+B_FRAME_MOTION_PREAMBLE = """# B-frames with affine leaves, measured
+
+Written by `make_report.py` from `benchmark/Isosurface_compression/results/b_frame_motion.json`
+(`benchmark_isosurface_compression --b-frame-motion`, run by `run_benchmark.sh`). Set-up: each
+sequence at normal step 1/32 with motion prediction and one B-frame between the reference frames
+(every second frame and the last a reference frame), with translations only (P- and B-frames)
+and with the default affine leaves (each P- and B-frame also coded with translations only and
+the smaller coding kept); 0 B-frames (default options) and frame by frame (FF, also at steps
+1/24 and 1/48) for reference. "Gain": 1 - bytes / FF bytes at step 1/32; "at equal RMS": against
+the FF bytes interpolated log-log along FF's three steps at the run's RMS distance to the
+uncompressed surfaces (per frame the symmetric RMS vertex-to-surface distance, the RMS over the
+frames, relative to the first frame's bounding-box diagonal). "Affine / translations": the
+ratios of the whole streams' bytes, of the B-frames' bytes, and of the encoding and decoding
+times per frame (encoding one run, decoding the fastest of three, on a 2-core machine shared
+with other work, the two runs one after the other).
+
+"""
+
+
+def b_frame_motion_table(data):
+    lines = [
+        "| sequence | frames | vertices per frame | bytes FF | 0 B-frames: bytes (gain / at equal RMS) | "
+        "1 B-frame, translations: bytes (gain / at equal RMS) | B-frames' bytes | "
+        "1 B-frame, affine: bytes (gain / at equal RMS) | B-frames' bytes | B-frames' affine blocks | "
+        "affine / translations: bytes | B-frames' bytes | encode time | decode time |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+
+    def gains(s, m, f):
+        equal = interpolate(s["ff_steps"], m["rms"], "rms")
+        at_rms = f"{100 * (1 - m['bytes'] / equal):.1f} %" if equal else "-"
+        return f'{m["bytes"]} ({100 * (1 - m["bytes"] / f["bytes"]):.1f} % / {at_rms})'
+
+    for s in data["b_frame_motion"]:
+        f = min(s["ff_steps"], key=lambda p: abs(p["normal_step"] - 1 / 32))
+        b0, t, a = s["mp_b0"][0], s["mp_b1_translation"][0], s["mp_b1"][0]
+        lines.append(
+            f'| {s["name"]} | {s["frames"]} | {s["vertices"] // s["frames"]} | {f["bytes"]} | {gains(s, b0, f)} | '
+            f'{gains(s, t, f)} | {t["b_frame_section_bytes"]} | {gains(s, a, f)} | {a["b_frame_section_bytes"]} | '
+            f'{a["b_frame_affine_blocks"]} | {a["bytes"] / t["bytes"]:.4f} | '
+            f'{a["b_frame_section_bytes"] / t["b_frame_section_bytes"]:.4f} | '
+            f'{a["encode_seconds_per_frame"] / t["encode_seconds_per_frame"]:.2f} | '
+            f'{a["decode_seconds_per_frame"] / t["decode_seconds_per_frame"]:.2f} |')
     return "\n".join(lines) + "\n"
 
 
@@ -297,6 +347,9 @@ def main():
     data = json.load(open(sys.argv[1]))
     if "normal_step" in data and "sequences" in data:
         open(sys.argv[2], "w").write(MOTION_MODEL_PREAMBLE + motion_model_table(data))
+        return
+    if "b_frame_motion" in data:
+        open(sys.argv[2], "w").write(B_FRAME_MOTION_PREAMBLE + b_frame_motion_table(data))
         return
     if "b_frame_runs" in data:
         open(sys.argv[2], "w").write(B_FRAME_PREAMBLE + b_frame_table(data))
