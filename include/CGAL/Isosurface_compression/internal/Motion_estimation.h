@@ -454,26 +454,33 @@ inline std::vector<std::map<Cell_key, Block_motion>> estimate_block_motion(
       a.gradient = M;
     }
     // The modes: bit r of `mode` set = predicted from reference r; 0 = static; bit r of
-    // `affine` set = by reference r's affine alternative.
+    // `affine` set = by reference r's affine alternative. First the modes by translations,
+    // then, with the affine flag bits of the best one's references added to it, those using an
+    // affine map (so a flag bit never makes a translated block static: a P-frame's choice is
+    // that of version 7).
     const double flags = double(count);
     double best_bits = flags + Block_registration::static_vertex_bits * double(node_points.size());
     unsigned best_mode = 0, best_affine = 0;
+    auto consider = [&](unsigned mode, unsigned affine) {
+      auto chosen_of = [&](std::size_t r) -> const Alternative& { return alternatives[r][(affine >> r) & 1u]; };
+      if (((mode & 1) && !chosen_of(0).usable) || ((mode & 2) && !chosen_of(1).usable)) return;
+      std::vector<double> e = chosen_of(mode == 2).errors;
+      if (mode == 3)
+        for (std::size_t p = 0; p < e.size(); ++p) {
+          const double e1 = chosen_of(1).errors[p];
+          e[p] = 0.5 * std::sqrt(e[p] * e[p] + e1 * e1);
+        }
+      double bits = flags + residual_bits(e, rate.normal_step);
+      for (std::size_t r = 0; r < count; ++r)
+        if ((mode >> r) & 1u) bits += chosen_of(r).motion_bits + (affine != 0 ? affine_flag[r] : 0);
+      if (bits < best_bits) std::tie(best_bits, best_mode, best_affine) = std::make_tuple(bits, mode, affine);
+    };
+    for (unsigned mode = 1; mode < (1u << count); ++mode) consider(mode, 0);
+    for (std::size_t r = 0; r < count; ++r)
+      if ((best_mode >> r) & 1u) best_bits += affine_flag[r];
     for (unsigned mode = 1; mode < (1u << count); ++mode)
-      for (unsigned affine = 0; affine < (1u << count); ++affine) {
-        if ((affine & ~mode) != 0) continue;
-        auto chosen_of = [&](std::size_t r) -> const Alternative& { return alternatives[r][(affine >> r) & 1u]; };
-        if (((mode & 1) && !chosen_of(0).usable) || ((mode & 2) && !chosen_of(1).usable)) continue;
-        std::vector<double> e = chosen_of(mode == 2).errors;
-        if (mode == 3)
-          for (std::size_t p = 0; p < e.size(); ++p) {
-            const double e1 = chosen_of(1).errors[p];
-            e[p] = 0.5 * std::sqrt(e[p] * e[p] + e1 * e1);
-          }
-        double bits = flags + residual_bits(e, rate.normal_step);
-        for (std::size_t r = 0; r < count; ++r)
-          if ((mode >> r) & 1u) bits += affine_flag[r] + chosen_of(r).motion_bits;
-        if (bits < best_bits) std::tie(best_bits, best_mode, best_affine) = std::make_tuple(bits, mode, affine);
-      }
+      for (unsigned affine = 1; affine < (1u << count); ++affine)
+        if ((affine & ~mode) == 0) consider(mode, affine);
     for (std::size_t r = 0; r < count; ++r) {
       m[r].has_motion = (best_mode >> r) & 1u;
       if (!m[r].has_motion) continue;
