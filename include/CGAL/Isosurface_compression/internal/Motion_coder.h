@@ -87,16 +87,16 @@ struct Block_gradients {
 /// encoder's leaf levels must describe an octree partition whose leaves have one motion each;
 /// they are rewritten to the coded (canonical) ones. Decoded components beyond `limit` in
 /// magnitude throw Corrupt_stream. `gradient`: the leaves' affine parts by unit (the encoder's
-/// rewritten to the coded ones); none: every leaf a translation, no affine bits.
+/// rewritten to the coded ones; empty: every leaf a translation).
 template <class Coder>
 void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned split_levels, unsigned references,
                  std::vector<Block_vectors>& motion, std::vector<std::uint8_t>& leaf_level, std::int32_t limit,
-                 std::vector<Block_affine_parts>* gradient = nullptr) {
+                 std::vector<Block_affine_parts>& gradient) {
   std::array<std::array<Adaptive_bit_model, 20>, 2> flag;
   std::array<std::vector<Adaptive_bit_model>, 2> affine_flag{
       {std::vector<Adaptive_bit_model>(split_levels + 1), std::vector<Adaptive_bit_model>(split_levels + 1)}};
   std::array<std::array<Integer_models, 9>, 2> affine_component;
-  if (gradient) gradient->resize(units.size());
+  gradient.resize(units.size());
   std::array<std::array<std::array<Integer_models, 4>, 3>, 2> component;
   std::vector<std::array<Adaptive_bit_model, 4>> split(split_levels);
   std::vector<bool> coded(units.size(), false);
@@ -143,9 +143,9 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
       value[r] = v;
     }
     Block_affine_parts g;
-    for (unsigned r = 0; r < references && gradient && level > 0; ++r) {
+    for (unsigned r = 0; r < references && level > 0; ++r) {
       if (!value[r]) continue;
-      const Quantized_gradient& e = (*gradient)[list.front()][r];
+      const Quantized_gradient& e = gradient[list.front()][r];
       if (!coder.code(e.has_value(), affine_flag[r][level])) continue;
       std::array<std::int32_t, 9> c{};
       for (int k = 0; k < 9; ++k) {
@@ -155,7 +155,7 @@ void code_motion(Coder& coder, const std::vector<Cell_key>& units, unsigned spli
       g[r] = c;
     }
     for (std::size_t i : list) {
-      if (gradient) (*gradient)[i] = g;
+      gradient[i] = g;
       motion[i] = value;
       leaf_level[i] = std::uint8_t(level);
       coded[i] = true;
@@ -209,7 +209,7 @@ inline std::vector<std::uint8_t> encode_motion(const std::vector<Cell_key>& unit
   Bit_encoder coder;
   std::vector<Block_affine_parts> translations;  // without `gradients`: every leaf a translation
   code_motion(coder, units, split_levels, references, motion, leaf_level, limit,
-              gradients ? &gradients->gradient : &translations);
+              gradients ? gradients->gradient : translations);
   if (gradients) gradients->leaf_level = leaf_level;
   return coder.coder.finish();
 }
@@ -223,7 +223,7 @@ inline std::vector<Block_vectors> decode_motion(const std::vector<std::uint8_t>&
   std::vector<std::uint8_t> leaf_level(units.size(), 0);
   Bit_decoder coder{Range_decoder(bytes.data(), bytes.size())};
   std::vector<Block_affine_parts> gradient;
-  code_motion(coder, units, split_levels, references, motion, leaf_level, limit, &gradient);
+  code_motion(coder, units, split_levels, references, motion, leaf_level, limit, gradient);
   if (gradients) {
     gradients->gradient = std::move(gradient);
     gradients->leaf_level = std::move(leaf_level);
