@@ -1,5 +1,6 @@
 // fair_mesh: implicit fairing of a triangle mesh, optionally with local volume control.
 #include <CGAL/Surface_mesh_flows/implicit_fairing.h>
+#include <CGAL/Surface_mesh_flows/internal/Self_intersection_guard.h>
 
 #include "Command_line.h"
 #include "Json_report.h"
@@ -24,6 +25,8 @@ struct Fairing_report {
   SMF::Flow_result result;
   double volume_before = 0, volume_after = 0, area_before = 0, area_after = 0, seconds = 0;
   bool closed = true;
+  bool self_intersection_tests = true;
+  std::size_t self_intersections_created = 0;  // face pairs intersecting after, not before
 
   // The JSON report; an open mesh encloses no volume, so its volume fields are null (as is the
   // volume change of a closed mesh of zero volume, not finite).
@@ -46,14 +49,18 @@ struct Fairing_report {
         {"volume_change_percent", volume(100 * (volume_after - volume_before) / volume_before)},
         {"area_before", area_before},
         {"area_after", area_after},
+        {"self_intersection_tests", self_intersection_tests ? "on" : "off"},
+        {"self_intersections_created", self_intersections_created},
         {"seconds", seconds}};
     return report;
   }
 };
 
 Fairing_report fair(Surface_mesh& mesh, const std::string& name, const SMF::Fairing_options& options,
-                    int iterations, bool quiet) {
+                    int iterations, bool quiet, bool self_intersection_tests) {
+  using Guard = SMF::internal::Self_intersection_guard;
   Fairing_report report;
+  report.self_intersection_tests = self_intersection_tests;
   report.input = name;
   report.options = options;
   report.iterations_requested = iterations;
@@ -62,6 +69,7 @@ Fairing_report fair(Surface_mesh& mesh, const std::string& name, const SMF::Fair
   report.closed = before.is_closed();
   report.volume_before = before.volume();
   report.area_before = before.area();
+  const std::vector<Guard::Face_pair> intersecting_before = Guard::intersecting_pairs(before.positions(), before.faces());
   Progress_bar bar("fairing", quiet);
   Stopwatch clock;
   report.result = SMF::implicit_fairing(
@@ -71,12 +79,13 @@ Fairing_report fair(Surface_mesh& mesh, const std::string& name, const SMF::Fair
         text << "area " << std::setprecision(6) << s.energy;
         bar.update(double(s.iteration) / iterations, text.str());
         return true;
-      }));
+      }).do_self_intersection_tests(self_intersection_tests));
   report.seconds = clock.seconds();
   bar.finish();
   SMF::Discrete_geometry after = SMF::Discrete_geometry::from_mesh(mesh);
   report.volume_after = after.volume();
   report.area_after = after.area();
+  report.self_intersections_created = Guard::created_pairs(after.positions(), after.faces(), intersecting_before).size();
   return report;
 }
 
@@ -92,7 +101,7 @@ int run_demo(bool quiet) {
     Surface_mesh mesh = noisy;
     SMF::Fairing_options options;
     options.volume_control = lambda;
-    const Fairing_report report = fair(mesh, path, options, 10, quiet);
+    const Fairing_report report = fair(mesh, path, options, 10, quiet, true);
     std::cout << (lambda == 1 ? "plain implicit fairing:" : "volume-controlled fairing (lambda 1e-6):")
               << "\n" << json_text(report.json()) << "\n";
   }
@@ -112,6 +121,8 @@ int main(int argc, char** argv) {
          {"volume-control", "LAMBDA", "in (0,1]; 1 = plain fairing (default), 1e-6 keeps volume"},
          {"higher-order", "MU", "weight of the higher-order term relative to area^2 (default 0)"},
          {"free-boundary", "", "open meshes: let the boundary move (default: kept in place)"},
+         {"allow-self-intersections", "", "do not test the steps for self-intersections (by default a step that makes\n"
+                                          "                              faces intersect that did not is shortened; exact predicates)"},
          {"report", "FILE", "write a JSON report (volumes, areas, seconds, status)"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
@@ -134,7 +145,7 @@ int main(int argc, char** argv) {
     Surface_mesh mesh = read_mesh(input);
     Fairing_report report;
     try {
-      report = fair(mesh, input, options, int(iterations), args.has("quiet"));
+      report = fair(mesh, input, options, int(iterations), args.has("quiet"), !args.has("allow-self-intersections"));
     } catch (const SMF::Invalid_input& e) {
       throw Bad_input(input + ": " + e.what());
     }

@@ -42,8 +42,13 @@ add_tool_report_test(fair_mesh_report_json fair_mesh KEY input EXPECTED "${escap
 add_tool_test(fair_mesh_unwritable_report fair_mesh 2 "cannot write .*no_such_directory/report.json .No such file or directory."
               ${bad}/open_triangle.off -o ${out} --report ${CMAKE_CURRENT_BINARY_DIR}/no_such_directory/report.json --quiet)
 # A fairing that stalls (CGAL's bull: a thin feature collapses after a few steps) writes its last
-# accepted state with a warning and exits 0.
-add_tool_test(fair_mesh_stalled_fairing_writes_last_state fair_mesh 0 "\"status\": \"stalled\".*stalled after [1-9] of 10 steps"
+# accepted state with a warning and exits 0. Unguarded, it has by then made thousands of face
+# pairs intersect; the default guard shortens those steps instead: none is created.
+add_tool_test(fair_mesh_stalled_fairing_writes_last_state fair_mesh 0
+              "\"self_intersections_created\": [1-9][0-9]*,.*stalled after [1-9] of 10 steps"
+              ${CGAL_SAMPLE_MESH_DIR}/bull.off -o ${out} --quiet --allow-self-intersections)
+add_tool_test(fair_mesh_creates_no_self_intersection fair_mesh 0
+              "\"status\": \"max_iterations\".*\"self_intersection_tests\": \"on\",.*\"self_intersections_created\": 0,"
               ${CGAL_SAMPLE_MESH_DIR}/bull.off -o ${out} --quiet)
 # Counts no file of that size can hold: refused before CGAL's reader allocates for them.
 add_tool_test(fair_mesh_huge_counts fair_mesh 1 "declares 2000000000 vertices and 1 faces, more than its" ${bad}/huge_counts.off -o ${out})
