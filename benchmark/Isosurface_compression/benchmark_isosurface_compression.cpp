@@ -380,6 +380,18 @@ Json sequence_points_json(const std::string& name, const std::vector<Sequence_po
   return out;
 }
 
+// Frame-by-frame coding at steps 1/24, 1/32 and 1/48, against which gains are read at equal RMS.
+Json frame_by_frame_steps_json(const Sequence& s, const Sequence_references& r) {
+  ic::Encoder_options o;
+  o.mode = ic::Coding_mode::frame_by_frame;
+  std::vector<Sequence_point> points;
+  for (double step : {1.0 / 24, 1.0 / 32, 1.0 / 48}) {
+    o.normal_step = step;
+    points.push_back(sequence_point(s, r, o));
+  }
+  return sequence_points_json("ff_steps", points);
+}
+
 // A sequence's entry in the results, before its points.
 Json sequence_json(const Sequence& s, const Sequence_references& r) {
   const auto& d = s.volumes[0].dims;
@@ -544,16 +556,7 @@ int run_motion_models(const std::string& shared, const std::string& filter, std:
     std::cerr << "benchmark: motion models on " << s.name << "\n";
     const Sequence_references r(s);
     Json entry = sequence_json(s, r);
-    {
-      ic::Encoder_options o;
-      o.mode = ic::Coding_mode::frame_by_frame;
-      std::vector<Sequence_point> points;
-      for (double step : {1.0 / 24, 1.0 / 32, 1.0 / 48}) {
-        o.normal_step = step;
-        points.push_back(sequence_point(s, r, o));
-      }
-      entry["ff_steps"] = sequence_points_json("ff_steps", points);
-    }
+    entry["ff_steps"] = frame_by_frame_steps_json(s, r);
     for (const Model& m : models) {
       ic::Encoder_options o;
       o.mode = m.mode;
@@ -608,15 +611,8 @@ int run_b_frame_motion(const std::string& shared, const std::string& filter, std
     std::cerr << "benchmark: B-frame motion on " << s.name << "\n";
     const Sequence_references r(s);
     Json entry = sequence_json(s, r);
+    entry["ff_steps"] = frame_by_frame_steps_json(s, r);
     ic::Encoder_options o;
-    o.mode = ic::Coding_mode::frame_by_frame;
-    std::vector<Sequence_point> ff;
-    for (double step : {1.0 / 24, 1.0 / 32, 1.0 / 48}) {
-      o.normal_step = step;
-      ff.push_back(sequence_point(s, r, o));
-    }
-    entry["ff_steps"] = sequence_points_json("ff_steps", ff);
-    o = ic::Encoder_options();
     entry["mp_b0"] = sequence_points_json("mp_b0", {sequence_point(s, r, o)});
     o.b_frames = 1;
     o.motion.affine_motion = false;
