@@ -183,7 +183,7 @@ Json run(const Surface& S, const Surface& T, Settings& settings, CSM::Cortical_m
   Progress_bar bar("matching", settings.quiet);
   int steps = 0;
   const int expected = int(settings.options.matching.stages.size()) * settings.options.matching.iterations_per_stage +
-                       settings.options.refinement_iterations;
+                       settings.options.matching.final_iterations;
   auto visitor = [&](const SMF::Flow_step& s) {
     std::ostringstream text;
     text << "energy " << std::setprecision(5) << s.energy;
@@ -316,9 +316,9 @@ Settings settings_of(const Arguments& args) {
   const long iterations = args.get_int("iterations", o.matching.iterations_per_stage);
   if (iterations < 1) throw Bad_input("match_cortex: --iterations must be positive");
   o.matching.iterations_per_stage = int(iterations);
-  const long refinement = args.get_int("refinement-iterations", o.refinement_iterations);
+  const long refinement = args.get_int("refinement-iterations", o.matching.final_iterations);
   if (refinement < 0) throw Bad_input("match_cortex: --refinement-iterations must be >= 0");
-  o.refinement_iterations = int(refinement);
+  o.matching.final_iterations = int(refinement);
   const long level_iterations = args.get_int("level-iterations", o.matching.refinement_iterations);
   if (level_iterations < 0) throw Bad_input("match_cortex: --level-iterations must be >= 0");
   o.matching.refinement_iterations = int(level_iterations);

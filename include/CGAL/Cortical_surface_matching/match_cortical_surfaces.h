@@ -50,7 +50,11 @@ struct Cortical_matching_options {
   /// `curve_epsilon` (the curves themselves are `match_cortical_surfaces()`' argument), etc.
   /// See `Matching_options`.
   /// Defaults of `Matching_options` except `iterations_per_stage` = 100 and `evaluate_result` =
-  /// false (the distances and closest points of the match are not needed here).
+  /// false (the distances and closest points of the match are not needed here). After the
+  /// coarse-to-fine match, the flow continues on the full-resolution pair under the plain H1
+  /// prior (the rigid component has vanished; text 4.3.2) with the curve constraints, the second
+  /// prior of a `Surface_mesh_matching::Prior_schedule`: at most `matching.final_iterations`
+  /// explicit steps (30), then `matching.final_implicit_iterations` implicit ones (5).
   Surface_mesh_matching::Matching_options matching = internal::cortical_matching_defaults();
   /// lR of the rigid + H1 prior (< 1 favours rigid motion) and lambda of its H1 part (relative
   /// to the template's area). 1e-4 and 5e-2 by measurement (doc/Cortical_surface_matching): with
@@ -66,12 +70,6 @@ struct Cortical_matching_options {
   /// The priors keep their factored metric while it changes by at most this fraction
   /// (`Sobolev_prior::set_refactorization_tolerance()`; 0 factors it at every step).
   double refactorization_tolerance = 0.05;
-  /// After the coarse-to-fine match, the flow continues on the full-resolution pair under the
-  /// plain H1 prior (the rigid component has vanished; text 4.3.2) with the curve constraints:
-  /// at most this many explicit steps, then `refinement_implicit_iterations` implicit ones (the
-  /// second prior of a `Surface_mesh_matching::Prior_schedule`).
-  int refinement_iterations = 30;
-  int refinement_implicit_iterations = 5;
 };
 
 /// What `match_cortical_surfaces()` returns.
@@ -137,8 +135,6 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
       if (v < 0 || v >= VS.rows())
         throw SMF::Invalid_input("curve " + std::to_string(k) + ": template vertex " + std::to_string(v) +
                                  " is out of range (the template has " + std::to_string(VS.rows()) + " vertices)");
-  if (options.refinement_iterations < 0 || options.refinement_implicit_iterations < 0)
-    throw SMF::Invalid_input("cortical matching: refinement iterations must be >= 0");
 
   Cortical_match result;
   // 1. flattening
@@ -190,8 +186,6 @@ Cortical_match match_cortical_surfaces(const TriangleMesh& template_surface, con
   SMF::Sobolev_prior<> h1(options.refinement_smoothness);
   h1.set_refactorization_tolerance(options.refactorization_tolerance);
   SMM::Prior_schedule schedule(rigid_h1, h1);
-  matching.final_iterations = options.refinement_iterations;
-  matching.final_implicit_iterations = options.refinement_implicit_iterations;
   result.matching = SMM::match_meshes(S, T, schedule, matching, np);
   result.iterations = result.matching.iterations;
   result.status = result.matching.status;
