@@ -3,7 +3,8 @@
 // H1 metric M - lambda L_d of an irregular mesh (CGAL's armadillo) and a regular one (an
 // icosahedron, the structure of cortical surfaces) under Loop subdivision, as P x P systems (the
 // Sobolev priors) and with 3 x 3 blocks on 3P unknowns (the isometric priors' structure). Seconds
-// of the analysis, of a numeric refactorization on the analyzed pattern, and of a 3-column solve.
+// of the analysis, of a numeric refactorization on the analyzed pattern, and of a 3-column solve
+// (best of 3; the package's solves its columns concurrently on large systems).
 //   bench_sparse_cholesky [-o results.json] [--mesh FILE] [--max-block-unknowns N]
 #include "Command_line.h"
 #include "Json_report.h"
@@ -18,6 +19,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <limits>
 #include <string>
 
 namespace SMF = CGAL::Surface_mesh_flows;
@@ -48,7 +50,8 @@ Timing time_solver(const SMF::Sparse_matrix& A, const Eigen::MatrixXd& B) {
   t.refactor = std::min(seconds_of([&] { s.factorize(A); }), seconds_of([&] { s.factorize(A); }));
   if (s.info() != Eigen::Success) throw command_line::Failure("factorization failed");
   Eigen::MatrixXd X;
-  t.solve = seconds_of([&] { X = s.solve(B); });
+  t.solve = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) t.solve = std::min(t.solve, seconds_of([&] { X = s.solve(B); }));
   t.residual = (A * X - B).norm() / B.norm();
   return t;
 }
@@ -109,11 +112,12 @@ int main(int argc, char** argv) {
           std::cout << c.name << " " << A.rows() << " unknowns (" << blocks << "x" << blocks
                     << " blocks): refactor SimplicialLDLT " << peer.refactor << " s, Sparse_cholesky " << ours.refactor
                     << " s (ratio " << peer.refactor / ours.refactor << "); analysis " << peer.analysis << " / "
-                    << ours.analysis << " s\n";
+                    << ours.analysis << " s; 3-column solve " << peer.solve << " / " << ours.solve << " s\n";
           json["rows"].push_back({{"mesh", c.name}, {"subdivisions", level}, {"vertices", g.number_of_vertices()},
                                   {"blocks", blocks}, {"unknowns", A.rows()}, {"nonzeros", A.nonZeros()},
                                   {"simplicial_ldlt_amd", peer.json()}, {"sparse_cholesky", ours.json()},
-                                  {"refactor_speedup", peer.refactor / ours.refactor}});
+                                  {"refactor_speedup", peer.refactor / ours.refactor},
+                                  {"solve_speedup", peer.solve / ours.solve}});
         }
       }
     }
