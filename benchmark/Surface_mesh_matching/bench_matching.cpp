@@ -272,7 +272,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       SMM::Matching_options options;
       options.distance = matching_choices::distance_named(distance);
       options.levels = levels;
-      if (budget > 0) options.iterations_per_stage = budget;
+      if (budget > 0) options.iterations_per_stage = options.spectral_iterations_per_stage = budget;
       if (refinement >= 0) options.refinement_iterations = refinement;
       if (limit >= 0) options.neighbourhood_limit = limit;
       options.initialization = matching_choices::initialization_named(init);
@@ -304,6 +304,7 @@ void run_case(const Case& c, const Settings& settings, Json_writer& json) {
       begin("match_meshes", prior, distance);
       json.field("levels_requested", levels);
       json.field("iterations_per_stage", options.iterations_per_stage);
+      json.field("spectral_iterations_per_stage", options.spectral_iterations_per_stage);
       json.field("refinement_iterations", options.refinement_iterations);
       json.field("neighbourhood_limit", options.neighbourhood_limit);
       json.field("init", init);
@@ -420,7 +421,7 @@ int main(int argc, char** argv) {
          {"priors", "LIST", "default l2,rigid,articulated,isometric,rigid-h1; also articulated-auto (parts from the spectral start's motion), articulated-sdf (parts by CGAL's SDF segmentation)"},
          {"distances", "LIST", "only these distances (default: each case's own)"},
          {"levels", "LIST", "Matching_options::levels to run, e.g. 1,0 (default 0: by size)"},
-         {"budgets", "LIST", "Matching_options::iterations_per_stage values to run (default: its default)"},
+         {"budgets", "LIST", "Matching_options::iterations_per_stage (and spectral_iterations_per_stage) values to run (default: their defaults)"},
          {"refinements", "LIST", "Matching_options::refinement_iterations values to run (default: its default)"},
          {"neighbourhood-limits", "LIST", "Matching_options::neighbourhood_limit values to run (default: its default)"},
          {"guards", "LIST", "do_self_intersection_tests values to run: 0 off, 1 on (default 0)"},

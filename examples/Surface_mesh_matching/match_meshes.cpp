@@ -118,7 +118,10 @@ struct Report {
 template <class Prior>
 SMM::Matching_result run_with(Prior& prior, Job& job, Progress_bar& bar) {
   int frame = 0, steps = 0;
-  const int expected = int(job.options.stages.size()) * job.options.iterations_per_stage + job.options.implicit_iterations;
+  const int budget = job.options.initialization == SMM::Matching_initialization::spectral
+                         ? job.options.spectral_iterations_per_stage
+                         : job.options.iterations_per_stage;
+  const int expected = int(job.options.stages.size()) * budget + job.options.implicit_iterations;
   Surface_mesh frame_mesh = job.template_mesh;
   auto visitor = [&](const SMF::Flow_step& s) {
     ++steps;
@@ -332,7 +335,7 @@ int main(int argc, char** argv) {
          {"grid-spacing", "S", "spacing of that grid in mean edge lengths of the target (default 0.5)"},
          {"landmarks", "FILE", "'template_vertex target_vertex' lines"},
          {"landmark-weight", "W", "weight of the landmark term (default 1)"},
-         {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 300)"},
+         {"iterations", "N", "explicit steps per continuation stage on the coarsest level (default 100 with the spectral start, 300 with --init plain)"},
          {"levels", "N", "coarse-to-fine levels, the input included (default 0: by size; 1: input only)"},
          {"neighbourhood-limit", "N", "at most N points in each nearest neighbourhood of the distance, its nearest\n"
                                       "                              ones (default 16; 0: no limit, slower on far limbs of fine meshes)"},
@@ -387,9 +390,11 @@ int main(int argc, char** argv) {
     const long limit = args.get_int("neighbourhood-limit", job.options.neighbourhood_limit);
     if (limit < 0 || limit > 1000000) throw Bad_input("match_meshes: --neighbourhood-limit must be in [0, 1000000] (0: no limit)");
     job.options.neighbourhood_limit = int(limit);
-    const long iterations = args.get_int("iterations", job.options.iterations_per_stage);
-    if (iterations < 1) throw Bad_input("match_meshes: --iterations must be positive");
-    job.options.iterations_per_stage = int(iterations);
+    if (args.has("iterations")) {
+      const long iterations = args.get_int("iterations", job.options.iterations_per_stage);
+      if (iterations < 1) throw Bad_input("match_meshes: --iterations must be positive");
+      job.options.iterations_per_stage = job.options.spectral_iterations_per_stage = int(iterations);
+    }
     job.prior.volumetric.tetrahedron_quality =
         args.get_double("tet-quality", job.prior.volumetric.tetrahedron_quality);
     job.prior.volumetric.max_tetrahedron_volume =

@@ -161,6 +161,15 @@ struct Matching_options {
   /// ended at 3.0% RMS (quasi-rigid) and 3.2% (quasi-isometric), far from the start's own 1.1%
   /// (the flow onto the images had not arrived); after 400, 1.8%; after 1000, 1.1% and 0.91%.
   int spectral_flow_iterations = 1000;
+  /// With the spectral start, `iterations_per_stage` of the coarsest level's stages, from both
+  /// starts compared (so that neither wins the comparison by a longer flow). The spectral start
+  /// begins near the answer, where a long coarse flow only settles on the coarse target's
+  /// sampling: with automatic parts, 100 against 300 ended closer to the ground truth on the
+  /// armadillo, man and armadillo-strong pose pairs (correspondence RMS 0.47, 0.38, 0.68% of the
+  /// diagonal against 0.57, 0.46, 0.73%), as close on the camel, man-strong and hand pairs, and
+  /// the bear's Hausdorff distance moved by 0.03%; 50 gained a little more on the pose pairs and
+  /// lost on the bear (held-out landmark error 6.2% against 5.0%).
+  int spectral_iterations_per_stage = 100;
   /// The spectral start's images of the template's vertices (one row each) when the caller has
   /// them already (`spectral_start_positions()`, e.g. to find the parts of the articulated prior
   /// with `motion_segmentation()`); empty: computed here.
@@ -363,7 +372,7 @@ void run_from_spectral_start(SMF::Discrete_geometry& level, const SMF::Discrete_
     return;
   }
   auto run = [&](SMF::Discrete_geometry& g, Matching_result& partial) {
-    run_stages(g, reference, target, prior, options, stages, options.iterations_per_stage,
+    run_stages(g, reference, target, prior, options, stages, options.spectral_iterations_per_stage,
                options.implicit_iterations, constraints, np, partial);
     return with_distance(options, target, reference, stages.back(), Distance_use::evaluation,
                          [&](const auto& distance) { return distance.value(g); });
