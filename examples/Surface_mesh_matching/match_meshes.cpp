@@ -224,6 +224,7 @@ Json run(Job& job, const std::string& output, const std::string& correspondence_
   report.field("distance", job.distance);
   report.field("neighbourhood_limit", job.options.neighbourhood_limit);
   report.field("curvature_weight", job.options.curvature_weight);
+  report.field("curvature_smoothing", job.options.curvature_smoothing);
   report.field("precomputed_grid", job.options.precomputed_grid);
   if (job.options.precomputed_grid) report.field("grid_spacing", job.options.grid_spacing);
   report.field("status", SMF::to_string(result.status));
@@ -323,6 +324,8 @@ int main(int argc, char** argv) {
                                    "                              curvature count as farther apart by the factor 1 + W (dK)^2, dK\n"
                                    "                              the difference of the curvatures times the squared target diagonal\n"
                                    "                              (default 0: off)"},
+         {"curvature-smoothing", "B", "beta in [0, 1] of that distance's curvatures, smoothed once as\n"
+                                      "                              ((1 - B) Id + B h^2 Laplacian) K_G (default 0: none)"},
          {"precomputed-grid", "", "with hausdorff-one-sided or l2-one-sided: the flow reads the template's soft\n"
                                   "                              distances and their gradients off a grid precomputed around each\n"
                                   "                              level's target and stage (trilinear interpolation): steps far\n"
@@ -379,6 +382,9 @@ int main(int argc, char** argv) {
     job.options.curvature_weight = args.get_double("curvature-weight", job.options.curvature_weight);  // finite
     if (job.options.curvature_weight < 0)
       throw Bad_input("match_meshes: --curvature-weight must be >= 0 (0: off)");
+    job.options.curvature_smoothing = args.get_double("curvature-smoothing", job.options.curvature_smoothing);
+    if (!(job.options.curvature_smoothing >= 0 && job.options.curvature_smoothing <= 1))
+      throw Bad_input("match_meshes: --curvature-smoothing must be in [0, 1]");
     job.options.precomputed_grid = args.has("precomputed-grid");
     job.options.grid_spacing = args.get_double("grid-spacing", job.options.grid_spacing);
     if (!(job.options.grid_spacing > 0)) throw Bad_input("match_meshes: --grid-spacing must be positive");

@@ -52,6 +52,10 @@ add_tool_test(match_meshes_nan_curvature_weight match_meshes 1 "--curvature-weig
 add_tool_test(match_meshes_curvature_weight_reported match_meshes 0 "curvature_weight.: 0.5" ${good} ${good}
               -o ${out} --curvature-weight 0.5 --quiet)
 add_tool_test(match_meshes_curvature_weight_help match_meshes 0 "--curvature-weight W +gamma >= 0" --help)
+add_tool_test(match_meshes_curvature_smoothing_out_of_range match_meshes 1 "--curvature-smoothing must be in .0, 1." ${good} ${good}
+              -o ${out} --curvature-smoothing 1.5)
+add_tool_test(match_meshes_curvature_smoothing_reported match_meshes 0 "curvature_smoothing.: 0.25" ${good} ${good}
+              -o ${out} --curvature-weight 0.5 --curvature-smoothing 0.25 --quiet)
 add_tool_test(match_meshes_one_sided_hausdorff match_meshes 0 "distance.: .hausdorff-one-sided.*hausdorff_final" ${good} ${good}
               -o ${out} --distance hausdorff-one-sided --quiet)
 add_tool_test(match_meshes_grid_needs_one_sided match_meshes 1 "--precomputed-grid needs --distance hausdorff-one-sided or l2-one-sided"

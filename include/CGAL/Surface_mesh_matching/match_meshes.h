@@ -91,6 +91,7 @@ struct Matching_options {
   /// armadillo pair with two limbs 45 degrees off took 0.39 s instead of 0.87 s.
   int neighbourhood_limit = 16;
   double curvature_weight = 0;     ///< gamma of the curvature-enhanced distance (0 = off)
+  double curvature_smoothing = 0;  ///< beta of its curvature smoothing (`Distance_options::curvature_smoothing`)
   /// The one-sided distances (`pseudo_l2_one_sided`, `pseudo_hausdorff_one_sided`) only: their
   /// flows take the template's sums from a grid precomputed around the target
   /// (`Distance_options::precomputed_grid`), one per level and stage (the field depends on the
@@ -230,6 +231,7 @@ inline Distance_options distance_options(const Matching_options& options, Eigen:
   d.padding = options.padding;
   d.neighbourhood_limit = options.neighbourhood_limit;
   d.curvature_weight = options.curvature_weight;
+  d.curvature_smoothing = options.curvature_smoothing;
   d.alpha = stage.alpha;
   d.epsilon = stage.epsilon;
   d.grid_spacing = options.grid_spacing;
