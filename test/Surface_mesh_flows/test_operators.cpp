@@ -228,6 +228,20 @@ TEST(SparseCholesky, SolvesAndRefactorsOnTheSamePatternAndOnANewOne) {
   EXPECT_LT(relative_residual(finer, solver.solve(Bf), Bf), 1e-12);
 }
 
+TEST(SparseCholesky, SolvesTheColumnsOfALargeSystemConcurrentlyAsASequentialSolveWould) {
+  const SMF::Sparse_matrix A = h1_metric(5, 0.01);  // 10242 rows
+  ASSERT_GE(A.rows(), SMF::internal::Sparse_cholesky::concurrent_columns_from);
+  const Vertex_matrix B = Vertex_matrix::Random(A.rows(), 3);
+  const SMF::internal::Sparse_cholesky solver(A);
+  ASSERT_EQ(solver.info(), Eigen::Success);
+  const Vertex_matrix X = solver.solve(B);
+  EXPECT_LT(relative_residual(A, X, B), 1e-12);
+  for (Eigen::Index c = 0; c < 3; ++c) {
+    const Eigen::VectorXd column = solver.solve(Eigen::VectorXd(B.col(c)));
+    EXPECT_TRUE(X.col(c) == column) << "column " << c << " differs from its own solve";
+  }
+}
+
 TEST(SparseCholesky, KeepsTheOrderingThatPredictsFewerFlopsOnLargeSystems) {
   // two differently scaled copies of a 40962-vertex sphere's metric: above compare_orderings_from
   const SMF::Sparse_matrix A1 = h1_metric(6, 0.01);

@@ -251,6 +251,32 @@ TEST(SpectralStart, MatchFromTheSpectralStartEndsCloserOnAStronglyBentPosePair) 
   EXPECT_LT(rms_spectral, 1.25 * rms_start) << "the flows lose what the start found";
 }
 
+TEST(SpectralStart, BothComparedStartsTakeTheSpectralBudgetPerStage) {
+  const fixtures::Matrices m = mirror_symmetric_shape(2);
+  std::vector<int> perm;
+  fixtures::Matrices moved = shuffled(m, perm, 3);
+  moved.V.col(1) *= 1.1;  // a little stretched, so that every stage has somewhere to go
+  const fixtures::Mesh target = fixtures::to_mesh(moved);
+  auto iterations_with = [&](int spectral_budget, SMM::Matching_initialization init) {
+    fixtures::Mesh template_mesh = fixtures::to_mesh(m);
+    SMM::Matching_options options;
+    options.levels = 1;
+    options.initialization = init;
+    options.iterations_per_stage = 300;
+    options.spectral_iterations_per_stage = spectral_budget;
+    options.implicit_iterations = 0;
+    SMF::Quasi_rigid_prior prior;
+    const SMM::Matching_result r = SMM::match_meshes(template_mesh, target, prior, options);
+    EXPECT_TRUE(r.ok()) << SMF::to_string(r.status);
+    return r.iterations;
+  };
+  const int stages = int(SMM::Matching_options().stages.size());
+  const int plain = iterations_with(3, SMM::Matching_initialization::plain);
+  EXPECT_GT(plain, 3 * stages) << "the plain start keeps iterations_per_stage";
+  // whichever start is kept, its stages had 3 steps each at most
+  EXPECT_LE(iterations_with(3, SMM::Matching_initialization::spectral), 3 * stages);
+}
+
 TEST(SpectralStart, MeshesItCannotTakeFallBackToThePlainStartAndBadSettingsAreRefused) {
   const fixtures::Matrices two = two_spheres();
   fixtures::Mesh template_mesh = fixtures::to_mesh(two), target = fixtures::to_mesh(two);

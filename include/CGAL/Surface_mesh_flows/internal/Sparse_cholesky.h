@@ -126,7 +126,9 @@ public:
   /// The columns of `b` are solved concurrently (with TBB) from `concurrent_columns_from` rows,
   /// with the results of a sequential solve, bit for bit. Measured: the volume-controlled
   /// fairing step of a 40K-vertex cortical surface, whose GMRES products are three-column
-  /// solves, 21% faster; the three-column solve alone (bench_sparse_cholesky) 0-15%.
+  /// solves, 21% faster; the three-column solve alone (bench_sparse_cholesky) 0-15%. Smaller
+  /// systems solve in a fraction of a millisecond (0.17 ms at 2775 rows), where tasks would
+  /// cost about as much as they save.
   template <class Rhs>
   Eigen::Matrix<double, Eigen::Dynamic, Rhs::ColsAtCompileTime> solve(const Eigen::MatrixBase<Rhs>& b) const {
     if (b.cols() == 1 || b.rows() < concurrent_columns_from) return solve_sequentially(b);
