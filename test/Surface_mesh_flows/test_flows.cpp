@@ -220,6 +220,70 @@ TEST(Flows, SelfIntersectionGuardFindsThePairsPolygonMeshProcessingFinds) {
   EXPECT_GE(states_with_pairs, 15u);  // the sheets do pass through each other
 }
 
+TEST(Flows, SelfIntersectionGuardFindsTheFoldsOfNeighbouringFaces) {
+  // A sphere under growing vertex noise: its fans fold (faces sharing a vertex or an edge
+  // meet), which the guard's fan certificate must not hide. At every state it reports exactly
+  // PMP's pairs, and some of them are pairs of neighbouring faces.
+  const fixtures::Matrices m = fixtures::icosphere(3);
+  std::mt19937 random(11);
+  SMF::internal::Self_intersection_guard guard(m.V, m.F);
+  ASSERT_EQ(guard.initial_intersections(), 0u);
+  auto neighbours = [&](const std::pair<int, int>& p) {
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        if (m.F(p.first, a) == m.F(p.second, b)) return true;
+    return false;
+  };
+  std::size_t neighbour_pairs = 0;
+  for (int t = 1; t <= 24; ++t) {
+    std::normal_distribution<double> noise(0, 0.004 * t);  // up to about half an edge length
+    fixtures::Matrices state = m;
+    for (Eigen::Index i = 0; i < m.V.rows(); ++i)
+      for (int k = 0; k < 3; ++k) state.V(i, k) += noise(random);
+    const auto expected = pmp_intersecting_pairs(state);
+    EXPECT_EQ(guard.creates_new_intersection(state.V), !expected.empty()) << "state " << t;
+    EXPECT_EQ(guard.new_pairs(), expected) << "state " << t;
+    neighbour_pairs += std::size_t(std::count_if(expected.begin(), expected.end(), neighbours));
+  }
+  EXPECT_GE(neighbour_pairs, 10u);
+}
+
+TEST(Flows, SelfIntersectionGuardFollowsAFlowOfShortenedTrials) {
+  // As the explicit flow uses it: from each accepted state a full trial, then a halved one,
+  // which is accepted. The candidate list renewed at the accepted state must hold for both
+  // trials: each reports exactly PMP's pairs that the accepted state did not have. The upper
+  // sheet of a flat ellipsoid sinks through the lower one, with noise.
+  fixtures::Matrices m = fixtures::icosphere(3);
+  m.V.col(2) *= 0.1;
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0, 0.002);
+  SMF::internal::Self_intersection_guard guard(m.V, m.F);
+  fixtures::Matrices accepted = m, trial = m;
+  std::vector<std::pair<int, int>> accepted_pairs;
+  std::size_t trials_with_new_pairs = 0;
+  for (int t = 0; t < 8; ++t) {
+    Vertex_matrix step(m.V.rows(), 3);
+    for (Eigen::Index i = 0; i < step.rows(); ++i)
+      for (int k = 0; k < 3; ++k) step(i, k) = noise(random) - (k == 2 && m.V(i, 2) > 0.02 ? 0.1 : 0.0);
+    for (double s : {1.0, 0.5}) {
+      trial.V = accepted.V + s * step;
+      std::vector<std::pair<int, int>> expected;
+      const auto now = pmp_intersecting_pairs(trial);
+      std::set_difference(now.begin(), now.end(), accepted_pairs.begin(), accepted_pairs.end(),
+                          std::back_inserter(expected));
+      EXPECT_EQ(guard.creates_new_intersection(trial.V), !expected.empty()) << "step " << t << " at " << s;
+      EXPECT_EQ(guard.new_pairs(), expected) << "step " << t << " at " << s;
+      trials_with_new_pairs += !expected.empty();
+      if (s == 0.5) {
+        guard.accept_last_checked();
+        accepted = trial;
+        accepted_pairs = now;
+      }
+    }
+  }
+  EXPECT_GE(trials_with_new_pairs, 10u);
+}
+
 TEST(Flows, SelfIntersectionGuardToleratesOnlyPairsTheFlowHasNotSeparated) {
   // Tolerated at the start, a pair the accepted states have separated is new again.
   fixtures::Matrices m = fixtures::icosphere(3);
@@ -237,41 +301,52 @@ TEST(Flows, SelfIntersectionGuardToleratesOnlyPairsTheFlowHasNotSeparated) {
   EXPECT_EQ(guard.new_pairs(), pmp_intersecting_pairs(crossed));
 }
 
-TEST(Flows, GuardedFlowCanHoldContactsAndMoveTheRest) {
-  // The upper sheet of a flat ellipsoid is pulled down through the lower one where x > 0 and
-  // lifted where x < 0. Guarded, the sheets only touch, and the lifted half away from the
-  // pressed one still gets to its targets: a contact holds the faces about to meet, not the
-  // whole step.
+TEST(Flows, GuardedFlowAnswersContactsLocally) {
+  // The upper sheet of a flat ellipsoid is pulled down through the lower one where x > 0 (and
+  // along x, tangentially) and lifted where x < 0. Guarded, the sheets only touch, and the
+  // lifted half away from the pressed one still gets to its targets: a contact constrains the
+  // faces about to meet, not the whole step. Sliding also lets the pressed faces follow the
+  // tangential pull along the lower sheet, which holding them does not.
   fixtures::Matrices m = fixtures::icosphere(3);
   m.V.col(2) *= 0.1;
   Vertex_matrix target = m.V;
-  std::vector<Eigen::Index> lifted;
+  std::vector<Eigen::Index> lifted, pressed;
+  const double pull = 0.05;
   for (Eigen::Index i = 0; i < m.V.rows(); ++i)
     if (m.V(i, 2) > 0.02) {
       if (m.V(i, 0) > 0) {
         target(i, 2) -= 0.5;
+        target(i, 0) += pull;
+        if (m.V(i, 0) > 0.3) pressed.push_back(i);
       } else {
         target(i, 2) += 0.3;
         if (m.V(i, 0) < -0.3) lifted.push_back(i);
       }
     }
-  auto run = [&](bool hold_contacts) {
+  struct Outcome { double worst_lift_error, mean_slide; };
+  auto run = [&](SMF::Contact_response response) {
     Discrete_geometry g(m.V, m.F);
     const auto energy = SMF::Point_constraint_energy::all_vertices(target, g.mass());
     SMF::L2_prior prior;
     SMF::Flow_options options;
     options.relative_energy_tolerance = 0;  // the pressed half's energy dominates the change
-    options.hold_contacts = hold_contacts;
+    options.contact_response = response;
     const SMF::Flow_result r = SMF::explicit_euler_flow(
         g, energy, prior, options, CGAL::parameters::number_of_iterations(100).do_self_intersection_tests(true));
     EXPECT_TRUE(pmp_intersecting_pairs({g.positions(), g.faces()}).empty());
     EXPECT_LT(r.final_energy, r.initial_energy);
-    double worst = 0;
-    for (Eigen::Index i : lifted) worst = std::max(worst, (g.positions().row(i) - target.row(i)).norm());
-    return worst;
+    Outcome o{0, 0};
+    for (Eigen::Index i : lifted) o.worst_lift_error = std::max(o.worst_lift_error, (g.positions().row(i) - target.row(i)).norm());
+    for (Eigen::Index i : pressed) o.mean_slide += (g.positions()(i, 0) - m.V(i, 0)) / double(pressed.size());
+    return o;
   };
-  EXPECT_LT(run(true), 1e-3) << "of a lift of 0.3";
-  EXPECT_GT(run(false), 1e-2) << "shortening the whole step at the contact stops the lift too";
+  const Outcome slide = run(SMF::Contact_response::slide), hold = run(SMF::Contact_response::hold),
+                shorten = run(SMF::Contact_response::shorten_step);
+  EXPECT_LT(slide.worst_lift_error, 1e-3) << "of a lift of 0.3";
+  EXPECT_LT(hold.worst_lift_error, 1e-3);
+  EXPECT_GT(shorten.worst_lift_error, 1e-2) << "shortening the whole step at the contact stops the lift too";
+  EXPECT_GT(slide.mean_slide, 0.2 * pull) << "held " << hold.mean_slide;
+  EXPECT_GT(slide.mean_slide, 2 * hold.mean_slide);
 }
 
 TEST(Fairing, SphereShrinksAtTheAnalyticMeanCurvatureFlowRate) {

@@ -68,12 +68,12 @@ TEST(MatchMeshes, RefinedDetailPokingThroughIsSmoothedOutLocally) {
   using Guard = SMF::internal::Self_intersection_guard;
   ASSERT_FALSE(Guard::intersecting_pairs(X, m.F).empty());
   Vertex_matrix smoothed = X;
-  EXPECT_EQ(SMM::internal::smooth_out_new_intersections(smoothed, m.F, {}), 0u);
+  EXPECT_EQ(SMM::internal::smooth_out_new_intersections(smoothed, m.F, m.V), 0u);
   EXPECT_TRUE(Guard::intersecting_pairs(smoothed, m.F).empty());
   for (Eigen::Index i = 0; i < X.rows(); ++i)
     if ((m.V.row(i) - m.V.row(top)).norm() > 0.8) EXPECT_EQ(smoothed.row(i), X.row(i)) << "vertex " << i;
   Vertex_matrix kept = X;
-  EXPECT_EQ(SMM::internal::smooth_out_new_intersections(kept, m.F, Guard::intersecting_pairs(X, m.F)), 0u);
+  EXPECT_EQ(SMM::internal::smooth_out_new_intersections(kept, m.F, X), 0u);
   EXPECT_EQ(kept, X);
 }
 

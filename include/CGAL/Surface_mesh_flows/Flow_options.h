@@ -10,6 +10,11 @@ namespace Surface_mesh_flows {
 /// Package-specific settings of the integrators. The standard ones come as CGAL named
 /// parameters: `number_of_iterations` (default 1000), `visitor` (default none),
 /// `do_self_intersection_tests` (default false), `sparse_linear_solver`.
+/// How an explicit step answers a contact (faces that would meet): `slide` removes the normal
+/// motion of the contact's vertices (along their vertex normals), and holds still those still
+/// meeting; `hold` holds them still at once; `shorten_step` shortens the whole step.
+enum class Contact_response { slide, hold, shorten_step };
+
 struct Flow_options {
   /// Explicit: first trial step (later steps adapt). Implicit: nominal step, restored after
   /// any shortening. 0 = automatic: the step whose largest vertex displacement is
@@ -25,12 +30,10 @@ struct Flow_options {
   double step_shrink = 0.5;   ///< factor applied to dt when a trial step is refused
   double step_growth = 2.0;   ///< factor applied to dt after an accepted explicit step
   int max_step_reductions = 50;  ///< refusals in a row before the flow reports `stalled`
-  /// Explicit steps with `do_self_intersection_tests`: a trial refused only because faces
-  /// would meet is retried at the same length with their vertices held still (up to 8 times
-  /// a step), so that a contact does not shorten the step of the whole surface. Off by default:
-  /// on the articulated hand of match_meshes' demo the held vertices bend rigid parts and the
-  /// match ends farther from the answer (2.7% against 1.3% correspondence RMS).
-  bool hold_contacts = false;
+  /// Explicit steps with `do_self_intersection_tests`: what a trial refused only because faces
+  /// would meet is retried with (up to 8 times a step, at the same length) before the step of
+  /// the whole surface is shortened.
+  Contact_response contact_response = Contact_response::slide;
   /// Implicit steps: refuse (and shorten) a step that increases the energy.
   bool require_energy_decrease = true;
   /// Iterative solves of implicit steps (CG of matrix-free priors, GMRES of priors with a

@@ -3,6 +3,7 @@
 #define CGAL_SURFACE_MESH_FLOWS_EXPLICIT_EULER_FLOW_H
 
 #include <CGAL/Surface_mesh_flows/internal/Flow_driver.h>
+#include <CGAL/Surface_mesh_flows/vertex_normals.h>
 
 #include <algorithm>
 #include <vector>
@@ -14,9 +15,10 @@ namespace Surface_mesh_flows {
 ///   X' = X - dt (ML)^-1 dE/dX(X)
 /// with step control on the energy: a trial step is shortened (dt *= step_shrink) until
 /// E(X') <= E(X) - armijo dt ||grad_L E||_L^2 (and, with `do_self_intersection_tests`, until it
-/// creates no new self-intersection; with `Flow_options::hold_contacts` a trial refused only
-/// for that is retried at the same length with the vertices of the faces that would meet held
-/// still); a step that does not decrease the energy is never taken.
+/// creates no new self-intersection; a trial refused only for that is first retried at the same
+/// length with the vertices of the faces that would meet constrained, as
+/// `Flow_options::contact_response` says: sliding along their normals' planes, then held); a step
+/// that does not decrease the energy is never taken.
 /// After a step accepted at its first trial length dt grows by step_growth. A prior with
 /// `move(X, v, dt, X')` replaces X - dt v (the quasi-rigid prior applies its rigid part as an
 /// exact rigid motion). An energy with `update(g)` is updated at each accepted state (the
@@ -39,8 +41,10 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
   internal::Flow_driver<NamedParameters> driver(geometry, options, np);
   Flow_result& result = driver.result();
   Vertex_matrix X = geometry.positions(), dE, velocity, trial;
-  std::vector<char> held(static_cast<std::size_t>(X.rows()), 0);
-  const int max_contact_holds = options.hold_contacts ? 8 : 0;
+  std::vector<char> constraint(static_cast<std::size_t>(X.rows()), 0);  // 0 free, 1 slides, 2 held
+  Vertex_matrix normals;  // at X, for sliding vertices
+  const bool slide = options.contact_response == Contact_response::slide;
+  const int max_contact_retries = options.contact_response == Contact_response::shorten_step ? 0 : 8;
   double E = energy.value(geometry);
   if (!driver.start(E)) return result;
   double dt = options.time_step;
@@ -64,17 +68,24 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
       break;
     }
     if (dt <= 0) dt = driver.automatic_step(geometry, velocity);
-    bool accepted = false, held_any = false;
-    int reductions = 0, holds = 0;
+    bool accepted = false, constrained = false;
+    int reductions = 0, retries = 0;
     double trial_energy = E;
-    std::fill(held.begin(), held.end(), 0);
+    std::fill(constraint.begin(), constraint.end(), 0);
     for (; reductions <= options.max_step_reductions && !accepted; ++reductions) {
       internal::move_along(prior, X, velocity, dt, trial);
-      if (held_any)
-        for (Eigen::Index i = 0; i < X.rows(); ++i)
-          if (held[std::size_t(i)]) trial.row(i) = X.row(i);
-      // the first-order decrease of the step; with held vertices, of what moves
-      const double decrease = held_any ? (dE.array() * (X - trial).array()).sum() : dt * slope;
+      if (constrained)
+        for (Eigen::Index i = 0; i < X.rows(); ++i) {
+          const char c = constraint[std::size_t(i)];
+          if (c == 2) {
+            trial.row(i) = X.row(i);
+          } else if (c == 1) {
+            const Eigen::RowVector3d d = trial.row(i) - X.row(i);
+            trial.row(i) -= d.dot(normals.row(i)) * normals.row(i);
+          }
+        }
+      // the first-order decrease of the step; with constrained vertices, of what moves
+      const double decrease = constrained ? (dE.array() * (X - trial).array()).sum() : dt * slope;
       geometry.set_positions(trial);
       trial_energy = energy.value(geometry);
       const bool decreases =
@@ -82,10 +93,12 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
       accepted = decreases && driver.guard_accepts(trial, geometry.faces());
       if (!accepted) {
         ++result.rejected_steps;
-        // holds only for a trial the guard alone refused
-        if (decreases && holds < max_contact_holds && driver.hold_contact_vertices(held, geometry.faces())) {
-          held_any = true;  // the same length again, the faces about to meet held still
-          ++holds;
+        // constrains only for a trial the guard alone refused
+        if (decreases && retries < max_contact_retries &&
+            driver.constrain_contact_vertices(constraint, geometry.faces(), slide)) {
+          if (slide && !constrained) normals = vertex_normals(X, geometry.faces());
+          constrained = true;  // the same length again, the faces about to meet constrained
+          ++retries;
           --reductions;
         } else {
           dt *= options.step_shrink;
@@ -101,8 +114,8 @@ Flow_result explicit_euler_flow(Discrete_geometry& geometry, const Energy& energ
     const double old_energy = E;
     E = trial_energy;
     const bool full_step = reductions == 1;
-    // a step with held vertices says little of convergence: most of the change may be held back
-    if (driver.accept(X, old_energy, E, dt, result.final_gradient_norm, full_step && !held_any)) break;
+    // a constrained step says little of convergence: most of the change may be held back
+    if (driver.accept(X, old_energy, E, dt, result.final_gradient_norm, full_step && !constrained)) break;
     if (full_step) dt *= options.step_growth;  // grow only when the last length was accepted
   }
   result.final_energy = E;

@@ -667,9 +667,7 @@ Matching_result match_meshes(TriangleMesh& template_mesh, const TriangleMesh& ta
     X = k > 0 ? template_levels.refine(k, level.positions()) : level.positions();
     if (k > 0 && guarded) {  // the refinement is no flow step: its new intersections are smoothed out
       const SMF::Vertex_matrix& finer_rest = k > 1 ? template_levels.positions(k - 1) : rest.positions();
-      internal::smooth_out_new_intersections(
-          X, template_levels.faces(k - 1),
-          SMF::internal::Self_intersection_guard::intersecting_pairs(finer_rest, template_levels.faces(k - 1)));
+      internal::smooth_out_new_intersections(X, template_levels.faces(k - 1), finer_rest);
     }
   }
   const auto correspondence = std::chrono::steady_clock::now();

@@ -143,17 +143,21 @@ public:
     return !refused_for_contact_;
   }
 
-  /// After a refusal by the guard: marks in `held` the vertices of the faces that would have
-  /// met, and returns whether any was not marked yet (a retry with them held still can pass).
-  bool hold_contact_vertices(std::vector<char>& held, const Face_matrix& F) const {
+  /// After a refusal by the guard: raises in `constraint` (0 free, 1 sliding, 2 held) the
+  /// vertices of the faces that would have met, by one level when `slide_first`, else to held;
+  /// returns whether any was raised (a retry can then pass).
+  bool constrain_contact_vertices(std::vector<char>& constraint, const Face_matrix& F, bool slide_first) const {
     if (!refused_for_contact_) return false;
+    std::vector<char> raised(constraint.size(), 0);
     bool grew = false;
     for (const auto& pair : guard_->new_pairs())
       for (int f : {pair.first, pair.second})
         for (int k = 0; k < 3; ++k) {
-          char& h = held[std::size_t(F(f, k))];
-          grew = grew || !h;
-          h = 1;
+          const std::size_t v = std::size_t(F(f, k));
+          if (raised[v] || constraint[v] == 2) continue;
+          raised[v] = 1;
+          constraint[v] = slide_first ? char(constraint[v] + 1) : char(2);
+          grew = true;
         }
     return grew;
   }

@@ -15,15 +15,20 @@ namespace CGAL {
 namespace Surface_mesh_matching {
 namespace internal {
 
-/// Smooths X around its intersecting face pairs that are not in `tolerated` (sorted, as
-/// `Self_intersection_guard::intersecting_pairs` gives them), over the pairs' vertices and two
-/// rings around them, for at most `rounds` rounds. Returns the number of new pairs left.
+/// Smooths X around its intersecting face pairs that (X, F) did not have at `tolerated_at`,
+/// over the pairs' vertices and the rings around them (two, one more every 8 rounds a pair
+/// persists), for at most `rounds` rounds. Returns the number of new pairs left.
 inline std::size_t smooth_out_new_intersections(Surface_mesh_flows::Vertex_matrix& X,
                                                 const Surface_mesh_flows::Face_matrix& F,
-                                                const std::vector<std::pair<int, int>>& tolerated,
-                                                int rounds = 20) {
+                                                const Surface_mesh_flows::Vertex_matrix& tolerated_at,
+                                                int rounds = 80) {
   using Guard = Surface_mesh_flows::internal::Self_intersection_guard;
-  std::vector<Guard::Face_pair> created = Guard::created_pairs(X, F, tolerated);
+  Guard guard(tolerated_at, F);  // one guard for all rounds: its candidates outlast the small moves
+  auto created_pairs = [&] {
+    guard.creates_new_intersection(X);
+    return guard.new_pairs();
+  };
+  std::vector<Guard::Face_pair> created = created_pairs();
   if (created.empty()) return 0;
   std::vector<std::vector<int>> neighbours(static_cast<std::size_t>(X.rows()));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -36,7 +41,7 @@ inline std::size_t smooth_out_new_intersections(Surface_mesh_flows::Vertex_matri
     for (const Guard::Face_pair& p : created)
       for (int f : {p.first, p.second})
         for (int k = 0; k < 3; ++k) region[std::size_t(F(f, k))] = 1;
-    for (int ring = 0; ring < 2; ++ring) {
+    for (int ring = 0; ring < 2 + round / 8; ++ring) {
       std::vector<char> grown = region;
       for (std::size_t i = 0; i < region.size(); ++i)
         if (region[i])
@@ -50,7 +55,7 @@ inline std::size_t smooth_out_new_intersections(Surface_mesh_flows::Vertex_matri
       for (int j : neighbours[i]) mean += before.row(j);
       X.row(Eigen::Index(i)) = 0.5 * (before.row(Eigen::Index(i)) + mean / double(neighbours[i].size()));
     }
-    created = Guard::created_pairs(X, F, tolerated);
+    created = created_pairs();
   }
   return created.size();
 }
