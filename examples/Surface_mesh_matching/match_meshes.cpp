@@ -353,7 +353,8 @@ int main(int argc, char** argv) {
          {"correspondence", "FILE", "per template vertex: target face, barycentric coordinates, point"},
          {"frames", "DIR", "write the template after every accepted step as DIR/frame_NNNNN.off"},
          {"self-intersection-tests", "", "refuse flow steps that create self-intersecting face pairs the template\n"
-                                         "did not have (exact predicates; the report counts those created either way)"}});
+                                         "did not have (exact predicates; faces about to meet slide along each other,\n"
+                                         "else the step is shortened; the report counts pairs created either way)"}});
     args.parse(argc, argv);
     if (args.help_requested()) {
       args.print_help(std::cout);
