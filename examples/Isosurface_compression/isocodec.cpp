@@ -50,7 +50,9 @@ const char* description =
     "decoding may start. MESH and\n"
     "PATTERN: .off, .obj, .ply or .stl; PATTERN may hold one %d-style field (e.g.\n"
     "frame_%03d.off) replaced by the frame number. Coordinates: voxel index times spacing.\n"
-    "Steps are in voxels. demo: encodes a generated time-varying sequence both ways, decodes\n"
+    "Steps are in voxels. info: the stream's grid, then per frame (coding order) its type, sizes,\n"
+    "steps and, for P- and B-frames, their block-motion leaves (with a vector, affine) and unit\n"
+    "blocks (predicted, in affine leaves), read from the stream alone; the totals last. demo: encodes a generated time-varying sequence both ways, decodes\n"
     "it and prints the gain of motion prediction over frame-by-frame coding.";
 
 const char* type_letter(ic::Frame_type t) {
@@ -393,9 +395,17 @@ int info(const std::vector<std::string>& files) {
             << (h.inside == ic::Inside::above ? "above" : "below") << " the isovalue\n"
             << "frames: " << s.frames.size() << " (coding order)\n";
   const std::vector<std::size_t> display = ic::display_indices(s.frames);
+  ic::Motion_statistics total;
+  std::size_t predicted_frames = 0;
   for (std::size_t i = 0; i < s.frames.size(); ++i) {
     const auto& f = s.frames[i];
     const bool p = f.type != ic::Frame_type::intra;
+    ic::Motion_statistics m;
+    try {
+      m = ic::motion_statistics(h, f);
+    } catch (const ic::Corrupt_stream& e) {
+      throw Bad_input("isocodec: " + files[0] + ": frame " + std::to_string(display[i]) + ": " + e.what());
+    }
     const std::size_t conn = f.sections[0].size() + f.sections[1].size();
     const double v = std::max<double>(1, f.vertex_count);
     const std::size_t flips = f.sections.back().size();
@@ -406,12 +416,25 @@ int info(const std::vector<std::string>& files) {
               << f.vertex_count << " vertices, connectivity " << conn << " B (" << std::setprecision(4)
               << 8 * conn / v << " bits/vertex)";
     if (p)
-      std::cout << ", motion " << f.sections[2].size() + f.sections[3].size() << " B";
+      std::cout << ", motion " << f.sections[2].size() + f.sections[3].size() << " B (" << m.leaves << " leaves, "
+                << m.motion_leaves << " with a vector, affine leaves " << m.affine_leaves << "; unit blocks "
+                << m.blocks << ", predicted " << m.predicted_blocks << ", in affine leaves " << m.affine_blocks << ")";
     std::cout << ", geometry " << geometry << " B (" << 8 * double(geometry) / v << " bits/vertex, ";
     if (p) std::cout << "predicted " << f.sections[4].size() << " B, unpredicted " << f.sections[5].size() << " B, ";
     std::cout << "triangulation " << flips << " B), steps " << f.normal_step << " normal / "
               << f.tangential_step << " tangential\n";
+    predicted_frames += p;
+    total.blocks += m.blocks;
+    total.predicted_blocks += m.predicted_blocks;
+    total.affine_blocks += m.affine_blocks;
+    total.leaves += m.leaves;
+    total.motion_leaves += m.motion_leaves;
+    total.affine_leaves += m.affine_leaves;
   }
+  std::cout << "motion of the " << predicted_frames << " P- and B-frames: " << total.leaves << " leaves, "
+            << total.motion_leaves << " with a vector, affine leaves " << total.affine_leaves << "; unit blocks "
+            << total.blocks << ", predicted " << total.predicted_blocks << ", in affine leaves " << total.affine_blocks
+            << "\n";
   return 0;
 }
 

@@ -92,6 +92,34 @@ Component_errors component_errors(const ic::Signed_field& field, const ic::Decod
   return worst;
 }
 
+// What the stream's motion sections hold, read without the reference frames
+// (Motion_statistics.h, `isocodec info`), equals what the encoder reported for each frame;
+// leaves and their subsets are ordered. Returns the affine leaves of the P- and B-frames.
+std::size_t expect_motion_statistics_as_encoded(const ic::Encoded_stream& e) {
+  const ic::Stream_contents s = ic::read_stream(e.bytes.data(), e.bytes.size());
+  EXPECT_EQ(s.frames.size(), e.frames.size());
+  std::size_t affine_leaves = 0;
+  for (std::size_t i = 0; i < s.frames.size() && i < e.frames.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i) + " (coding order)");
+    const ic::Motion_statistics m = ic::motion_statistics(s.header, s.frames[i]);
+    const ic::Frame_statistics& f = e.frames[i];
+    EXPECT_EQ(m.blocks, f.blocks);
+    EXPECT_EQ(m.predicted_blocks, f.predicted_blocks);
+    EXPECT_EQ(m.backward_blocks, f.backward_blocks);
+    EXPECT_EQ(m.bidirectional_blocks, f.bidirectional_blocks);
+    EXPECT_EQ(m.affine_blocks, f.affine_blocks);
+    EXPECT_LE(m.affine_leaves, m.motion_leaves);
+    EXPECT_LE(m.motion_leaves, m.leaves);
+    EXPECT_LE(m.leaves, m.blocks);
+    EXPECT_LE(m.affine_leaves, m.affine_blocks);
+    EXPECT_EQ(m.affine_leaves > 0, m.affine_blocks > 0);
+    if (f.type == ic::Frame_type::intra) EXPECT_EQ(m.leaves, 0u);
+    else EXPECT_GT(m.leaves, 0u);
+    affine_leaves += m.affine_leaves;
+  }
+  return affine_leaves;
+}
+
 std::vector<std::uint8_t> with_checksum(std::vector<std::uint8_t> bytes) {
   const std::uint32_t crc = ic::internal::crc32_of(bytes.data(), bytes.size() - 4);
   std::memcpy(bytes.data() + bytes.size() - 4, &crc, 4);
@@ -482,10 +510,12 @@ TEST(TimeVarying, AffineLeavesRoundTripOnAShearedShapeAndBeatTranslations) {
     expect_exact_connectivity_and_bounded_geometry(seq, i, decoded[i], s.frames[i]);
   }
   EXPECT_GT(affine, 0u) << "no affine leaf on a sheared shape";
+  EXPECT_GT(expect_motion_statistics_as_encoded(s), 0u);
   options.motion.affine_motion = false;
   const ic::Encoded_stream translations = ic::encode_isosurfaces(frames_of(seq), seq.inside, options);
   EXPECT_LT(s.bytes.size(), translations.bytes.size());
   for (const auto& f : translations.frames) EXPECT_EQ(f.affine_blocks, 0u);
+  EXPECT_EQ(expect_motion_statistics_as_encoded(translations), 0u);
 }
 
 // Decodes a stream from frame `first` (coding order) in display order.
@@ -552,6 +582,7 @@ TEST(BFrames, AffineLeavesRoundTripOnAShearedShape) {
       if (f.type == ic::Frame_type::bidirectional) affine += f.affine_blocks;
     }
     EXPECT_GT(affine, 0u) << "no affine leaf in the B-frames of a sheared shape";
+    EXPECT_GT(expect_motion_statistics_as_encoded(s), 0u);
     const auto decoded = decode_displayed(s.bytes);
     ASSERT_EQ(decoded.size(), seq.volumes.size());
     for (std::size_t i = 0; i < decoded.size(); ++i) {
@@ -779,6 +810,7 @@ TEST(TimeVarying, PredictedSignContextsShrinkTheConnectivityOfMovingBlobs) {
         EXPECT_EQ(f.type, &f == &s.frames[0] ? ic::Frame_type::intra : ic::Frame_type::predicted);
         if (f.type == ic::Frame_type::predicted) connectivity[contexts] += f.connectivity_bytes();
       }
+      expect_motion_statistics_as_encoded(s);  // the motion read after either connectivity coding
       decoded[contexts] = decode_all(s.bytes);
     }
     EXPECT_LT(double(connectivity[1]), 0.8 * double(connectivity[0]));
@@ -1066,6 +1098,14 @@ TEST(TimeVarying, HostilePFramesNeverCrashTheDecoder) {
         for (double x : p) ASSERT_TRUE(std::isfinite(x));
     } catch (const ic::Corrupt_stream&) {
       ++refused;
+    }
+    try {  // what `isocodec info` reads of the frame: refused or within its counts
+      const ic::Motion_statistics m = ic::motion_statistics(bad.header, bad.frames[index]);
+      EXPECT_LE(m.affine_leaves, m.motion_leaves);
+      EXPECT_LE(m.motion_leaves, m.leaves);
+      EXPECT_LE(m.leaves, m.blocks);
+      EXPECT_LE(m.predicted_blocks, m.blocks);
+    } catch (const ic::Corrupt_stream&) {
     }
   }
   EXPECT_GT(refused, 0u);

@@ -52,6 +52,41 @@ expect(0 info mp_b.isoc)
 expect(0 decode mp_b.isoc -o mp_b_%d.off)
 expect(0 demo --sequence merging --size 33 --frames 4 --b-frames 1)
 expect(0 decode demo.isoc -o demo_%d.off)
+# info reads the block-motion leaves from the stream alone: the deforming metaballs (2 voxels
+# per frame, P-frames) coded with affine motion have affine leaves, with translations none.
+expect(0 demo --sequence deforming-2 --size 41 --frames 3 --motion affine -o deforming_affine.isoc)
+expect(0 demo --sequence deforming-2 --size 41 --frames 3 --motion translation -o deforming_translation.isoc)
+foreach(motion affine translation)
+  execute_process(COMMAND ${TOOL} info deforming_${motion}.isoc RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err WORKING_DIRECTORY ${DIR})
+  string(REGEX MATCH "motion of the ([0-9]+) P- and B-frames: ([0-9]+) leaves, ([0-9]+) with a vector, affine leaves ([0-9]+)"
+         total "${out}")
+  if(NOT rc EQUAL 0 OR NOT total)
+    message(SEND_ERROR "isocodec info deforming_${motion}.isoc: exit ${rc}, no motion totals\n${out}${err}")
+    continue()
+  endif()
+  set(frames ${CMAKE_MATCH_1})
+  set(leaves ${CMAKE_MATCH_2})
+  set(affine ${CMAKE_MATCH_4})
+  # The per-frame affine leaves add up to the total.
+  string(REGEX MATCHALL "\nframe [0-9]+: [PB]-frame[^\n;]*, affine leaves [0-9]+" lines "${out}")
+  set(sum 0)
+  foreach(line IN LISTS lines)
+    string(REGEX MATCH "affine leaves ([0-9]+)$" x "${line}")
+    math(EXPR sum "${sum} + ${CMAKE_MATCH_1}")
+  endforeach()
+  list(LENGTH lines counted)
+  if(frames LESS 1 OR leaves LESS 1 OR NOT counted EQUAL frames OR NOT sum EQUAL affine)
+    message(SEND_ERROR "isocodec info deforming_${motion}.isoc: ${frames} P- and B-frames, ${leaves} leaves, "
+                       "${counted} frame lines, their affine leaves ${sum} against the total ${affine}\n${out}")
+  elseif(motion STREQUAL "affine" AND NOT affine GREATER 0)
+    message(SEND_ERROR "--motion affine on the deforming metaballs: info reports no affine leaf\n${out}")
+  elseif(motion STREQUAL "translation" AND NOT affine EQUAL 0)
+    message(SEND_ERROR "--motion translation: info reports ${affine} affine leaves\n${out}")
+  else()
+    message(STATUS "ok: --motion ${motion}: info reports ${affine} affine of ${leaves} leaves in ${frames} P- and B-frames")
+  endif()
+endforeach()
 file(READ ${DIR}/mp.json report)
 foreach(key "\"mode\": \"mp\"" "\"p_frames\"" "\"motion_bytes\"" "\"predicted_geometry_bytes\""
         "\"unpredicted_geometry_bytes\"" "\"predicted_vertex_share\"" "\"i_coding_bytes\""

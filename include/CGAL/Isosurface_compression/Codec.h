@@ -9,7 +9,8 @@
 // after the first is also coded as a P-frame predicted by block motion from the previous
 // decoded frame, and the smaller coding is kept; decode_frame() (Decoder.h) decodes either
 // type, Sequence_decoder (Sequence_decoder.h) a stream in order. Encoder_options.h holds the
-// options, Frame_statistics.h what the encoder reports; internal/ the coding stages.
+// options, Frame_statistics.h what the encoder reports, Motion_statistics.h what a P- or
+// B-frame's motion section holds (read from the stream alone); internal/ the coding stages.
 #ifndef CGAL_ISOSURFACE_COMPRESSION_CODEC_H
 #define CGAL_ISOSURFACE_COMPRESSION_CODEC_H
 
@@ -17,6 +18,7 @@
 #include <CGAL/Isosurface_compression/Encoder.h>
 #include <CGAL/Isosurface_compression/Encoder_options.h>
 #include <CGAL/Isosurface_compression/Frame_statistics.h>
+#include <CGAL/Isosurface_compression/Motion_statistics.h>
 #include <CGAL/Isosurface_compression/Sequence_decoder.h>
 #include <CGAL/Isosurface_compression/Static_decoder.h>
 #include <CGAL/Isosurface_compression/Static_encoder.h>

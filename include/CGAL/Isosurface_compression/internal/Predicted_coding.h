@@ -274,6 +274,45 @@ inline Decoded_frame decode_predicted(const Stream_header& header, const Frame_r
   return out;
 }
 
+/// A P- or B-frame's unit blocks holding vertices (sorted keys), their decoded motion and the
+/// leaves' affine parts and levels.
+struct Decoded_motion_field {
+  std::vector<Cell_key> blocks;
+  std::vector<Block_vectors> motion;
+  Block_gradients gradients;
+};
+
+/// Decodes the motion section of P- or B-frame `record` without its reference frames: with
+/// predicted-sign contexts the connectivity is decoded down to the level whose cells give the
+/// blocks (Motion_compensated_signs::first_level(), the level decode_predicted() decodes the
+/// motion at, which needs no prediction), else in full and the blocks are those of its
+/// vertices. Throws Corrupt_stream as decode_predicted() does. Cost: that connectivity decode
+/// and the motion section's, no vertex.
+inline Decoded_motion_field decode_motion_field(const Stream_header& header, const Frame_record& record) {
+  if (record.type == Frame_type::intra) throw Invalid_input("an I-frame has no motion");
+  const int n = header.exponent;
+  const Prediction_parameters p = Prediction_parameters::read(record.sections[2]);
+  const unsigned count = record.type == Frame_type::bidirectional ? 2 : 1;
+  const Connectivity_streams streams{record.sections[0], record.sections[1]};
+  Decoded_motion_field out;
+  out.gradients = Block_gradients{{}, {}, p.block_size, p.motion_step};
+  if (p.predicted_sign_contexts) {
+    const int level = Motion_compensated_signs::first_level(n, p.block_size);
+    const Decoded_connectivity c = decode_connectivity(streams, n, level, record.vertex_count);
+    out.blocks = Motion_compensated_signs::blocks_of_cells(c.cells, p.block_size);
+  } else {
+    const Decoded_connectivity c = decode_connectivity(streams, n, n, record.vertex_count);
+    std::vector<Cell_key> crossed;
+    for (Cell_key k : c.cells) {
+      const unsigned config = cell_configuration(c.signs, cell_origin(k), 1);
+      if (config != 0 && config != 255) crossed.push_back(k);
+    }
+    out.blocks = vertex_blocks(c.signs, crossed, p.block_size, nullptr);
+  }
+  out.motion = decode_motion(record.sections[3], out.blocks, p.split_levels(), count, p.motion_limit(n), &out.gradients);
+  return out;
+}
+
 }  // namespace internal
 }  // namespace Isosurface_compression
 }  // namespace CGAL
