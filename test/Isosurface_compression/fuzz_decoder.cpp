@@ -16,7 +16,11 @@
 // - a full decode has exactly the declared vertex count, and is deterministic;
 // - every decoded mesh (full or progressive) has finite points inside the grid box (a vertex
 //   lies in its cell up to half a quantization step per axis, at most 0.87 voxel) and
-//   triangles of three distinct, valid vertex indices.
+//   triangles of three distinct, valid vertex indices;
+// - the motion statistics of a frame (Motion_statistics.h, read without its references, as
+//   `isocodec info` does) are refused or ordered (affine leaves <= leaves with a vector <=
+//   leaves <= unit blocks, unit blocks in affine leaves <= predicted ones <= unit blocks), and
+//   zero for an I-frame.
 #include <CGAL/Isosurface_compression/Codec.h>
 
 #include <cmath>
@@ -67,6 +71,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const ic::Frame_record& f : s.frames) {
       try {
         shown += displayed.decode_in_display_order(f).size();
+      } catch (const ic::Corrupt_stream&) {
+      }
+      try {
+        const ic::Motion_statistics m = ic::motion_statistics(s.header, f);
+        assert_invariant(m.affine_leaves <= m.motion_leaves && m.motion_leaves <= m.leaves && m.leaves <= m.blocks &&
+                             m.predicted_blocks <= m.blocks && m.affine_blocks <= m.predicted_blocks,
+                         "motion statistics out of order");
+        assert_invariant(f.type != ic::Frame_type::intra || m.blocks == 0, "motion statistics of an I-frame");
       } catch (const ic::Corrupt_stream&) {
       }
       try {
