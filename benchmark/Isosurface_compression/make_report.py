@@ -6,9 +6,14 @@ Usage: make_report.py RESULTS.json TABLE.md PLOT.png
        make_report.py MOTION_MODELS.json TABLE.md
        make_report.py B_FRAME_MOTION.json TABLE.md
        make_report.py --merge-peers CODEC.json PEERS.json OUT.json
+       make_report.py --replace RESULTS.json RUN.json...
        make_report.py --factor-table PEERS.json RUN.json...
 --merge-peers completes a --codec-only run (CODEC.json) with the Draco and xz points of the
 same surfaces from an earlier run (PEERS.json): they do not depend on the codec.
+--replace writes into RESULTS.json (a --sequences, --b-frames, --motion-models or
+--b-frame-motion results file) the entries of the RUN.json files (runs of the same kind on
+some of its sequences, `--sequence A,B`), each in place of the entry with its name (appended
+where there is none), so that a rerun of some sequences updates their rows only.
 --factor-table prints, per surface and per run (one per tangential factor), the bytes
 Draco/codec at the RMS / Hausdorff distance of Draco at 10 bits (the codec's curve
 interpolated log-log there; "-" where the curve does not reach it), the Draco points read
@@ -310,6 +315,35 @@ def merge_peers(codec_file, peers_file, out_file):
     json.dump(data, open(out_file, "w"), indent=1)
 
 
+def replace_entries(results_file, runs):
+    data = json.load(open(results_file))
+    key = next(k for k in ("b_frame_runs", "b_frame_motion", "sequences") if k in data)
+    for run in runs:
+        for entry in json.load(open(run))[key]:
+            names = [e["name"] for e in data[key]]
+            if entry["name"] in names:
+                data[key][names.index(entry["name"])] = entry
+            else:
+                data[key].append(entry)
+            print(f'make_report.py: {results_file}: {entry["name"]} from {run}')
+    open(results_file, "w").write(compact_json(data, key))
+
+
+def compact_json(data, key):
+    """The results files' layout: an entry's scalars on one line, then each of its point lists
+    with a point per line."""
+    def entry(e):
+        scalars = {k: v for k, v in e.items() if not (isinstance(v, list) and v and isinstance(v[0], dict))}
+        lists = [(k, v) for k, v in e.items() if k not in scalars]
+        head = "    " + json.dumps(scalars)[:-1]
+        body = ",\n".join(f'      "{k}": [\n' + ",\n".join("        " + json.dumps(p) for p in v) + "\n      ]"
+                          for k, v in lists)
+        return head + (",\n" + body + "\n    }" if lists else "}")
+    top = [f'  "{k}": {json.dumps(v)}' for k, v in data.items() if k != key]
+    top.append(f'  "{key}": [\n' + ",\n".join(entry(e) for e in data[key]) + "\n  ]")
+    return "{\n" + ",\n".join(top) + "\n}\n"
+
+
 def ratio_at_draco(codec, draco, bits, metric):
     peer = min(draco, key=lambda p: abs(p["quantization_bits"] - bits))
     b = interpolate(codec, peer[metric], metric)
@@ -340,6 +374,9 @@ def factor_table(peers_file, runs, bits=10):
 def main():
     if sys.argv[1] == "--merge-peers":
         merge_peers(*sys.argv[2:5])
+        return
+    if sys.argv[1] == "--replace":
+        replace_entries(sys.argv[2], sys.argv[3:])
         return
     if sys.argv[1] == "--factor-table":
         sys.stdout.write(factor_table(sys.argv[2], sys.argv[3:]))
