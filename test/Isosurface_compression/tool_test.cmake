@@ -196,6 +196,10 @@ expect(1 frobnicate)
 if(SHARED AND EXISTS ${SHARED}/volumes/mri_static/HeadMRVolume.mhd)
   expect(0 encode ${SHARED}/volumes/mri_static/HeadMRVolume.mhd --isovalues 40,90 -o head.isoc)
   expect(0 decode head.isoc -o head_%d.off)
+  # The normal-only vertex prediction on the head scan: a reference vertex without a normal gave
+  # a NaN vertex, which the decoder refused (encode decodes what it wrote).
+  expect(0 encode ${SHARED}/volumes/mri_static/HeadMRVolume.mhd --isovalues 40,41.714285714285715
+         --vertex-prediction normal -o head_normal.isoc)
   expect(1 encode ${SHARED}/volumes/mri_static/HeadMRVolume.raw --isovalue 40 -o x.isoc)
 endif()
 if(SHARED AND EXISTS ${SHARED}/volumes/mri_4d/pcasl.nii.gz)

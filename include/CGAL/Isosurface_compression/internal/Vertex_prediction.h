@@ -143,7 +143,12 @@ public:
     const Vec3& n2 = reference_.normals()[p.previous_vertex];
     const Vec3 Tb = p.affine ? p.affine->at(b) : p.motion;
     const Vec3 origin{{b[0] + Tb[0], b[1] + Tb[1], b[2] + Tb[2]}};
-    const double plane = dot(n2, minus(x2, origin)) / dot(n2, n);
+    double plane = dot(n2, minus(x2, origin)) / dot(n2, n);
+    // A reference vertex without a normal (n2 = 0 where its quads' normals cancel) gives 0 / 0:
+    // the plane through it is unknown, take the vertex's tangent position (0). (NaN went on to
+    // a NaN vertex that the decoder refuses; finite and infinite values are left as they were,
+    // so every stream that decoded before decodes the same.)
+    if (std::isnan(plane)) plane = 0;
     double best = plane, margin = std::numeric_limits<double>::infinity();
     reference_.for_each_incident_triangle(p.previous_vertex, [&](const std::array<std::uint32_t, 3>& t) {
       // The line origin + s n against triangle t (Moller-Trumbore, barycentric test).
