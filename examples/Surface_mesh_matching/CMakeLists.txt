@@ -8,3 +8,8 @@ foreach(example matching_with_landmarks_example articulated_coarse_to_fine_examp
     add_test(NAME Surface_mesh_matching.${example} COMMAND ${example} ${PROJECT_SOURCE_DIR}/data/matching/capsule.off)
   endif()
 endforeach()
+add_package_executable(label_free_matching_example label_free_matching_example.cpp)
+if(BUILD_TESTING AND EXISTS ${CGAL_SAMPLE_MESH_DIR}/armadillo.off)
+  add_test(NAME Surface_mesh_matching.label_free_matching_example
+           COMMAND label_free_matching_example ${CGAL_SAMPLE_MESH_DIR}/armadillo.off)
+endif()
