@@ -34,11 +34,11 @@ namespace internal {
 /// until, after a common translation, some vertex has moved by half the padding from where the
 /// list was built. A check is then linear in the faces. Faces with collinear vertices have no
 /// plane for the triangle predicates and are not tested.
-/// The pairs sharing a vertex v are tested only where v's fan is not certified embedded: its
-/// faces projected onto the plane normal to v's mean face normal all turn positively about v,
-/// by angles summing to one turn (a closed fan) or less (an open one), so no two of them meet
-/// beyond their shared edges; most fans of a smooth state pass, and this is what makes a check
-/// a fraction of the exact tests of every neighbour pair.
+/// The pairs sharing a vertex v (or an edge at v) are tested only where v's fan is not
+/// certified embedded: its faces projected onto the plane normal to v's mean face normal all
+/// turn positively about v, by angles summing to one turn (a closed fan) or less (an open one),
+/// so no two of them meet beyond their shared edges; most fans of a smooth state pass, and this
+/// is what makes a check a fraction of the exact tests of every neighbour pair.
 class Self_intersection_guard {
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Point = Kernel::Point_3;
@@ -202,9 +202,9 @@ private:
   }
 
   // A new candidate list for X. Found at the last accepted state with the padding that also
-  // covers X, it holds for every trial of the step from there that moves less than X, the
-  // shortened ones and those with constrained vertices: one search per step rather than per
-  // trial, while the padding stays within two mean edge lengths (8 `padding_`).
+  // covers X, it holds for the step's trials that move less than X from there (the shortened
+  // ones; those with constrained vertices mostly, and each check verifies it): one search per
+  // step rather than per trial, while the padding stays within two mean edge lengths.
   void renew_candidates(const Vertex_matrix& X) {
     const double moved = accepted_at_.rows() == X.rows() ? relative_displacement(X, accepted_at_) : 0;
     if (accepted_at_.rows() == X.rows() && 2.5 * moved <= 8 * padding_)
